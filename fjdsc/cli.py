@@ -1,0 +1,123 @@
+"""The ``fjdsc`` command: a thin layer over the Python API.
+
+A user's mistake (a bad config, a missing URDF) prints one line on stderr
+and exits with status 2; a run that diverges keeps its files, marked
+diverged, and exits with status 3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .errors import FjdscError
+
+EXIT_USER_ERROR = 2
+EXIT_DIVERGED = 3
+
+
+def _progress_bar(label: str):
+    """A one-line progress bar on stderr (only on a terminal)."""
+    if not sys.stderr.isatty():
+        return None
+    state = {"last": -1}
+
+    def update(fraction: float) -> None:
+        pct = int(100 * min(max(fraction, 0.0), 1.0))
+        if pct != state["last"]:
+            state["last"] = pct
+            bar = "#" * (pct // 4)
+            sys.stderr.write(f"\r{label} [{bar:<25}] {pct:3d}%")
+            if pct == 100:
+                sys.stderr.write("\n")
+            sys.stderr.flush()
+
+    return update
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from .config import load_experiment
+    from .experiment import build, run
+    from .run_files import write_run
+
+    overrides = {"simulation": {"duration": args.duration}} if args.duration is not None else None
+    exp = load_experiment(args.config, overrides)
+    setup = build(exp)
+    result, metrics = run(setup, _progress_bar(exp.name))
+    out = Path(args.out) if args.out else Path("runs") / exp.name
+    write_run(out, setup, result, metrics, plots=not args.no_plots)
+    err = ", ".join(f"{v:.4g}" for v in metrics["max_abs_error"])
+    steady = ", ".join(f"{v:.4g}" for v in metrics["steady_max_abs_error"])
+    print(f"{exp.name}: max |e| = [{err}] rad, last-second max |e| = [{steady}] rad, "
+          f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated -> {out}")
+    if args.html:
+        from .viewer.html import export_html
+
+        print(f"animation: {export_html(out)}")
+    if result.diverged:
+        print(f"fjdsc: run diverged: {result.message}; partial results kept in {out}", file=sys.stderr)
+        return EXIT_DIVERGED
+    if args.view:
+        from .viewer.live import view_run
+
+        view_run(out)
+    return 0
+
+
+def cmd_params(args: argparse.Namespace) -> int:
+    from .model.base_parameters import compute_base_parameters
+    from .model.rigid import RobotSpec, load_robot
+
+    target = args.robot
+    is_path = target.endswith(".urdf") or Path(target).is_file()
+    gravity = tuple(float(g) for g in args.gravity) if args.gravity else (0.0, 0.0, -9.81)
+    spec = RobotSpec(urdf=target if is_path else None, name=None if is_path else target,
+                     locked_joints=tuple(args.lock or ()), gravity=gravity)
+    rigid = load_robot(spec)
+    base = compute_base_parameters(rigid)
+    print(f"{spec.urdf_path()}: {rigid.n} joints ({', '.join(rigid.joint_names)}), "
+          f"{rigid.n_standard_parameters} standard parameters, {base.count} base parameters "
+          f"(gravity {list(gravity)} m/s^2)")
+    width = max(len(e) for e in base.expressions())
+    for i, (expr, value) in enumerate(zip(base.expressions(), base.nominal), start=1):
+        print(f"  beta{i:<3d} = {expr:<{width}}  = {value: .6g}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="fjdsc", description="Adaptive dynamic surface control of flexible-joint arms.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("run", help="run one experiment config and write metrics, time series and plots")
+    p.add_argument("config", help="a YAML file, or a bundled config name such as paper/baseline")
+    p.add_argument("--out", help="output folder (default: runs/<experiment name>)")
+    p.add_argument("--duration", type=float, help="override simulation.duration [s]")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.add_argument("--html", action="store_true", help="also write an offline HTML animation of the run")
+    p.add_argument("--view", action="store_true", help="then play the run in a meshcat viewer")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("params", help="print an arm's base (minimal) inertial parameters")
+    p.add_argument("robot", help="a URDF path or a robot name (two_link_fj, ur5, panda, ...)")
+    p.add_argument("--lock", nargs="*", metavar="JOINT", help="joints to lock (grippers)")
+    p.add_argument("--gravity", nargs=3, metavar=("GX", "GY", "GZ"), help="gravity [m/s^2] (default 0 0 -9.81)")
+    p.set_defaults(func=cmd_params)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except FjdscError as e:
+        print(f"fjdsc: error: {e}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except KeyboardInterrupt:
+        print("fjdsc: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

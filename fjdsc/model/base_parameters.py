@@ -1,0 +1,121 @@
+"""Minimal (base) inertial parameters by Gautier's QR method.
+
+The regressor stacked over random states, W, has rank r < 10 n: some
+standard parameters never act, others act only in combinations. The base
+set keeps r independent columns, taken left to right in the standard order
+(so the paper arm gets the paper's order), and folds the dependent ones in:
+
+.. math::  W_d = W_b K_d, \\qquad \\beta = \\theta_b + K_d \\theta_d, \\qquad Y\\theta = Y_b \\beta
+
+β is θ1 of the paper (eq. 4); ``Y_b`` is a column selection of Y.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from .rigid import RigidModel
+
+#: Entries of K_d smaller than this are numerical noise and are dropped.
+_COEFFICIENT_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class BaseParameters:
+    """The base-parameter set of an arm.
+
+    Attributes:
+        columns: indices of the kept standard parameters (base regressor = ``Y[:, columns]``).
+        dependent: indices of the folded standard parameters.
+        K_d: coefficients, shape (r, len(dependent)): β = θ[columns] + K_d θ[dependent].
+        names: standard-parameter names.
+        nominal: β of the model's own inertial data.
+    """
+
+    columns: np.ndarray
+    dependent: np.ndarray
+    K_d: np.ndarray
+    names: tuple[str, ...]
+    nominal: np.ndarray
+
+    @property
+    def count(self) -> int:
+        """r, the number of base parameters."""
+        return len(self.columns)
+
+    def from_standard(self, theta: np.ndarray) -> np.ndarray:
+        """β for any standard-parameter vector θ (length 10 n)."""
+        theta = np.asarray(theta, dtype=float)
+        return theta[self.columns] + self.K_d @ theta[self.dependent]
+
+    def base_regressor(self, Y: np.ndarray) -> np.ndarray:
+        """Y_b from the full regressor Y (a column selection)."""
+        return Y[:, self.columns]
+
+    def expressions(self, digits: int = 6) -> list[str]:
+        """Each base parameter as a readable expression of the standard ones, e.g. ``Izz1 + 0.09*m2``."""
+        out = []
+        for row, col in enumerate(self.columns):
+            terms = [self.names[col]]
+            for k, dep in enumerate(self.dependent):
+                c = self.K_d[row, k]
+                if abs(c) < _COEFFICIENT_TOL:
+                    continue
+                mag = f"{abs(c):.{digits}g}"
+                factor = "" if mag == "1" else f"{mag}*"
+                terms.append(f"{'-' if c < 0 else '+'} {factor}{self.names[dep]}")
+            out.append(" ".join(terms))
+        return out
+
+
+def _stacked_regressor(model: RigidModel, samples: int, rng: np.random.Generator) -> np.ndarray:
+    lower, upper = model.position_limits()
+    lower = np.where(np.isfinite(lower) & (lower > -10), lower, -np.pi)
+    upper = np.where(np.isfinite(upper) & (upper < 10), upper, np.pi)
+    rows = []
+    for _ in range(samples):
+        q = rng.uniform(lower, upper)
+        dq, v, a = (rng.standard_normal(model.n) for _ in range(3))
+        rows.append(model.regressor(q, dq, v, a))
+    return np.vstack(rows)
+
+
+def compute_base_parameters(model: RigidModel, samples: int | None = None, seed: int = 0) -> BaseParameters:
+    """Find the base parameters of an arm from its regressor at random states.
+
+    Args:
+        model: the rigid arm.
+        samples: random states to stack (default: ``max(100, 20 n)``).
+        seed: seed of the random states (the result does not depend on it beyond round-off).
+
+    Returns:
+        The base set, with β for the model's own inertial data.
+    """
+    rng = np.random.default_rng(seed)
+    W = _stacked_regressor(model, samples or max(100, 20 * model.n), rng)
+    norms = np.linalg.norm(W, axis=0)
+    scale = norms.max()
+    # Rank from QR with column pivoting (Gautier), on columns scaled to unit norm.
+    active = norms > 1e-10 * scale
+    Wn = W[:, active] / norms[active]
+    _, R, _ = scipy.linalg.qr(Wn, mode="economic", pivoting=True)
+    diag = np.abs(np.diag(R))
+    rank = int(np.sum(diag > 1e-8 * diag[0]))
+    # Independent columns in standard order: a column is kept when the unpivoted
+    # QR finds a new direction in it.
+    _, R0 = np.linalg.qr(Wn, mode="reduced")
+    keep_active = np.abs(np.diag(R0)) > 1e-8 * diag[0]
+    active_idx = np.flatnonzero(active)
+    columns = active_idx[keep_active]
+    if len(columns) != rank:  # pragma: no cover - ill-conditioned sampling
+        raise RuntimeError(f"base-parameter selection found {len(columns)} columns for rank {rank}")
+    dependent = np.setdiff1d(np.arange(W.shape[1]), columns)
+    K_d, *_ = np.linalg.lstsq(W[:, columns], W[:, dependent], rcond=None)
+    K_d = np.where(np.abs(K_d) < _COEFFICIENT_TOL, 0.0, K_d)
+    names = tuple(model.standard_parameter_names())
+    theta = model.standard_parameters()
+    nominal = theta[columns] + K_d @ theta[dependent]
+    return BaseParameters(columns=columns, dependent=dependent, K_d=K_d, names=names, nominal=nominal)

@@ -1,0 +1,81 @@
+"""Where fjdsc finds its bundled URDFs and configs, and example-robot-data's arms.
+
+The bundled files sit at the top of a checkout (``urdf/``, ``configs/``) and
+inside the wheel (``fjdsc/bundled/``) after a non-editable install; both are
+looked up, the checkout first.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+from functools import lru_cache
+from pathlib import Path
+
+from .errors import RobotModelError
+
+_PACKAGE_DIR = Path(__file__).resolve().parent
+
+#: Short names of example-robot-data arms, mapped to their URDF inside ``robots/``.
+EXAMPLE_ROBOT_ARMS: dict[str, str] = {
+    "ur3": "ur_description/urdf/ur3_robot.urdf",
+    "ur5": "ur_description/urdf/ur5_robot.urdf",
+    "ur10": "ur_description/urdf/ur10_robot.urdf",
+    "panda": "panda_description/urdf/panda.urdf",
+    "kinova": "kinova_description/robots/kinova.urdf",
+    "xarm7": "xarm_description/urdf/xarm7.urdf",
+    "z1": "z1_description/urdf/z1.urdf",
+    "so100": "so_arm_description/urdf/so100.urdf",
+    "so101": "so_arm_description/urdf/so101.urdf",
+    "double_pendulum": "double_pendulum_description/urdf/double_pendulum.urdf",
+}
+
+
+def _bundled_dir(name: str) -> Path:
+    for candidate in (_PACKAGE_DIR.parent / name, _PACKAGE_DIR / "bundled" / name):
+        if candidate.is_dir():
+            return candidate
+    raise FileNotFoundError(f"fjdsc's bundled '{name}/' folder is missing from {_PACKAGE_DIR}")
+
+
+def urdf_dir() -> Path:
+    """The folder of the bundled URDFs (the paper's two-link arm)."""
+    return _bundled_dir("urdf")
+
+
+def configs_dir() -> Path:
+    """The folder of the bundled experiment configs (``paper/*.yaml``, arm configs)."""
+    return _bundled_dir("configs")
+
+
+@lru_cache(maxsize=1)
+def example_robot_data_share() -> Path:
+    """The ``share`` folder that holds ``example-robot-data/robots`` (for ``package://`` URIs)."""
+    try:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError as e:  # pragma: no cover - a dependency
+        raise RobotModelError(
+            "example-robot-data is not installed; install it with 'pip install example-robot-data'"
+        ) from e
+    share = Path(str(dist.locate_file("cmeel.prefix/share")))
+    if not (share / "example-robot-data" / "robots").is_dir():  # pragma: no cover
+        raise RobotModelError(f"example-robot-data has no robots folder under {share}")
+    return share
+
+
+def example_robot_urdf(name: str) -> Path:
+    """The URDF of an example-robot-data robot, by short name (``ur5``) or file stem (``ur5_robot``).
+
+    Raises:
+        RobotModelError: the name is neither a known arm nor a URDF stem in example-robot-data.
+    """
+    robots = example_robot_data_share() / "example-robot-data" / "robots"
+    if name in EXAMPLE_ROBOT_ARMS:
+        return robots / EXAMPLE_ROBOT_ARMS[name]
+    stems = {p.stem: p for p in sorted(robots.glob("*/*/*.urdf"))}
+    if name in stems:
+        return stems[name]
+    known = ", ".join(sorted(EXAMPLE_ROBOT_ARMS))
+    raise RobotModelError(
+        f"unknown robot '{name}': expected a URDF path, one of the arms {known}, "
+        f"or the file stem of a URDF in {robots}"
+    )

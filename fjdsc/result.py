@@ -1,0 +1,135 @@
+"""What a closed-loop run produced: time series, solver statistics, and the metrics derived from them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class SolverStats:
+    """How the integrator did.
+
+    Attributes:
+        method: the integrator (``BDF``, ``Radau``, ``LSODA``, or ``sampled-rk4``).
+        steps: accepted steps (sampled mode: control samples).
+        nfev: right-hand-side evaluations.
+        njev: Jacobian evaluations.
+        nlu: LU decompositions.
+        wall_time_s: wall-clock time of the integration [s].
+        message: the integrator's last message.
+    """
+
+    method: str
+    steps: int = 0
+    nfev: int = 0
+    njev: int = 0
+    nlu: int = 0
+    wall_time_s: float = 0.0
+    message: str = ""
+
+
+@dataclass
+class Result:
+    """A closed-loop run on a uniform output grid.
+
+    Attributes:
+        joint_names: joint names, in coordinate order.
+        t: output times [s], shape (N,).
+        q_d, dq_d: reference position [rad] and velocity [rad/s], shape (N, n).
+        q, dq, q_m, dq_m: link and motor positions [rad] and velocities [rad/s], shape (N, n).
+        u: motor torque [N.m], shape (N, n).
+        spring_torque: K (q_m − q) [N.m], shape (N, n).
+        tau_ext: link-side disturbance torque [N.m], shape (N, n).
+        controller_state: x_c, shape (N, s).
+        theta_hat: stacked θ̂1..θ̂4, shape (N, p + 3n).
+        peak_abs_torque: max |u| per joint over the output grid and every solver step [N.m].
+        stats: integrator statistics.
+        diverged: whether the run stopped early because it left its bounds.
+        message: why it stopped, when it did.
+        lyapunov: V1, V2, V3 of eqs. (35)-(37) per sample, shape (N, 3), when computed.
+        sim_time_s: simulated time actually reached [s].
+    """
+
+    joint_names: tuple[str, ...]
+    t: np.ndarray
+    q_d: np.ndarray
+    dq_d: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    q_m: np.ndarray
+    dq_m: np.ndarray
+    u: np.ndarray
+    spring_torque: np.ndarray
+    tau_ext: np.ndarray
+    controller_state: np.ndarray
+    theta_hat: np.ndarray
+    peak_abs_torque: np.ndarray
+    stats: SolverStats
+    diverged: bool = False
+    message: str = ""
+    lyapunov: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self.joint_names)
+
+    @property
+    def error(self) -> np.ndarray:
+        """e = q − q_d (the paper's q̃) [rad], shape (N, n)."""
+        return self.q - self.q_d
+
+    @property
+    def sim_time_s(self) -> float:
+        """Simulated time reached [s]."""
+        return float(self.t[-1] - self.t[0]) if len(self.t) else 0.0
+
+
+def compute_metrics(result: Result, amplitude: np.ndarray, steady_window: float = 1.0) -> dict:
+    """Per-joint tracking and effort figures of a run, as plain lists and floats (for JSON).
+
+    Args:
+        result: the run.
+        amplitude: reference amplitude per joint [rad], for relative errors.
+        steady_window: the final window [s] over which ``steady_*`` figures are taken.
+
+    Returns:
+        ``max_abs_error``, ``steady_max_abs_error``, ``rms_error`` [rad], their ratios to the
+        amplitude, ``max_abs_torque`` [N.m], ``max_abs_deflection`` [rad], ``final_theta_hat``,
+        ``sim_time_s``, ``wall_time_s``, solver statistics and ``diverged``.
+    """
+    e = result.error
+    steady = result.t >= result.t[-1] - steady_window
+    max_abs = np.max(np.abs(e), axis=0)
+    steady_max = np.max(np.abs(e[steady]), axis=0)
+    rms = np.sqrt(np.mean(e**2, axis=0))
+    amplitude = np.asarray(amplitude, dtype=float)
+    s = result.stats
+    return {
+        "joint_names": list(result.joint_names),
+        "max_abs_error": max_abs.tolist(),
+        "steady_max_abs_error": steady_max.tolist(),
+        "rms_error": rms.tolist(),
+        "reference_amplitude": amplitude.tolist(),
+        "max_abs_error_ratio": (max_abs / amplitude).tolist(),
+        "steady_max_abs_error_ratio": (steady_max / amplitude).tolist(),
+        "steady_window_s": steady_window,
+        "max_abs_torque": result.peak_abs_torque.tolist(),
+        "steady_max_abs_torque": np.max(np.abs(result.u[steady]), axis=0).tolist(),
+        "max_abs_deflection": np.max(np.abs(result.q_m - result.q), axis=0).tolist(),
+        "final_theta_hat": result.theta_hat[-1].tolist(),
+        "sim_time_s": result.sim_time_s,
+        "wall_time_s": s.wall_time_s,
+        "solver": {
+            "method": s.method,
+            "steps": s.steps,
+            "nfev": s.nfev,
+            "njev": s.njev,
+            "nlu": s.nlu,
+            "message": s.message,
+        },
+        "diverged": result.diverged,
+        "message": result.message,
+    }

@@ -1,0 +1,270 @@
+"""Closed-loop runs of a controller on the flexible-joint plant.
+
+Two modes share the controller's one law:
+
+- ``continuous``: plant and controller states integrated together by a stiff
+  solver (BDF by default): the paper's continuous-time loop, whose filters
+  (τ = 1 ms) and gains make it stiff.
+- ``sampled``: ``Controller.step`` at a fixed rate, torque held between
+  samples, the plant integrated between samples by fixed-step RK4.
+
+A run that leaves its bounds, or whose integrator fails, stops and returns
+what it computed, marked ``diverged``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import BDF, LSODA, OdeSolution, Radau
+
+from .controllers.base import Controller, Measurement, ReferenceSample
+from .errors import FjdscError
+from .plant import FlexibleJointPlant
+from .reference import Reference
+from .result import Result, SolverStats
+
+_SOLVERS = {"BDF": BDF, "Radau": Radau, "LSODA": LSODA}
+MODES = ("continuous", "sampled")
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """How a run is integrated and recorded.
+
+    Attributes:
+        duration: simulated time [s].
+        mode: ``continuous`` (co-simulation) or ``sampled`` (``Controller.step`` at ``sample_rate``).
+        method: stiff integrator for continuous mode: ``BDF``, ``Radau`` or ``LSODA``.
+        rtol: relative tolerance of the integrator.
+        atol: absolute tolerance of the integrator.
+        max_step: largest integrator step [s].
+        output_rate: rate of the recorded time series [Hz].
+        sample_rate: control rate in sampled mode [Hz].
+        plant_substep: largest RK4 step of the plant between samples [s].
+        divergence_limit: a run whose |q|, |q̇|, |q_m| or |q̇_m| exceeds this [rad, rad/s] has diverged.
+    """
+
+    duration: float = 5.0
+    mode: str = "continuous"
+    method: str = "BDF"
+    rtol: float = 1e-6
+    atol: float = 1e-8
+    max_step: float = np.inf
+    output_rate: float = 1000.0
+    sample_rate: float = 1000.0
+    plant_substep: float = 1e-4
+    divergence_limit: float = 1e4
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise FjdscError(f"simulation mode must be one of {', '.join(MODES)}, got '{self.mode}'")
+        if self.method not in _SOLVERS:
+            raise FjdscError(f"integrator must be one of {', '.join(_SOLVERS)}, got '{self.method}'")
+        for name in ("duration", "rtol", "atol", "max_step", "output_rate", "sample_rate", "plant_substep", "divergence_limit"):
+            if not getattr(self, name) > 0:
+                raise FjdscError(f"simulation {name} must be positive, got {getattr(self, name)}")
+
+
+Disturbance = Callable[[float], np.ndarray]
+Progress = Callable[[float], None]
+
+
+class _Loop:
+    """The closed loop's pieces, with the right-hand side of the co-simulation."""
+
+    def __init__(self, plant, controller, reference, disturbance):
+        self.plant, self.controller, self.reference, self.disturbance = plant, controller, reference, disturbance
+        self.k = plant.state_size
+        self.zero = np.zeros(plant.n)
+
+    def inputs(self, t: float, x: np.ndarray) -> tuple[Measurement, ReferenceSample]:
+        return Measurement(*self.plant.split(x)), ReferenceSample(*self.reference.sample(t))
+
+    def tau_ext(self, t: float) -> np.ndarray:
+        return self.zero if self.disturbance is None else np.asarray(self.disturbance(t), dtype=float)
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        x, xc = y[: self.k], y[self.k :]
+        out = self.controller.law(t, xc, *self.inputs(t, x))
+        return np.concatenate((self.plant.derivative(x, out.u, self.tau_ext(t)), out.dx))
+
+    def exceeded(self, x: np.ndarray, limit: float) -> bool:
+        return not np.all(np.isfinite(x)) or bool(np.max(np.abs(x)) > limit)
+
+
+def simulate(
+    plant: FlexibleJointPlant,
+    controller: Controller,
+    reference: Reference,
+    x0: np.ndarray,
+    options: SimulationOptions = SimulationOptions(),
+    disturbance: Disturbance | None = None,
+    progress: Progress | None = None,
+) -> Result:
+    """Run the closed loop from plant state x0 = (q, q̇, q_m, q̇_m) at t = 0.
+
+    Args:
+        plant: the flexible-joint arm.
+        controller: the control law (its ``reference`` is not used; ``reference`` is).
+        reference: the desired trajectory.
+        x0: the initial plant state, length 4 n.
+        options: integration and recording options.
+        disturbance: link-side torque τ_ext(t) [N.m], or None.
+        progress: called with the fraction of the run done, for progress bars.
+
+    Returns:
+        The run on the output grid; ``diverged`` is set when it stopped early.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    if x0.shape != (plant.state_size,):
+        raise FjdscError(f"initial state must have {plant.state_size} entries (q, dq, q_m, dq_m), got {x0.shape}")
+    loop = _Loop(plant, controller, reference, disturbance)
+    run = _run_sampled if options.mode == "sampled" else _run_continuous
+    return run(loop, x0, options, progress)
+
+
+def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progress: Progress | None) -> Result:
+    y0 = np.concatenate([x0, loop.controller.initial_state(0.0, *loop.inputs(0.0, x0))])
+    solver = _SOLVERS[options.method](
+        loop.rhs, 0.0, y0, options.duration, rtol=options.rtol, atol=options.atol, max_step=options.max_step
+    )
+    ts, ys, interpolants = [0.0], [y0], []
+    diverged, message = False, ""
+    start = time.perf_counter()
+    with np.errstate(all="ignore"):
+        while solver.status == "running":
+            step_message = solver.step()
+            if solver.status == "failed":
+                diverged, message = True, f"integrator failed at t={solver.t:.6g} s: {step_message}"
+                break
+            if loop.exceeded(solver.y[: loop.k], options.divergence_limit):
+                diverged = True
+                message = f"state left |x| <= {options.divergence_limit:g} at t={solver.t:.6g} s"
+            ts.append(solver.t)
+            ys.append(solver.y.copy())
+            interpolants.append(solver.dense_output())
+            if progress is not None:
+                progress(solver.t / options.duration)
+            if diverged:
+                break
+    wall = time.perf_counter() - start
+    stats = SolverStats(
+        method=options.method,
+        steps=len(ts) - 1,
+        nfev=solver.nfev,
+        njev=solver.njev,
+        nlu=solver.nlu,
+        wall_time_s=wall,
+        message=message or "reached the end of the run",
+    )
+    t_end = ts[-1]
+    grid = _output_grid(t_end, options.output_rate)
+    if interpolants:
+        dense = OdeSolution(np.array(ts), interpolants)
+        y_grid = dense(grid).T
+    else:
+        y_grid = y0[None, :]
+        grid = np.array([0.0])
+    step_y = np.array(ys)
+    if diverged:  # the last step is past the bound: keep it only in the grid's end point
+        y_grid[-1] = step_y[-1]
+    return _result(loop, grid, y_grid, np.array(ts), step_y, stats, diverged, message)
+
+
+def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progress: Progress | None) -> Result:
+    controller, plant = loop.controller, loop.plant
+    controller.reset()
+    h = 1.0 / options.sample_rate
+    n_samples = int(round(options.duration * options.sample_rate))
+    substeps = max(1, int(np.ceil(h / options.plant_substep - 1e-9)))
+    dt = h / substeps
+    stride = max(1, int(round(options.sample_rate / options.output_rate)))
+    x = x0.copy()
+    ts, ys = [], []
+    diverged, message = False, ""
+    start = time.perf_counter()
+    nfev = 0
+    with np.errstate(all="ignore"):
+        for k in range(n_samples + 1):
+            t = k * h
+            try:
+                u = controller.step(t, *plant.split(x), reference=loop.reference.sample(t))
+            except FjdscError as e:
+                diverged, message = True, f"controller failed at t={t:.6g} s: {e}"
+                break
+            ts.append(t)
+            ys.append(np.concatenate([x, controller.state]))
+            if k == n_samples:
+                break
+            for i in range(substeps):  # RK4 on the plant, u held (zero-order hold)
+                ti = t + i * dt
+                k1 = plant.derivative(x, u, loop.tau_ext(ti))
+                k2 = plant.derivative(x + 0.5 * dt * k1, u, loop.tau_ext(ti + 0.5 * dt))
+                k3 = plant.derivative(x + 0.5 * dt * k2, u, loop.tau_ext(ti + 0.5 * dt))
+                k4 = plant.derivative(x + dt * k3, u, loop.tau_ext(ti + dt))
+                x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            nfev += 4 * substeps
+            if loop.exceeded(x, options.divergence_limit):
+                diverged = True
+                message = f"state left |x| <= {options.divergence_limit:g} at t={t + h:.6g} s"
+                break
+            if progress is not None and k % 100 == 0:
+                progress(t / options.duration)
+    wall = time.perf_counter() - start
+    stats = SolverStats(
+        method=f"sampled-rk4 ({options.sample_rate:g} Hz, {substeps} substeps)",
+        steps=len(ts),
+        nfev=nfev,
+        wall_time_s=wall,
+        message=message or "reached the end of the run",
+    )
+    step_t, step_y = np.array(ts), np.array(ys)
+    keep = np.arange(0, len(ts), stride)
+    return _result(loop, step_t[keep], step_y[keep], step_t, step_y, stats, diverged, message)
+
+
+def _output_grid(t_end: float, rate: float) -> np.ndarray:
+    n = int(np.floor(t_end * rate + 1e-9))
+    grid = np.arange(n + 1) / rate
+    if t_end - grid[-1] > 1e-12:
+        grid = np.append(grid, t_end)
+    return grid
+
+
+def _torques(loop: _Loop, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    k = loop.k
+    return np.array([loop.controller.law(ti, yi[k:], *loop.inputs(ti, yi[:k])).u for ti, yi in zip(t, y)])
+
+
+def _result(loop, grid, y_grid, step_t, step_y, stats, diverged, message) -> Result:
+    plant, k, n = loop.plant, loop.k, loop.plant.n
+    with np.errstate(all="ignore"):
+        u = _torques(loop, grid, y_grid)
+        u_steps = _torques(loop, step_t, step_y)
+    ref = np.array([np.concatenate(loop.reference.sample(ti)) for ti in grid])
+    q, dq, q_m, dq_m = (y_grid[:, i * n : (i + 1) * n] for i in range(4))
+    xc = y_grid[:, k:]
+    peak = np.nanmax(np.abs(np.vstack([u, u_steps])), axis=0)
+    return Result(
+        joint_names=plant.rigid.joint_names,
+        t=grid,
+        q_d=ref[:, :n],
+        dq_d=ref[:, n : 2 * n],
+        q=q,
+        dq=dq,
+        q_m=q_m,
+        dq_m=dq_m,
+        u=u,
+        spring_torque=plant.stiffness * (q_m - q),
+        tau_ext=np.array([loop.tau_ext(ti) for ti in grid]),
+        controller_state=xc,
+        theta_hat=xc[:, 2 * n :],
+        peak_abs_torque=peak,
+        stats=stats,
+        diverged=diverged,
+        message=message,
+    )

@@ -8,6 +8,7 @@ diverged, and exits with status 3.
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 from pathlib import Path
 
@@ -15,6 +16,9 @@ from .errors import FjdscError
 
 EXIT_USER_ERROR = 2
 EXIT_DIVERGED = 3
+
+#: Modules that add subcommands: each has ``register(subparsers)``.
+COMMAND_MODULES: tuple[str, ...] = ()
 
 
 def _progress_bar(label: str):
@@ -103,6 +107,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--lock", nargs="*", metavar="JOINT", help="joints to lock (grippers)")
     p.add_argument("--gravity", nargs=3, metavar=("GX", "GY", "GZ"), help="gravity [m/s^2] (default 0 0 -9.81)")
     p.set_defaults(func=cmd_params)
+
+    for module in COMMAND_MODULES:
+        importlib.import_module(module).register(sub)
     return parser
 
 

@@ -307,13 +307,16 @@ def _number(v: Any, src: str, key: str) -> float:
 
 
 def _vector(v: Any, src: str, key: str, length: int | None = None) -> np.ndarray:
+    """A number (a 0-d array, broadcast later) or a list of numbers (a 1-d array)."""
     if isinstance(v, np.ndarray):
         v = v.tolist()
-    items = v if isinstance(v, list) else [v]
-    arr = np.array([_number(x, src, key) for x in items], dtype=float)
-    if length is not None and len(arr) != length:
-        raise ConfigError(f"expected {length} entries, got {len(arr)}", source=src, key=key)
-    return arr if isinstance(v, list) else arr[0] * np.ones(1)
+    if isinstance(v, list):
+        arr = np.array([_number(x, src, key) for x in v], dtype=float)
+    else:
+        arr = np.array(_number(v, src, key))
+    if length is not None and (arr.ndim == 0 or len(arr) != length):
+        raise ConfigError(f"expected {length} entries, got {arr.size}", source=src, key=key)
+    return arr
 
 
 def _positive(v: Any, src: str, key: str) -> np.ndarray:
@@ -324,9 +327,9 @@ def _positive(v: Any, src: str, key: str) -> np.ndarray:
 
 
 def _sized(arr: Any, size: int, src: str, key: str) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(arr, dtype=float))
-    if arr.size == 1:
-        return np.full(size, float(arr[0]))
+    arr = np.asarray(arr, dtype=float)
+    if arr.ndim == 0:
+        return np.full(size, float(arr))
     if arr.size != size:
         raise ConfigError(f"expected a scalar or {size} entries, got {arr.size}", source=src, key=key)
-    return arr
+    return arr.copy()

@@ -97,7 +97,7 @@ def check_urdf(
     except Exception as e:  # yourdfpy raises plain exceptions for broken structure
         raise RobotModelError(f"{path}: not a valid URDF: {e}") from e
     if not robot.validate():
-        raise RobotModelError(f"{path}: not a valid URDF: {'; '.join(robot._errors) or 'yourdfpy rejected it'}")
+        raise RobotModelError(f"{path}: not a valid URDF: {'; '.join(str(e) for e in robot._errors) or 'yourdfpy rejected it'}")
 
     actuated = []
     for joint in robot.robot.joints:

@@ -1,0 +1,117 @@
+"""The command line: outputs of ``fjdsc run``, one-line errors, diverged runs, ``fjdsc params``."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from fjdsc.cli import main
+from fjdsc.config import parse_experiment
+from fjdsc.resources import configs_dir
+from fjdsc.run_files import read_run
+
+METRIC_KEYS = ["max_abs_error", "steady_max_abs_error", "rms_error", "max_abs_torque", "wall_time_s",
+               "sim_time_s", "solver", "final_theta_hat", "diverged"]
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    """A 0.3 s run of the paper's baseline written by ``fjdsc run``."""
+    out = tmp_path_factory.mktemp("runs") / "baseline"
+    assert main(["run", "paper/baseline", "--out", str(out), "--duration", "0.3"]) == 0
+    return out
+
+
+def test_run_writes_every_output(short_run):
+    """metrics.json, timeseries.csv, config.yaml and the three plots are written."""
+    for name in ("metrics.json", "timeseries.csv", "config.yaml", "tracking.png", "error.png", "torque.png"):
+        assert (short_run / name).is_file(), name
+    assert not [p for p in short_run.parent.iterdir() if p.name.startswith(".")]
+
+
+def test_metrics_have_per_joint_lists(short_run):
+    """metrics.json has the per-joint figures as lists of two and the run's statistics."""
+    metrics = json.loads((short_run / "metrics.json").read_text())
+    for key in METRIC_KEYS:
+        assert key in metrics, key
+    for key in ("max_abs_error", "steady_max_abs_error", "rms_error", "max_abs_torque"):
+        assert len(metrics[key]) == 2
+    assert metrics["diverged"] is False
+    assert metrics["sim_time_s"] == pytest.approx(0.3)
+    assert metrics["solver"]["method"] == "BDF" and metrics["solver"]["nfev"] > 0
+    assert len(metrics["final_theta_hat"]) == 6 + 3 * 2
+
+
+def test_timeseries_columns_and_consistency(short_run):
+    """timeseries.csv holds t and per-joint q_d, q, dq, q_m, dq_m, u, e, θ̂; e = q − q_d; metrics agree with it."""
+    run = read_run(short_run)
+    for key in ("q_d", "q", "dq", "q_m", "dq_m", "u", "e"):
+        assert run.joint_matrix(key).shape[1] == 2
+    assert "theta_hat1_6" in run.series and "theta_hat4_2" in run.series and "V1" in run.series
+    np.testing.assert_allclose(run.joint_matrix("e"), run.joint_matrix("q") - run.joint_matrix("q_d"), atol=1e-9)
+    np.testing.assert_allclose(run.series["q_d_1"], np.sin(2 * np.pi * run.series["t"]), atol=1e-9)
+    np.testing.assert_allclose(np.abs(run.joint_matrix("e")).max(axis=0), run.metrics["max_abs_error"], rtol=1e-8)
+    assert np.all(np.abs(run.joint_matrix("u")).max(axis=0) <= np.array(run.metrics["max_abs_torque"]) * (1 + 1e-9))
+
+
+def test_resolved_config_runs_again(short_run):
+    """The written config.yaml is a complete experiment that loads as it is."""
+    exp = parse_experiment(yaml.safe_load((short_run / "config.yaml").read_text()))
+    assert exp.options.duration == pytest.approx(0.3) and exp.robot.urdf.endswith("two_link_fj.urdf")
+
+
+def test_user_error_is_one_line_without_output(tmp_path, capsys):
+    """A bad config exits 2 with one line on stderr, no traceback, and no output folder."""
+    bad = tmp_path / "bad.yaml"
+    data = yaml.safe_load((configs_dir() / "paper" / "baseline.yaml").read_text())
+    data["robot"]["urdf"] = str(configs_dir().parent / "urdf" / "two_link_fj.urdf")
+    data["joints"]["stiffnes"] = 100.0
+    bad.write_text(yaml.safe_dump(data))
+    out = tmp_path / "out"
+    assert main(["run", str(bad), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "joints.stiffnes: unknown key" in err
+    assert not out.exists() and [p.name for p in tmp_path.iterdir()] == ["bad.yaml"]
+
+
+def test_diverged_run_keeps_results(tmp_path, capsys):
+    """The paper's gains sampled at 1 kHz diverge: exit 3, files kept, marked diverged."""
+    cfg = tmp_path / "sampled.yaml"
+    data = yaml.safe_load((configs_dir() / "paper" / "baseline.yaml").read_text())
+    data["robot"]["urdf"] = str(configs_dir().parent / "urdf" / "two_link_fj.urdf")
+    data["simulation"].update({"mode": "sampled", "sample_rate": 1000.0, "duration": 0.2})
+    cfg.write_text(yaml.safe_dump(data))
+    out = tmp_path / "out"
+    assert main(["run", str(cfg), "--out", str(out), "--no-plots"]) == 3
+    assert "diverged" in capsys.readouterr().err
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["diverged"] is True and metrics["sim_time_s"] < 0.2
+    assert "state left" in metrics["message"]
+
+
+def test_params_prints_base_expressions(capsys):
+    """``fjdsc params`` lists each base parameter as an expression with its value."""
+    assert main(["params", "two_link_fj", "--gravity", "0", "-9.8", "0"]) == 0
+    out = capsys.readouterr().out
+    assert "6 base parameters" in out and "Izz1 + 0.09*m2" in out and "2.75383" in out
+
+
+def test_params_unknown_robot_one_line(capsys):
+    """An unknown robot exits 2 with one line."""
+    assert main(["params", "nobody"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "unknown robot 'nobody'" in err
+
+
+def test_console_script_entry_point(tmp_path):
+    """``python -m fjdsc.cli`` exits non-zero with one line for a missing config (no traceback)."""
+    proc = subprocess.run([sys.executable, "-m", "fjdsc.cli", "run", str(tmp_path / "none.yaml")],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "no such config file" in proc.stderr

@@ -1,0 +1,30 @@
+"""The README tells the truth: its Python example runs and CI calls its test command."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text()
+
+
+def _blocks(lang: str) -> list[str]:
+    return re.findall(rf"```{lang}\n(.*?)```", README, flags=re.S)
+
+
+def test_quick_start_test_command_is_what_ci_runs():
+    """The README's test command is the command .ci/run calls."""
+    test_command = next(line for block in _blocks("bash") for line in block.splitlines() if "pytest" in line)
+    assert test_command.strip() in (ROOT / ".ci" / "run").read_text()
+
+
+def test_python_example_runs(tmp_path):
+    """The README's Controller.step example runs and tracks to within 0.05 rad at its end."""
+    (example,) = _blocks("python")
+    proc = subprocess.run([sys.executable, "-c", example], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    errors = [float(v) for v in re.findall(r"[-+]?\d+\.\d+(?:e[-+]?\d+)?", proc.stdout.split("=")[-1])]
+    assert len(errors) == 2 and max(abs(e) for e in errors) < 0.05

@@ -1,0 +1,116 @@
+"""URDF checks: each bad file is reported by name in one clear error."""
+
+from __future__ import annotations
+
+import pytest
+
+from fjdsc.errors import RobotModelError
+from fjdsc.model.rigid import RobotSpec, load_robot
+from fjdsc.model.urdf_check import check_urdf
+
+LINK = '<link name="{name}"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>{extra}</link>'
+
+
+def _joint(name, jtype, parent, child, extra=""):
+    limit = '<limit lower="-1" upper="1" effort="10" velocity="1"/>' if jtype in ("revolute", "prismatic") else ""
+    return (f'<joint name="{name}" type="{jtype}"><parent link="{parent}"/><child link="{child}"/>'
+            f'<axis xyz="0 0 1"/>{limit}{extra}</joint>')
+
+
+def _write(tmp_path, body, name="arm.urdf"):
+    path = tmp_path / name
+    path.write_text(f'<?xml version="1.0"?><robot name="arm">{body}</robot>')
+    return path
+
+
+def _arm(joint_type="revolute", link_extra=""):
+    return LINK.format(name="base", extra="") + LINK.format(name="l1", extra=link_extra) + _joint("j1", joint_type, "base", "l1")
+
+
+def test_valid_urdf_passes(tmp_path):
+    """A one-joint revolute arm passes and lists its actuated joint."""
+    checked = check_urdf(_write(tmp_path, _arm()))
+    assert checked.actuated_joints == ("j1",)
+
+
+def test_missing_file(tmp_path):
+    """A URDF path that does not exist is named in the error."""
+    with pytest.raises(RobotModelError, match="not found.*nope.urdf"):
+        check_urdf(tmp_path / "nope.urdf")
+
+
+def test_malformed_xml(tmp_path):
+    """Broken XML is reported as malformed, with the file."""
+    path = tmp_path / "bad.urdf"
+    path.write_text("<robot name='x'><link name='a'></robot>")
+    with pytest.raises(RobotModelError, match="bad.urdf: malformed XML"):
+        check_urdf(path)
+
+
+def test_wrong_root_element(tmp_path):
+    """An XML file that is not a <robot> is rejected."""
+    path = tmp_path / "x.urdf"
+    path.write_text("<sdf/>")
+    with pytest.raises(RobotModelError, match="expected <robot>"):
+        check_urdf(path)
+
+
+def test_missing_mesh(tmp_path):
+    """A mesh that is on no search path is named with its link."""
+    visual = '<visual><geometry><mesh filename="package://ghost/meshes/l1.stl"/></geometry></visual>'
+    with pytest.raises(RobotModelError, match="link 'l1' visual mesh 'package://ghost/meshes/l1.stl' not found"):
+        check_urdf(_write(tmp_path, _arm(link_extra=visual)))
+
+
+def test_relative_mesh_found(tmp_path):
+    """A relative mesh path is resolved against the URDF's folder."""
+    (tmp_path / "l1.stl").write_text("solid x\nendsolid x\n")
+    visual = '<visual><geometry><mesh filename="l1.stl"/></geometry></visual>'
+    assert check_urdf(_write(tmp_path, _arm(link_extra=visual))).actuated_joints == ("j1",)
+
+
+@pytest.mark.parametrize("jtype", ["floating", "planar"])
+def test_floating_or_planar_joint_rejected(tmp_path, jtype):
+    """A floating base or planar joint is rejected by joint name: fjdsc controls fixed-base arms."""
+    with pytest.raises(RobotModelError, match=f"joint 'j1' is {jtype}"):
+        check_urdf(_write(tmp_path, _arm(jtype)))
+
+
+def test_no_actuated_joint(tmp_path):
+    """A URDF whose joints are all fixed has nothing to control."""
+    with pytest.raises(RobotModelError, match="no actuated joint"):
+        check_urdf(_write(tmp_path, _arm("fixed")))
+
+
+def test_unknown_joint_type(tmp_path):
+    """A joint type outside URDF's set is reported (by yourdfpy's validation or ours)."""
+    with pytest.raises(RobotModelError, match="j1|joint"):
+        check_urdf(_write(tmp_path, _arm("spherical")))
+
+
+def test_mimic_joint_must_be_locked(tmp_path):
+    """A mimic joint is rejected unless it is locked."""
+    body = (LINK.format(name="base", extra="") + LINK.format(name="l1", extra="") + LINK.format(name="l2", extra="")
+            + _joint("j1", "revolute", "base", "l1") + _joint("j2", "revolute", "l1", "l2", '<mimic joint="j1"/>'))
+    path = _write(tmp_path, body)
+    with pytest.raises(RobotModelError, match="joint 'j2' mimics 'j1'"):
+        check_urdf(path)
+    assert load_robot(RobotSpec(urdf=str(path), locked_joints=("j2",))).joint_names == ("j1",)
+
+
+def test_continuous_joint_becomes_one_angle(tmp_path):
+    """A continuous joint is modelled as an unbounded revolute joint with one coordinate."""
+    arm = load_robot(RobotSpec(urdf=str(_write(tmp_path, _arm("continuous")))))
+    assert arm.model.nq == arm.model.nv == 1
+
+
+def test_unknown_locked_joint(tmp_path):
+    """Locking a joint that does not exist names it and lists the movable ones."""
+    with pytest.raises(RobotModelError, match="locked joint 'gripper' does not exist; movable joints: j1"):
+        load_robot(RobotSpec(urdf=str(_write(tmp_path, _arm())), locked_joints=("gripper",)))
+
+
+def test_unknown_robot_name():
+    """An unknown robot name lists the arms that exist."""
+    with pytest.raises(RobotModelError, match="unknown robot 'wall-e'.*panda.*ur5"):
+        load_robot(RobotSpec(name="wall-e"))

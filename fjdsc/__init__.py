@@ -18,7 +18,6 @@ from .errors import (
     FjdscError,
     MeasurementError,
     RobotModelError,
-    SimulationDiverged,
     ViewerError,
 )
 from .experiment import build, run
@@ -35,7 +34,7 @@ __version__ = "0.1.0"
 __all__ = [
     "AdaptiveDSC", "BaseParameters", "ConfigError", "Constant", "Controller", "DSCGains", "FjdscError",
     "FlexibleJointPlant", "Measurement", "MeasurementError", "Reference", "ReferenceSample", "Result",
-    "RigidModel", "RobotModelError", "RobotSpec", "SimulationDiverged", "SimulationOptions", "Sinusoidal",
+    "RigidModel", "RobotModelError", "RobotSpec", "SimulationOptions", "Sinusoidal",
     "SinusoidDisturbance", "SinusoidReference", "ThetaHat", "ViewerError", "build", "build_gains",
     "compute_base_parameters", "compute_metrics", "load_experiment", "load_robot", "run", "simulate",
 ]

@@ -17,9 +17,8 @@ import numpy as np
 import yaml
 
 from .controllers.dsc_gains import DSCGains
-from .errors import ConfigError
+from .errors import ConfigError, FjdscError
 from .model.rigid import RobotSpec
-from .reference import SinusoidDisturbance, SinusoidReference
 from .resources import configs_dir
 from .schedule import Constant, Schedule, Sinusoidal
 from .simulation import SimulationOptions
@@ -181,13 +180,12 @@ def parse_experiment(data: dict, source: Path | None = None) -> Experiment:
     theta_hat0 = _initial_estimate(controller.get("theta_hat0", {"fraction": 0.0}), src)
 
     sim = data.get("simulation") or {}
-    allowed = {name: False for name in SimulationOptions.__dataclass_fields__}
-    _keys(sim, allowed, src, "simulation")
+    _keys(sim, {name: False for name in SimulationOptions.__dataclass_fields__}, src, "simulation")
+    values = {k: (_string(v, src, f"simulation.{k}") if k in ("mode", "method") else _number(v, src, f"simulation.{k}"))
+              for k, v in sim.items()}
     try:
-        options = SimulationOptions(**{k: (float(v) if not isinstance(v, str) else v) for k, v in sim.items()})
-    except (TypeError, ValueError) as e:
-        raise ConfigError(f"{e}", source=src, key="simulation") from e
-    except Exception as e:  # FjdscError from the options' own checks
+        options = SimulationOptions(**values)
+    except FjdscError as e:
         raise ConfigError(str(e), source=src, key="simulation") from e
 
     name = str(data.get("name") or (source.stem if source else "experiment"))

@@ -35,13 +35,5 @@ class MeasurementError(FjdscError):
     """A controller input with a wrong shape, a non-finite value or a time that does not increase."""
 
 
-class SimulationDiverged(FjdscError):
-    """A closed-loop run that left the bounds it was given; carries the partial result."""
-
-    def __init__(self, message: str, result=None):
-        super().__init__(message)
-        self.result = result
-
-
 class ViewerError(FjdscError):
     """A viewer or HTML export that cannot be done (port, meshes, missing run files)."""

@@ -169,10 +169,7 @@ def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, pro
     else:
         y_grid = y0[None, :]
         grid = np.array([0.0])
-    step_y = np.array(ys)
-    if diverged:  # the last step is past the bound: keep it only in the grid's end point
-        y_grid[-1] = step_y[-1]
-    return _result(loop, grid, y_grid, np.array(ts), step_y, stats, diverged, message)
+    return _result(loop, grid, y_grid, np.array(ts), np.array(ys), stats, diverged, message)
 
 
 def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progress: Progress | None) -> Result:

@@ -84,6 +84,7 @@ def test_overrides_apply():
     (["robot", "gravity"], [0.0, -9.8], r"robot.gravity: expected 3 entries, got 2"),
     (["simulation", "method"], "Euler", r"integrator must be one of BDF, Radau, LSODA"),
     (["simulation", "duration"], 0.0, r"simulation duration must be positive"),
+    (["simulation", "duration"], "long", r"simulation.duration: expected a finite number"),
     (["joints"], _DELETE, r"joints: missing required key"),
 ])
 def test_bad_values_name_the_key(tmp_path, baseline_dict, keys, value, match):

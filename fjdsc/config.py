@@ -181,7 +181,7 @@ def parse_experiment(data: dict, source: Path | None = None) -> Experiment:
 
     sim = data.get("simulation") or {}
     _keys(sim, {name: False for name in SimulationOptions.__dataclass_fields__}, src, "simulation")
-    values = {k: (_string(v, src, f"simulation.{k}") if k in ("mode", "method") else _number(v, src, f"simulation.{k}"))
+    values = {k: (_string(v, src, f"simulation.{k}") if k in ("mode", "method") else _number(v, src, f"simulation.{k}", allow_inf=k == "max_step"))
               for k, v in sim.items()}
     try:
         options = SimulationOptions(**values)
@@ -298,8 +298,8 @@ def _list(v: Any, src: str, key: str) -> list:
     return v
 
 
-def _number(v: Any, src: str, key: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+def _number(v: Any, src: str, key: str, allow_inf: bool = False) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or np.isnan(v) or (np.isinf(v) and not allow_inf):
         raise ConfigError(f"expected a finite number, got {v!r}", source=src, key=key)
     return float(v)
 

@@ -48,11 +48,17 @@ def plot_run(result: Result, out_dir: Path, title: str = "") -> list[Path]:
     paths.append(_save(fig, out_dir / "error.png"))
 
     fig, axes = joint_axes(n, f"{title}: motor torque u and spring torque K(q_m − q)", "joint {j} [N·m]")
+    later = t >= t[0] + 0.2 * (t[-1] - t[0])  # the scale of the run after its start-up transient
     for j, ax in enumerate(axes):
         ax.plot(t, result.u[:, j], "C2", lw=1.0, label="motor u")
         ax.plot(t, result.spring_torque[:, j], "C1", lw=1.0, label="spring K(q_m − q)")
-        ax.set_yscale("symlog", linthresh=max(1.0, float(np.percentile(np.abs(result.u[:, j]), 90))))
-    axes[0].legend(loc="upper right")
+        scale = 1.3 * max(np.max(np.abs(result.u[later, j])), np.max(np.abs(result.spring_torque[later, j])), 1e-9)
+        peak = int(np.argmax(np.abs(result.u[:, j])))
+        if np.abs(result.u[peak, j]) > scale:
+            ax.set_ylim(-scale, scale)
+            ax.text(0.99, 0.04, f"peak |u| = {result.peak_abs_torque[j]:.4g} N·m near t = {t[peak]:.3g} s (off scale)",
+                    transform=ax.transAxes, ha="right", fontsize=8)
+    axes[0].legend(loc="best")
     paths.append(_save(fig, out_dir / "torque.png"))
     return paths
 

@@ -114,7 +114,7 @@ def check_urdf(
         if joint.mimic is not None and joint.name not in locked_joints:
             raise RobotModelError(
                 f"{path}: joint '{joint.name}' mimics '{joint.mimic.joint}'; mimic joints are not "
-                "supported: lock it with robot.locked_joints"
+                "supported: lock it (robot.locked_joints in a config, --lock for fjdsc params)"
             )
         if joint.type != "fixed":
             actuated.append(joint.name)

@@ -84,3 +84,18 @@ def test_visual_model_of_mesh_arm_resolves_meshes(arms):
     geom = arms["ur5"].visual_model()
     files = [g.meshPath for g in geom.geometryObjects if g.meshPath]
     assert files and all(os.path.isfile(f) for f in files)
+
+
+def test_paper_arm_dynamics_match_closed_form(paper_arm, rng):
+    """D(q) and G(q) of the bundled arm equal the planar two-link formulas from the paper's data."""
+    m1, m2, r1, r2, l1, g = 6.07, 5.76, 0.169, 0.162, 0.3, 9.8
+    I1, I2 = 0.0742 + m1 * r1**2, 0.0685 + m2 * r2**2  # about the joint axes
+    for _ in range(10):
+        q = rng.uniform(-np.pi, np.pi, 2)
+        c2 = np.cos(q[1])
+        D = np.array([[I1 + I2 + m2 * l1**2 + 2 * m2 * l1 * r2 * c2, I2 + m2 * l1 * r2 * c2],
+                      [I2 + m2 * l1 * r2 * c2, I2]])
+        G = g * np.array([m1 * r1 * np.cos(q[0]) + m2 * (l1 * np.cos(q[0]) + r2 * np.cos(q[0] + q[1])),
+                          m2 * r2 * np.cos(q[0] + q[1])])
+        np.testing.assert_allclose(paper_arm.inertia(q), D, rtol=1e-12)
+        np.testing.assert_allclose(paper_arm.gravity(q), G, rtol=1e-12, atol=1e-12)

@@ -46,27 +46,37 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .run_files import write_run
 
     overrides = {"simulation": {"duration": args.duration}} if args.duration is not None else None
-    exp = load_experiment(args.config, overrides)
-    setup = build(exp)
-    result, metrics = run(setup, _progress_bar(exp.name))
-    out = Path(args.out) if args.out else Path("runs") / exp.name
-    write_run(out, setup, result, metrics, plots=not args.no_plots)
-    err = ", ".join(f"{v:.4g}" for v in metrics["max_abs_error"])
-    steady = ", ".join(f"{v:.4g}" for v in metrics["steady_max_abs_error"])
-    print(f"{exp.name}: max |e| = [{err}] rad, last-second max |e| = [{steady}] rad, "
-          f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated -> {out}")
-    if args.html:
-        from .viewer.html import export_html
+    # Check every config before running any, so a typo in the last one costs nothing.
+    experiments = [load_experiment(config, overrides) for config in args.config]
+    names = [exp.name for exp in experiments]
+    if len(set(names)) != len(names):
+        raise FjdscError(f"experiment names must differ to share an output folder, got {names}")
+    setups = [build(exp) for exp in experiments]
+    status = 0
+    for setup in setups:
+        exp = setup.experiment
+        result, metrics = run(setup, _progress_bar(exp.name))
+        if args.out:
+            out = Path(args.out) if len(setups) == 1 else Path(args.out) / exp.name
+        else:
+            out = Path("runs") / exp.name
+        write_run(out, setup, result, metrics, plots=not args.no_plots)
+        err = ", ".join(f"{v:.4g}" for v in metrics["max_abs_error"])
+        steady = ", ".join(f"{v:.4g}" for v in metrics["steady_max_abs_error"])
+        print(f"{exp.name}: max |e| = [{err}] rad, last-second max |e| = [{steady}] rad, "
+              f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated -> {out}")
+        if args.html:
+            from .viewer.html import export_html
 
-        print(f"animation: {export_html(out)}")
-    if result.diverged:
-        print(f"fjdsc: run diverged: {result.message}; partial results kept in {out}", file=sys.stderr)
-        return EXIT_DIVERGED
-    if args.view:
-        from .viewer.live import view_run
+            print(f"animation: {export_html(out)}")
+        if result.diverged:
+            print(f"fjdsc: {exp.name} diverged: {result.message}; partial results kept in {out}", file=sys.stderr)
+            status = EXIT_DIVERGED
+        elif args.view:
+            from .viewer.live import view_run
 
-        view_run(out)
-    return 0
+            view_run(out)
+    return status
 
 
 def cmd_params(args: argparse.Namespace) -> int:
@@ -93,9 +103,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fjdsc", description="Adaptive dynamic surface control of flexible-joint arms.")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("run", help="run one experiment config and write metrics, time series and plots")
-    p.add_argument("config", help="a YAML file, or a bundled config name such as paper/baseline")
-    p.add_argument("--out", help="output folder (default: runs/<experiment name>)")
+    p = sub.add_parser("run", help="run experiment configs and write metrics, time series and plots")
+    p.add_argument("config", nargs="+", help="YAML files, or bundled config names such as paper/baseline")
+    p.add_argument("--out", help="output folder (default: runs/<experiment name>); with several configs, "
+                   "the folder that holds one folder per experiment")
     p.add_argument("--duration", type=float, help="override simulation.duration [s]")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--html", action="store_true", help="also write an offline HTML animation of the run")

@@ -115,3 +115,18 @@ def test_console_script_entry_point(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "no such config file" in proc.stderr
+
+
+def test_several_configs_share_an_output_folder(tmp_path):
+    """``fjdsc run A B --out DIR`` writes DIR/<name> for each experiment."""
+    code = main(["run", "paper/baseline", "paper/initial_50", "--out", str(tmp_path), "--duration", "0.05", "--no-plots"])
+    assert code == 0
+    assert {p.name for p in tmp_path.iterdir()} == {"baseline", "initial_50"}
+    assert json.loads((tmp_path / "initial_50" / "metrics.json").read_text())["experiment"] == "initial_50"
+
+
+def test_bad_second_config_runs_nothing(tmp_path, capsys):
+    """A bad config among several is reported before any run writes anything."""
+    assert main(["run", "paper/baseline", str(tmp_path / "missing.yaml"), "--out", str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out").exists()
+    assert capsys.readouterr().err.count("\n") == 1

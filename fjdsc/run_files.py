@@ -19,6 +19,7 @@ import numpy as np
 import yaml
 
 from .errors import FjdscError
+from .resources import urdf_dir
 from .result import Result
 
 JOINT_SERIES = ("q_d", "q", "dq", "q_m", "dq_m", "u", "e", "spring_torque", "tau_ext")
@@ -48,9 +49,17 @@ def timeseries_columns(result: Result, p: int) -> tuple[list[str], np.ndarray]:
 
 
 def resolved_config(setup) -> dict:
-    """The experiment as run: the file's sections with every default filled in."""
+    """The experiment as run: the file's sections with every default filled in.
+
+    A bundled URDF is written by name, any other as an absolute path, so the
+    run folder can be moved.
+    """
     raw = dict(setup.experiment.raw)
     raw["name"] = setup.experiment.name
+    robot = dict(raw["robot"])
+    if "urdf" in robot and Path(robot["urdf"]).parent == urdf_dir().resolve():
+        robot["name"] = Path(robot.pop("urdf")).stem  # a bundled arm: found again wherever fjdsc is
+    raw["robot"] = robot
     raw.setdefault("description", setup.experiment.description)
     ctrl = dict(raw["controller"])
     ctrl.setdefault("type", "adaptive_dsc")

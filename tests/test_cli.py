@@ -60,9 +60,9 @@ def test_timeseries_columns_and_consistency(short_run):
 
 
 def test_resolved_config_runs_again(short_run):
-    """The written config.yaml is a complete experiment that loads as it is."""
+    """The written config.yaml is a complete experiment that loads as it is, naming the bundled arm."""
     exp = parse_experiment(yaml.safe_load((short_run / "config.yaml").read_text()))
-    assert exp.options.duration == pytest.approx(0.3) and exp.robot.urdf.endswith("two_link_fj.urdf")
+    assert exp.options.duration == pytest.approx(0.3) and exp.robot.name == "two_link_fj"
 
 
 def test_user_error_is_one_line_without_output(tmp_path, capsys):

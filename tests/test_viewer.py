@@ -223,6 +223,7 @@ def test_missing_mesh_is_one_line(runs, tmp_path, capsys):
     run = tmp_path / "run"
     shutil.copytree(runs["paper"], run)
     config = yaml.safe_load((run / "config.yaml").read_text())
+    config["robot"].pop("name", None)
     config["robot"]["urdf"] = str(tmp_path / "arm.urdf")
     (run / "config.yaml").write_text(yaml.safe_dump(config))
     assert export_html(run).is_file()  # the mesh is there: it is drawn

@@ -18,6 +18,7 @@ class SolverStats:
         njev: Jacobian evaluations.
         nlu: LU decompositions.
         wall_time_s: wall-clock time of the integration [s].
+        cpu_time_s: CPU time of the integration [s] (less sensitive to other load than wall time).
         message: the integrator's last message.
     """
 
@@ -27,6 +28,7 @@ class SolverStats:
     njev: int = 0
     nlu: int = 0
     wall_time_s: float = 0.0
+    cpu_time_s: float = 0.0
     message: str = ""
 
 
@@ -122,6 +124,7 @@ def compute_metrics(result: Result, amplitude: np.ndarray, steady_window: float 
         "final_theta_hat": result.theta_hat[-1].tolist(),
         "sim_time_s": result.sim_time_s,
         "wall_time_s": s.wall_time_s,
+        "cpu_time_s": s.cpu_time_s,
         "solver": {
             "method": s.method,
             "steps": s.steps,

@@ -134,7 +134,7 @@ def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, pro
     )
     ts, ys, interpolants = [0.0], [y0], []
     diverged, message = False, ""
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     with np.errstate(all="ignore"):
         while solver.status == "running":
             step_message = solver.step()
@@ -151,7 +151,7 @@ def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, pro
                 progress(solver.t / options.duration)
             if diverged:
                 break
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     stats = SolverStats(
         method=options.method,
         steps=len(ts) - 1,
@@ -159,6 +159,7 @@ def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, pro
         njev=solver.njev,
         nlu=solver.nlu,
         wall_time_s=wall,
+        cpu_time_s=cpu,
         message=message or "reached the end of the run",
     )
     t_end = ts[-1]
@@ -183,7 +184,7 @@ def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progre
     x = x0.copy()
     ts, ys = [], []
     diverged, message = False, ""
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     nfev = 0
     with np.errstate(all="ignore"):
         for k in range(n_samples + 1):
@@ -211,12 +212,13 @@ def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progre
                 break
             if progress is not None and k % 100 == 0:
                 progress(t / options.duration)
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     stats = SolverStats(
         method=f"sampled-rk4 ({options.sample_rate:g} Hz, {substeps} substeps)",
         steps=len(ts),
         nfev=nfev,
         wall_time_s=wall,
+        cpu_time_s=cpu,
         message=message or "reached the end of the run",
     )
     step_t, step_y = np.array(ts), np.array(ys)

@@ -1,0 +1,272 @@
+"""The measurements behind each claim: evidence in, a verdict and its numbers out.
+
+Each function reads the finished runs in an ``Evidence`` and applies one
+criterion of ``criteria``; missing runs or runs too short raise
+``NotCheckable``, which becomes "cannot be checked".
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from . import criteria as c
+from .criteria import (
+    Evidence,
+    NotCheckable,
+    Outcome,
+    Verdict,
+    need,
+    need_duration,
+    per_link_pct,
+)
+from .records import (
+    RunRecord,
+    error_difference,
+    rms,
+    settle_time,
+    signals_finite,
+    window_max_abs,
+)
+
+Evaluate = Callable[[Evidence], Outcome]
+
+
+def _verdict(ok: bool) -> Verdict:
+    return Verdict.HOLDS if ok else Verdict.DOES_NOT_HOLD
+
+
+def _all_runs(ev: Evidence) -> list[RunRecord]:
+    if not ev.runs:
+        raise NotCheckable("no runs")
+    return list(ev.runs.values())
+
+
+def _growth(last: np.ndarray, prev: np.ndarray) -> float:
+    """Largest ratio last/prev over columns (1 where both are 0, inf where only prev is 0)."""
+    safe = np.where(prev > 0, prev, 1.0)
+    ratio = np.where(prev > 0, last / safe, np.where(last > 0, np.inf, 1.0))
+    return float(np.max(ratio))
+
+
+def about5_small(ev: Evidence) -> Outcome:
+    """Baseline steady max |e_j|/A_j ≤ 7.5 % on every link (Figure 2, "very small ... about 5 %")."""
+    (b,) = need(ev, c.BASELINE)
+    need_duration([b], c.STEADY_MIN_DURATION_S, "a last-second window after the beginning phase")
+    s = c.steady_max(b)
+    return Outcome(_verdict(bool(np.all(s <= c.SMALL))), f"steady max |e|/A: {per_link_pct(s)}")
+
+
+def about5_level(ev: Evidence) -> Outcome:
+    """Baseline steady max |e_j|/A_j within 2.5–7.5 % on every link ("about 5 %" read as a level)."""
+    (b,) = need(ev, c.BASELINE)
+    need_duration([b], c.STEADY_MIN_DURATION_S, "a last-second window after the beginning phase")
+    s = c.steady_max(b)
+    whole = window_max_abs(b.result, b.result.error, 0.0, b.duration) / b.amplitude
+    ok = bool(np.all((s >= c.LEVEL_LOW) & (s <= c.SMALL)))
+    return Outcome(
+        _verdict(ok),
+        f"steady max |e|/A: {per_link_pct(s)}; RMS e/A over the run: "
+        f"{per_link_pct(rms(b.result.error) / b.amplitude)}; max over the whole run: {per_link_pct(whole)}",
+    )
+
+
+def bounded(ev: Evidence) -> Outcome:
+    """Every run finite, not diverged, and no signal growing over its last second ("global boundedness")."""
+    runs = _all_runs(ev)
+    need_duration(runs, c.STEADY_MIN_DURATION_S, "comparing the last two seconds")
+    lines, ok = [], True
+    for r in runs:
+        res, t_end = r.result, r.result.t[-1]
+        signals = {
+            "|e|": res.error,
+            "|u|": res.u,
+            "|K(q_m − q)|": res.spring_torque,
+            "‖θ̂‖": np.linalg.norm(res.theta_hat, axis=1)[:, None],
+        }
+        worst_name, worst = "", 0.0
+        for name, x in signals.items():
+            last = window_max_abs(res, x, t_end - 1.0, t_end)
+            prev = window_max_abs(res, x, t_end - 2.0, t_end - 1.0)
+            ratio = _growth(last, prev)
+            if ratio > worst:
+                worst_name, worst = name, ratio
+        good = (not res.diverged) and signals_finite(res) and worst <= c.GROWTH_LIMIT
+        ok = ok and good
+        state = "diverged" if res.diverged else ("non-finite signal" if not signals_finite(res) else "finite")
+        lines.append(f"{r.name}: {state}, largest last/previous-second ratio {worst:.3g} ({worst_name})")
+    return Outcome(_verdict(ok), "; ".join(lines))
+
+
+def beginning(ev: Evidence) -> Outcome:
+    """max |e_j|/A_j over the beginning phase < 15 % in every run, on every link."""
+    runs = _all_runs(ev)
+    need_duration(runs, c.BEGINNING_PHASE_S, "the whole beginning phase")
+    parts, ok = [], True
+    for r in runs:
+        m = c.beginning_max(r)
+        ok = ok and bool(np.all(m < c.BEGINNING_BOUND))
+        parts.append(f"{r.name}: {per_link_pct(m)} (at t = {', '.join(f'{x:.3f}' for x in _peak_t(r))} s)")
+    return Outcome(_verdict(ok), "max |e|/A over 0–1 s: " + "; ".join(parts))
+
+
+def _peak_t(r: RunRecord) -> np.ndarray:
+    mask = r.result.t <= c.BEGINNING_PHASE_S + 1e-12
+    return r.result.t[mask][np.argmax(np.abs(r.result.error[mask]), axis=0)]
+
+
+def initial_arbitrary(ev: Evidence) -> Outcome:
+    """The runs from θ̂(0) = 0, 50, 80 % of nominal all reach their end time."""
+    runs = need(ev, *c.INITIAL_RUNS)
+    diverged = [r.name for r in runs if r.result.diverged]
+    text = ", ".join(f"{r.name}: {'diverged' if r.result.diverged else f'ran to {r.duration:g} s'}" for r in runs)
+    return Outcome(_verdict(not diverged), text)
+
+
+def _strictly_decreasing(rows: list[np.ndarray]) -> bool:
+    a = np.array(rows)
+    return bool(np.all(np.diff(a, axis=0) < 0))
+
+
+def fig3_decrease(ev: Evidence) -> Outcome:
+    """RMS e_j over the run strictly decreases from θ̂(0) = 0 to 50 to 80 % (Figure 3)."""
+    runs = need(ev, *c.INITIAL_RUNS)
+    need_duration(runs, c.BEGINNING_PHASE_S, "a run covering at least one reference period")
+    values = [rms(r.result.error) for r in runs]
+    text = "; ".join(f"{r.name}: {', '.join(f'{v:.3g}' for v in x)} rad" for r, x in zip(runs, values))
+    return Outcome(_verdict(_strictly_decreasing(values)), "RMS e per link: " + text)
+
+
+def _within(x: np.ndarray, tolerance: float) -> bool:
+    return bool(np.all(np.abs(x - x.mean()) <= tolerance * x.mean()))
+
+
+def fig3_times(ev: Evidence) -> Outcome:
+    """The integrator's RHS evaluations of the 0/50/80 % runs each within ±20 % of their mean ("equal almost")."""
+    runs = need(ev, *c.INITIAL_RUNS)
+    nfev = np.array([r.metrics["solver"]["nfev"] for r in runs], dtype=float)
+    cpu = np.array([r.computing_time_s for r in runs])
+    walls = np.array([r.metrics["wall_time_s"] for r in runs])
+    text = "; ".join(
+        f"{r.name}: {int(f)} RHS evaluations ({100 * (f / nfev.mean() - 1):+.0f} % of the mean), "
+        f"integrator wall {w:.3g} s, CPU {t:.3g} s"
+        for r, f, w, t in zip(runs, nfev, walls, cpu)
+    )
+    flags = (
+        f"within ±20 % of the mean: RHS evaluations {'yes' if _within(nfev, c.EQUAL_TIME_TOLERANCE) else 'no'}, "
+        f"wall {'yes' if _within(walls, c.EQUAL_TIME_TOLERANCE) else 'no'}, "
+        f"CPU {'yes' if _within(cpu, c.EQUAL_TIME_TOLERANCE) else 'no'}"
+    )
+    return Outcome(_verdict(_within(nfev, c.EQUAL_TIME_TOLERANCE)), f"{text}. {flags}")
+
+
+def short_period(ev: Evidence) -> Outcome:
+    """Beginning-phase max |e_j| strictly decreases from θ̂(0) = 0 to 50 to 80 % (conclusions)."""
+    runs = need(ev, *c.INITIAL_RUNS)
+    need_duration(runs, c.BEGINNING_PHASE_S, "the whole beginning phase")
+    values = [c.beginning_max(r) for r in runs]
+    text = "; ".join(f"{r.name}: {per_link_pct(v)}" for r, v in zip(runs, values))
+    return Outcome(_verdict(_strictly_decreasing(values)), "max |e|/A over 0–1 s: " + text)
+
+
+def fig4_small(ev: Evidence) -> Outcome:
+    """With sin(t)-modulated Γ, η: no divergence and steady max |e_j|/A_j ≤ 7.5 % (Figure 4)."""
+    v, b = need(ev, c.VARYING_GAINS, c.BASELINE)
+    need_duration([v], c.STEADY_MIN_DURATION_S, "a last-second window after the beginning phase")
+    s, sb = c.steady_max(v), c.steady_max(b)
+    ok = (not v.result.diverged) and bool(np.all(s <= c.SMALL))
+    return Outcome(
+        _verdict(ok),
+        f"steady max |e|/A with sin(t) gains: {per_link_pct(s)} "
+        f"(original gains: {per_link_pct(sb)}); over 0–1 s: {per_link_pct(c.beginning_max(v))}",
+    )
+
+
+def fig5_slight(ev: Evidence) -> Outcome:
+    """max |e_j(disturbed) − e_j(undisturbed)|/A_j ≤ 7.5 % on every link (Figure 5, "slightly")."""
+    d, b = need(ev, c.DISTURBANCE, c.BASELINE)
+    need_duration([d, b], c.BEGINNING_PHASE_S, "a full period of the disturbances")
+    diff = np.max(np.abs(error_difference(d.result, b.result)), axis=0) / d.amplitude
+    return Outcome(_verdict(bool(np.all(diff <= c.SMALL))), f"max |e11 − e1|/A, |e22 − e2|/A: {per_link_pct(diff)}")
+
+
+def fig5_weak(ev: Evidence) -> Outcome:
+    """Disturbed run: |e_j| ≤ 7.5 % A_j for all t ≥ 0.1 s ("weak quickly in 0.1 sec")."""
+    (d,) = need(ev, c.DISTURBANCE)
+    need_duration([d], c.BEGINNING_PHASE_S, "'stays weak' over at least one reference period")
+    ts = settle_time(d.result, c.SMALL * d.amplitude)
+    after = window_max_abs(d.result, d.result.error, c.WEAK_WITHIN_S + 1e-9, d.duration) / d.amplitude
+    ok = bool(np.all(ts <= c.WEAK_WITHIN_S))
+    return Outcome(
+        _verdict(ok),
+        f"last time |e| > 7.5 % A: {', '.join(f'link {j + 1}: {x:.3f} s' for j, x in enumerate(ts))}; "
+        f"max |e|/A for t > 0.1 s: {per_link_pct(after)}",
+    )
+
+
+def gains_eq46(ev: Evidence) -> Outcome:
+    """The baseline gains meet the constant conditions of eq. (46) with K_M = max K."""
+    (b,) = need(ev, c.BASELINE)
+    g = b.setup.controller.gains.at(0.0)
+    K_M = float(np.max(b.setup.plant.stiffness))
+    checks = [
+        ("Λ2", g["Lambda2"], K_M / 2),
+        ("Λ3", g["Lambda3"], K_M + 2),
+        ("Λ4", g["Lambda4"], 0.25),
+        ("1/τ1", 1 / g["tau1"], K_M + 1),
+        ("1/τ2", 1 / g["tau2"], 1.25),
+    ]
+    ok = all(bool(np.all(value > bound)) for _, value, bound in checks)
+    text = ", ".join(
+        f"{name} = {np.min(value):g} {'>' if np.all(value > bound) else '≤'} {bound:g}" for name, value, bound in checks
+    )
+    return Outcome(_verdict(ok), f"K_M = {K_M:g} N·m/rad: {text}")
+
+
+def insignificant(ev: Evidence) -> Outcome:
+    """Every run: not diverged and steady max |e_j|/A_j ≤ 7.5 % (conclusions, "very insignificant")."""
+    runs = _all_runs(ev)
+    need_duration(runs, c.STEADY_MIN_DURATION_S, "a last-second window after the beginning phase")
+    ok = all(bool(np.all(c.steady_max(r) <= c.SMALL)) and not r.result.diverged for r in runs)
+    return Outcome(
+        _verdict(ok), "steady max |e|/A: " + "; ".join(f"{r.name}: {per_link_pct(c.steady_max(r))}" for r in runs)
+    )
+
+
+def simpler(ev: Evidence) -> Outcome:
+    """One law evaluation makes one regressor call and no other call into the rigid model."""
+    if ev.law_count is None:
+        raise NotCheckable("the law's model calls were not counted")
+    n = ev.law_count
+    if n.regressor == 0:
+        raise NotCheckable("the law made no regressor call through controller.rigid, so the counter saw none")
+    return Outcome(
+        _verdict(n.regressor == 1 and n.model == 0),
+        f"per law evaluation: {n.regressor} regressor call(s), {n.model} calls of D, C, G or dynamics",
+    )
+
+
+def reference_only(ev: Evidence) -> str:
+    """fjdsc's own baseline error and time, shown beside a comparison it cannot make."""
+    b = ev.runs.get(c.BASELINE)
+    if b is None:
+        return "fjdsc has no baseline run"
+    return (
+        "fjdsc (for reference only): baseline max |e|/A over the run "
+        f"{per_link_pct(np.asarray(b.metrics['max_abs_error_ratio']))}, "
+        f"wall time {b.metrics['wall_time_s']:.3g} s for {b.duration:g} s simulated"
+    )
+
+
+def walls(ev: Evidence) -> str:
+    """Every run's wall time, shown beside a computing-time claim it cannot judge."""
+    return "wall time per run (Python, BDF): " + "; ".join(
+        f"{r.name}: {r.metrics['wall_time_s']:.3g} s (CPU {r.computing_time_s:.3g} s) for {r.duration:g} s"
+        for r in ev.runs.values()
+    )
+
+
+def cannot_with(text: Callable[[Evidence], str]) -> Evaluate:
+    """An evaluation that is always "cannot be checked", showing ``text(evidence)`` as measured."""
+    return lambda ev: Outcome(Verdict.CANNOT_BE_CHECKED, text(ev))

@@ -1,0 +1,73 @@
+"""The ``fjdsc reproduce`` subcommand (registered from ``fjdsc.cli.COMMAND_MODULES``)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .reproduce import DEFAULT_OUT
+
+
+def register(subparsers) -> None:
+    """Add ``reproduce`` to the ``fjdsc`` command line.
+
+    Args:
+        subparsers: the object ``ArgumentParser.add_subparsers`` returned.
+    """
+    p = subparsers.add_parser(
+        "reproduce",
+        help="run every experiment of configs/paper/ and write a report (report.md, report.html)",
+        description="Run the paper's experiments, remake its figures, check its claims and write "
+        "report.md and a self-contained report.html.",
+    )
+    p.add_argument("--out", default=str(DEFAULT_OUT), help=f"output folder (default: {DEFAULT_OUT})")
+    p.add_argument("--duration", type=float, help="override every config's simulation.duration [s] (shortened runs)")
+    p.set_defaults(func=cmd_reproduce)
+
+
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    """Run ``reproduce`` and print one line per run and the report's paths.
+
+    Returns:
+        0, or 3 when a run diverged (the report is written either way).
+    """
+    from ..cli import EXIT_DIVERGED
+    from ..progress import terminal_progress
+    from .reproduce import reproduce, verdict_counts
+
+    out = Path(args.out)
+
+    def progress(index: int, count: int, name: str):
+        return terminal_progress(f"[{index + 1}/{count}] {name}")
+
+    def on_run(record) -> None:
+        m = record.metrics
+        err = ", ".join(f"{v:.4g}" for v in m["max_abs_error"])
+        steady = ", ".join(f"{v:.4g}" for v in m["steady_max_abs_error"])
+        state = " DIVERGED" if record.result.diverged else ""
+        print(
+            f"{record.name}: max |e| = [{err}] rad, last-second max |e| = [{steady}] rad, "
+            f"wall {m['wall_time_s']:.2f} s for {m['sim_time_s']:.3g} s simulated{state} -> {record.run_dir}",
+            flush=True,
+        )
+
+    def status(message: str) -> None:
+        if sys.stderr.isatty():
+            print(f"{message} ...", file=sys.stderr, flush=True)
+
+    outcome = reproduce(out, args.duration, command=_command(args), progress=progress, on_run=on_run, status=status)
+    counts = ", ".join(f"{n} {v}" for v, n in verdict_counts(outcome.claims).items())
+    print(f"claims: {counts}")
+    print(f"report: {outcome.report_md} and {outcome.report_html} ({outcome.wall_time_s:.1f} s)")
+    if outcome.any_diverged:
+        print("fjdsc: a run diverged; see the report", file=sys.stderr)
+        return EXIT_DIVERGED
+    return 0
+
+
+def _command(args: argparse.Namespace) -> str:
+    parts = ["fjdsc", "reproduce", "--out", str(args.out)]
+    if args.duration is not None:
+        parts += ["--duration", f"{args.duration:g}"]
+    return " ".join(parts)

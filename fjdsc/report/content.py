@@ -1,0 +1,340 @@
+"""The report's sections, built from the finished runs, the claims' verdicts and the provenance."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import criteria as c
+from . import figures
+from .claims import ClaimResult
+from .criteria import ConvergenceCheck, Verdict, per_link
+from .document import BulletList, Document, Paragraph, Section, Table
+from .parameters import initial_table, parameter_table
+from .provenance import SourceState, metrics_digest, sha256_file
+from .records import RunRecord, peak_time, rms
+from .render import css_class
+from .signals import signals_section
+
+#: Section keys, in order (tests check that each is present).
+SECTION_KEYS = ("summary", "runs", "figures", "signals", "claims", "parameters", "reproducibility")
+#: Figure keys the paper's figures get.
+PAPER_FIGURES = ("fig2", "fig3", "fig4", "fig5")
+
+
+@dataclass
+class ReportInputs:
+    """Everything the report is made from.
+
+    Attributes:
+        records: the finished runs, in the paper's order.
+        claims: the claims' verdicts.
+        command: the command line that made the report.
+        versions: package versions.
+        source: the git state of fjdsc.
+        convergence: the tolerance check, or None.
+        duration_override: the ``--duration`` given [s], or None.
+        wall_time_s: wall time of the runs and checks [s].
+    """
+
+    records: Sequence[RunRecord]
+    claims: Sequence[ClaimResult]
+    command: str
+    versions: dict[str, str]
+    source: SourceState
+    convergence: ConvergenceCheck | None
+    duration_override: float | None
+    wall_time_s: float
+
+
+def build_document(inp: ReportInputs) -> Document:
+    """The whole report as a ``Document``."""
+    doc = Document(
+        "fjdsc reproduction of “Adaptive dynamic surface control of a flexible-joint robot with "
+        "parametric uncertainties”, section 4"
+    )
+    doc.sections = [
+        _summary(inp),
+        _runs(inp),
+        _paper_figures(inp),
+        signals_section(inp.records),
+        _claims(inp),
+        _parameters(inp),
+        _reproducibility(inp),
+    ]
+    return doc
+
+
+def _by_name(inp: ReportInputs) -> dict[str, RunRecord]:
+    return {r.name: r for r in inp.records}
+
+
+def _summary(inp: ReportInputs) -> Section:
+    s = Section("summary", "Summary")
+    counts = {v: sum(1 for cl in inp.claims if cl.verdict is v) for v in Verdict}
+    s.add(
+        Paragraph(
+            f"fjdsc ran the {len(inp.records)} experiments of `configs/paper/` "
+            f"({', '.join(r.name for r in inp.records)}) "
+            f"with the paper's two-link flexible-joint arm and gains, in continuous time with a stiff integrator, in "
+            f"{inp.wall_time_s:.1f} s of wall time. Of {len(inp.claims)} claims of section 4 and the conclusions, "
+            f"**{counts[Verdict.HOLDS]} hold**, **{counts[Verdict.DOES_NOT_HOLD]} do not hold** and "
+            f"**{counts[Verdict.CANNOT_BE_CHECKED]} cannot be checked** by the criteria written out in the claims "
+            "table. "
+            "Every number below is measured; nothing was tuned to agree with the paper."
+        )
+    )
+    if inp.duration_override is not None:
+        s.add(
+            Paragraph(
+                f"**Shortened runs**: `--duration {inp.duration_override:g}` was given, so every run stops at "
+                f"{inp.duration_override:g} s. Claims that need longer runs are 'cannot be checked', and the "
+                "numbers describe the shortened runs only."
+            )
+        )
+    items = []
+    for r in inp.records:
+        m = r.metrics
+        t_peak = peak_time(r.result, r.result.error)
+        status = "DIVERGED: " + r.result.message if r.result.diverged else f"{r.duration:g} s simulated"
+        items.append(
+            f"`{r.name}` ({r.label}; {status}): max |e| {per_link(m['max_abs_error'], unit='rad')} "
+            f"(at t = {', '.join(f'{x:.3f}' for x in t_peak)} s); last-second max |e| "
+            f"{per_link(m['steady_max_abs_error'], unit='rad')}; peak |u| {per_link(m['max_abs_torque'], unit='N·m')}."
+        )
+    s.add(BulletList(tuple(items)))
+    return s
+
+
+def _runs(inp: ReportInputs) -> Section:
+    s = Section("runs", "Runs")
+    rows = []
+    for r in inp.records:
+        m = r.metrics
+        rows.append(
+            (
+                r.name,
+                r.label,
+                f"{r.duration:g}",
+                "yes" if r.result.diverged else "no",
+                _pair(m["max_abs_error"]),
+                _pair_pct(m["max_abs_error_ratio"]),
+                _pair(c.beginning_max(r) * r.amplitude),
+                _pair(m["steady_max_abs_error"]),
+                _pair(rms(r.result.error)),
+            )
+        )
+    s.add(
+        Table(
+            (
+                "run",
+                "changes from baseline",
+                "T [s]",
+                "diverged",
+                "max |e| [rad]",
+                "max |e| / A",
+                "max |e|, 0–1 s [rad]",
+                "max |e|, last 1 s [rad]",
+                "RMS e [rad]",
+            ),
+            tuple(rows),
+            "Tracking, per link (link 1 / link 2). A = reference amplitude (1 rad).",
+        )
+    )
+    rows = []
+    for r in inp.records:
+        m, st = r.metrics, r.metrics["solver"]
+        rows.append(
+            (
+                r.name,
+                _pair(m["max_abs_torque"], "{:.3g}"),
+                _pair(peak_time(r.result, r.result.u), "{:.3f}"),
+                _pair(m["steady_max_abs_torque"], "{:.3g}"),
+                _pair(np.max(np.abs(r.result.spring_torque), axis=0), "{:.3g}"),
+                _pair(m["max_abs_deflection"], "{:.3g}"),
+                f"{m['wall_time_s']:.2f}",
+                "—" if r.cpu_time_s is None else f"{r.cpu_time_s:.2f}",
+                f"{m['wall_time_s'] / max(r.duration, 1e-12):.2f}",
+                (f"{st['method']}: {st['steps']} steps, {st['nfev']} RHS evaluations, {st['nlu']} LU"),
+            )
+        )
+    s.add(
+        Table(
+            (
+                "run",
+                "peak |u| [N·m]",
+                "t of grid peak |u| [s]",
+                "max |u|, last 1 s [N·m]",
+                "max |K(q_m − q)| [N·m]",
+                "max |q_m − q| [rad]",
+                "integrator wall [s]",
+                "CPU, run + V(t) [s]",
+                "wall / simulated",
+                "integrator",
+            ),
+            tuple(rows),
+            "Effort and cost, per joint (1 / 2). Peak |u| is over the output grid and every "
+            "integrator step; wall time depends on the machine and its load.",
+        )
+    )
+    s.add(
+        Paragraph(
+            "Each run's folder (`metrics.json`, `timeseries.csv`, `config.yaml`, plots) is beside this report: "
+            + ", ".join(f"`{r.run_dir.name}/`" for r in inp.records if r.run_dir is not None)
+            + "."
+        )
+    )
+    return s
+
+
+def _pair(values, fmt: str = "{:.4g}") -> str:
+    return " / ".join(fmt.format(v) for v in np.asarray(values))
+
+
+def _pair_pct(values) -> str:
+    return " / ".join(f"{100 * v:.3g} %" for v in np.asarray(values))
+
+
+def _paper_figures(inp: ReportInputs) -> Section:
+    s = Section("figures", "The paper's figures, remade")
+    runs = _by_name(inp)
+    missing = []
+    if c.BASELINE in runs:
+        s.add(figures.figure2(runs[c.BASELINE]))
+    else:
+        missing.append("Figure 2 (needs baseline)")
+    initial = [runs[n] for n in c.INITIAL_RUNS if n in runs]
+    if len(initial) == len(c.INITIAL_RUNS):
+        labels = [
+            (r, "$e_{{{j}}}$, θ̂(0) = " + f"{100 * (r.setup.experiment.theta_hat0.fraction or 0):g} % of nominal")
+            for r in initial
+        ]
+        s.add(
+            figures.error_comparison(
+                "fig3",
+                "Figure 3: errors for different initial estimates θ̂(0)",
+                "Tracking error per link for θ̂(0) at 0, 50 and 80 % of the true values.",
+                labels,
+            )
+        )
+    else:
+        missing.append("Figure 3 (needs " + ", ".join(c.INITIAL_RUNS) + ")")
+    for key, other, title, base_label, other_label, caption in (
+        (
+            "fig4",
+            c.VARYING_GAINS,
+            "Figure 4: errors with original and sin(t)-modulated Γ, η",
+            "$e_{{{j}}}$: original Γ, η",
+            "$e_{{{jj}}}$: Γ, η × sin(t)",
+            "e1, e2 with the original adaptation gains; e11, e22 with Γ_i = 5e-5 sin(t), η_i = 5e-4 sin(t).",
+        ),
+        (
+            "fig5",
+            c.DISTURBANCE,
+            "Figure 5: errors without and with joint disturbances",
+            "$e_{{{j}}}$: no disturbance",
+            "$e_{{{jj}}}$: with disturbance",
+            "e1, e2 without; e11, e22 with the link-side disturbances 50 sin(2πt) and 35 sin(4πt) N·m.",
+        ),
+    ):
+        if c.BASELINE in runs and other in runs:
+            s.add(
+                figures.error_comparison(
+                    key, title, caption, [(runs[c.BASELINE], base_label), (runs[other], other_label)]
+                )
+            )
+        else:
+            missing.append(f"{title.split(':')[0]} (needs baseline and {other})")
+    if missing:
+        s.add(Paragraph("Not drawn, for lack of runs: " + "; ".join(missing) + "."))
+    return s
+
+
+def _claims(inp: ReportInputs) -> Section:
+    s = Section("claims", "Claims of the paper against the measurements")
+    s.add(
+        Paragraph(
+            "Each criterion was written before the numbers were looked at and is applied by code "
+            "(`fjdsc/report/criteria.py`, `checks.py`, `claims.py`). Thresholds: 'small', 'slight' and 'weak' = "
+            f"{c.SMALL * 100:g} % of the amplitude A (the paper's own 5 % with ±{c.ABOUT_TOLERANCE * 100:g} % "
+            f"tolerance on 'about'); beginning phase = 0 ≤ t ≤ {c.BEGINNING_PHASE_S:g} s (the first period of the "
+            f"reference); steady = the last {c.STEADY_WINDOW_S:g} s; 'equal almost' = within "
+            f"±{c.EQUAL_TIME_TOLERANCE * 100:g} % of the mean. Verdicts: holds / does not hold / cannot be checked."
+        )
+    )
+    rows, classes = [], []
+    for i, cl in enumerate(inp.claims, start=1):
+        rows.append(
+            (
+                str(i),
+                f"{cl.claim.where}: “{cl.claim.quote}” (`{cl.claim.key}`)",
+                cl.claim.criterion,
+                cl.outcome.measured,
+                cl.verdict.value,
+                cl.remarks,
+            )
+        )
+        classes.append(("", "", "", "", css_class(cl.verdict.value), ""))
+    s.add(
+        Table(
+            ("#", "paper's claim", "criterion", "measured (fjdsc)", "verdict", "notes / likely cause"),
+            tuple(rows),
+            "Claims of section 4 and the conclusions.",
+            tuple(classes),
+        )
+    )
+    return s
+
+
+def _parameters(inp: ReportInputs) -> Section:
+    s = Section("parameters", "Parameters: the paper's θ1..θ4, fjdsc's true values and the final estimates")
+    table, notes = parameter_table(inp.records)
+    s.add(table, *notes)
+    init = initial_table(inp.records)
+    if init is not None:
+        s.add(*init)
+    return s
+
+
+def _reproducibility(inp: ReportInputs) -> Section:
+    s = Section("reproducibility", "Reproducibility")
+    s.add(Paragraph(f"Command: `{inp.command}`"))
+    s.add(Table(("package", "version"), tuple(inp.versions.items()), "Versions."))
+    s.add(Paragraph(f"fjdsc source: {inp.source.describe()}."))
+    rows = [
+        (r.name, str(r.config_path.name), sha256_file(r.config_path), metrics_digest(r.metrics)) for r in inp.records
+    ]
+    urdfs = sorted({str(r.setup.rigid.spec.urdf_path()) for r in inp.records})
+    s.add(
+        Table(
+            ("run", "config", "SHA-256 of the config file", "SHA-256 of metrics.json without wall times"),
+            tuple(rows),
+            "Inputs and results.",
+        )
+    )
+    s.add(Paragraph("Robot: " + "; ".join(f"`{u}` (SHA-256 {sha256_file(u)})" for u in urdfs) + "."))
+    s.add(
+        Paragraph(
+            "Two runs of the same configs with the same versions on the same machine give identical metrics apart "
+            "from wall times (checked by `tests/test_report.py`): a second `fjdsc reproduce` must give the same "
+            "metrics "
+            "digests. On another machine or BLAS, differences in the last digits are possible."
+        )
+    )
+    cv = inp.convergence
+    if cv is not None:
+        s.add(
+            Paragraph(
+                f"Tolerance check: the first {cv.duration:g} s of the baseline run again with rtol and atol "
+                f"{cv.factor:g}× smaller: max |e| {per_link(cv.max_abs_error, '{:.6g}', 'rad')} → "
+                f"{per_link(cv.max_abs_error_tight, '{:.6g}', 'rad')} (largest relative change "
+                f"{cv.relative_change:.2g}); grid peak |u| {per_link(cv.peak_abs_torque, '{:.4g}', 'N·m')} → "
+                f"{per_link(cv.peak_abs_torque_tight, '{:.4g}', 'N·m')}."
+            )
+        )
+    return s
+
+
+__all__ = ["PAPER_FIGURES", "SECTION_KEYS", "ReportInputs", "build_document"]

@@ -1,0 +1,257 @@
+"""The paper's Figures 2-5 remade from fjdsc's runs, and the signals the paper leaves out.
+
+Each function returns a ``document.Figure`` holding PNG bytes (no file is
+written here). Every axis carries its unit; the first ``ZOOM_S`` seconds,
+where the start-up transient lives, get a panel or an inset of their own.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from .document import Figure
+from .records import RunRecord
+
+#: Length of the zoomed start-up window [s].
+ZOOM_S = 0.2
+_DPI = 100
+
+
+def _png(fig) -> bytes:
+    """The figure as PNG bytes, without the software stamp (so identical runs give identical bytes)."""
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=_DPI, metadata={"Software": None})
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def _zoom(t: np.ndarray) -> np.ndarray:
+    return t <= ZOOM_S + 1e-12
+
+
+def figure2(run: RunRecord) -> Figure:
+    """Figure 2 (a-d): ideal and tracked trajectory of each link, then its error, with a start-up inset."""
+    r, n = run.result, run.result.n
+    fig, axes = plt.subplots(2, n, figsize=(5.2 * n, 6.4), squeeze=False)
+    letters = "abcdefghijklmnop"
+    for j in range(n):
+        ax = axes[0, j]
+        ax.plot(r.t, r.q_d[:, j], "k--", lw=1.3, label=f"ideal $q_{{{j + 1}d}}$")
+        ax.plot(r.t, r.q[:, j], "C0", lw=1.0, label=f"tracked $q_{j + 1}$")
+        ax.set(
+            title=f"({letters[j]}) link {j + 1}: ideal and tracked", xlabel="time t [s]", ylabel=f"$q_{j + 1}$ [rad]"
+        )
+        ax.legend(loc="lower left", fontsize=8)
+        ax = axes[1, j]
+        ax.plot(r.t, r.error[:, j], "C3", lw=1.0)
+        ax.set(
+            title=f"({letters[n + j]}) link {j + 1}: error",
+            xlabel="time t [s]",
+            ylabel=f"$e_{j + 1} = q_{j + 1} - q_{{{j + 1}d}}$ [rad]",
+        )
+        inset = ax.inset_axes([0.52, 0.5, 0.45, 0.45])
+        z = _zoom(r.t)
+        inset.plot(r.t[z], r.error[z, j], "C3", lw=1.0)
+        inset.set_title(f"first {ZOOM_S:g} s", fontsize=7)
+        inset.tick_params(labelsize=6)
+        inset.set_xlabel("t [s]", fontsize=6)
+        inset.set_ylabel("[rad]", fontsize=6)
+        for a in (axes[0, j], ax, inset):
+            a.grid(True, alpha=0.3)
+    fig.suptitle(f"Figure 2 remade — run {run.name}: {run.label}")
+    caption = (
+        "Top: ideal q_d = sin(2πt) (dashed) and tracked q per link; bottom: tracking error e = q − q_d, with "
+        f"the first {ZOOM_S:g} s enlarged in the inset."
+    )
+    return Figure("fig2", "Figure 2: trajectories and tracking errors", caption, _png(fig))
+
+
+def error_comparison(key: str, title: str, caption: str, runs: Sequence[tuple[RunRecord, str]]) -> Figure:
+    """Errors of several runs overlaid per link: the whole run on top, the first ``ZOOM_S`` s below.
+
+    Args:
+        key: figure key (``fig3``).
+        title: one-line title.
+        caption: how to read it.
+        runs: (run, legend label with ``{j}`` for the link number and ``{jj}`` for the paper's e11/e22 naming).
+    """
+    n = runs[0][0].result.n
+    fig, axes = plt.subplots(2, n, figsize=(5.2 * n, 6.4), squeeze=False)
+    styles = ("-", "--", ":", "-.")
+    letters = "abcdefghijklmnop"
+    for j in range(n):
+        for k, (run, label) in enumerate(runs):
+            r = run.result
+            kw = {
+                "color": f"C{k}",
+                "ls": styles[k % len(styles)],
+                "lw": 1.1,
+                "label": label.format(j=j + 1, jj=f"{j + 1}{j + 1}"),
+            }
+            axes[0, j].plot(r.t, r.error[:, j], **kw)
+            z = _zoom(r.t)
+            axes[1, j].plot(r.t[z], r.error[z, j], **kw)
+        axes[0, j].set(title=f"({letters[j]}) errors of link {j + 1}", xlabel="time t [s]", ylabel=f"$e_{j + 1}$ [rad]")
+        axes[1, j].set(title=f"link {j + 1}, first {ZOOM_S:g} s", xlabel="time t [s]", ylabel=f"$e_{j + 1}$ [rad]")
+        for ax in axes[:, j]:
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8, loc="upper right")
+    fig.suptitle(title)
+    return Figure(key, title, caption, _png(fig))
+
+
+def torque_figure(run: RunRecord) -> Figure:
+    """Motor torque u and spring torque K(q_m − q) per joint, whole run and first ``ZOOM_S`` s, peak marked."""
+    r, n = run.result, run.result.n
+    fig, axes = plt.subplots(2, n, figsize=(5.2 * n, 6.4), squeeze=False)
+    peak = np.asarray(run.metrics["max_abs_torque"])
+    for j in range(n):
+        i = int(np.argmax(np.abs(r.u[:, j])))
+        for row, mask in ((0, np.ones_like(r.t, dtype=bool)), (1, _zoom(r.t))):
+            ax = axes[row, j]
+            ax.plot(r.t[mask], r.u[mask, j], "C2", lw=1.0, label="motor torque u")
+            ax.plot(r.t[mask], r.spring_torque[mask, j], "C1", lw=1.0, label="spring torque K(q_m − q)")
+            ax.set_yscale("symlog", linthresh=10.0)
+            ax.set(xlabel="time t [s]", ylabel=f"joint {j + 1} torque [N·m] (symlog)")
+            ax.grid(True, alpha=0.3)
+        axes[0, j].set_title(f"joint {j + 1}: whole run")
+        axes[1, j].set_title(f"joint {j + 1}: first {ZOOM_S:g} s")
+        axes[1, j].plot(r.t[i], r.u[i, j], "kv")
+        axes[1, j].annotate(
+            f"peak |u| = {peak[j]:.3g} N·m\n(grid max at t = {r.t[i]:.3f} s)",
+            (r.t[i], r.u[i, j]),
+            xytext=(0.35, 0.08),
+            textcoords="axes fraction",
+            fontsize=8,
+            arrowprops={"arrowstyle": "->", "lw": 0.6},
+        )
+        axes[0, j].legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"Torques — run {run.name} (symmetric log scale, linear within ±10 N·m)")
+    early = r.t <= 0.1 + 1e-12
+    flips = [int(np.sum(np.diff(np.sign(r.u[early, j])) != 0)) for j in range(n)]
+    rate = 1.0 / float(np.median(np.diff(r.t))) if len(r.t) > 1 else float("nan")
+    caption = (
+        "Motor torque u (eq. 28) and spring torque K(q_m − q) per joint; the peak |u| is taken over the output "
+        f"grid and every integrator step. On the {rate:.4g} Hz output grid u changes sign "
+        f"{' / '.join(str(f) for f in flips)} times in the first 0.1 s: an oscillation the grid samples but "
+        "does not resolve. The paper does not show torques."
+    )
+    return Figure(f"torque_{run.name}", f"Motor and spring torque ({run.name})", caption, _png(fig))
+
+
+def torque_start_all(records: Sequence[RunRecord]) -> Figure:
+    """|u_j(t)| over the first ``ZOOM_S`` s of every run, log scale, one panel per joint."""
+    n = records[0].result.n
+    fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 3.6), squeeze=False)
+    for j in range(n):
+        ax = axes[0, j]
+        for k, run in enumerate(records):
+            z = _zoom(run.result.t)
+            ax.semilogy(run.result.t[z], np.abs(run.result.u[z, j]) + 1e-12, color=f"C{k}", lw=1.0, label=run.name)
+        ax.set(title=f"joint {j + 1}", xlabel="time t [s]", ylabel=f"|u_{j + 1}| [N·m]")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"Motor torque in the first {ZOOM_S:g} s, every run")
+    caption = "|u| on a log scale: the start-up torque of each run, where q̇_d(0) = 2π rad/s meets q̇(0) = 0."
+    return Figure("torque_start", "Start-up motor torque, all runs", caption, _png(fig))
+
+
+def _block_slices(run: RunRecord) -> list[tuple[str, slice]]:
+    p, n = run.setup.base.count, run.setup.rigid.n
+    return [
+        ("θ1 (base inertial)", slice(0, p)),
+        ("θ2 = K⁻¹", slice(p, p + n)),
+        ("θ3 = K", slice(p + n, p + 2 * n)),
+        ("θ4 = J", slice(p + 2 * n, p + 3 * n)),
+    ]
+
+
+def theta_hat_figure(run: RunRecord) -> Figure:
+    """θ̂(t) of one run as a percentage of its nominal value, per block (entries with nominal 0 left out)."""
+    r = run.result
+    nominal = run.setup.nominal.stacked()
+    names = _entry_names(run)
+    fig, axes = plt.subplots(2, 2, figsize=(10.4, 6.4))
+    left_out = []
+    for ax, (title, sl) in zip(axes.ravel(), _block_slices(run)):
+        for k in range(sl.start, sl.stop):
+            if nominal[k] == 0.0:
+                left_out.append(f"{names[k]} (final {r.theta_hat[-1, k]:.3g})")
+                continue
+            ax.plot(r.t, 100 * r.theta_hat[:, k] / nominal[k], lw=1.0, label=names[k])
+        ax.axhline(100.0, color="k", ls="--", lw=1.0, label="nominal (100 %)")
+        ax.set(title=title, xlabel="time t [s]", ylabel="θ̂ / θ nominal [%]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle(f"Estimates against nominal — run {run.name}")
+    caption = "Each estimate θ̂ divided by its true value (100 % = the true value). " + (
+        f"Entries whose true value is 0 are left out: {', '.join(left_out)}." if left_out else ""
+    )
+    return Figure(f"theta_hat_{run.name}", f"Estimates θ̂(t) against nominal ({run.name})", caption, _png(fig))
+
+
+def _entry_names(run: RunRecord) -> list[str]:
+    n = run.setup.rigid.n
+    names = [f"θ1,{k + 1}: {e}" for k, e in enumerate(run.setup.base.expressions())]
+    for b, what in ((2, "1/K"), (3, "K"), (4, "J")):
+        names += [f"θ{b},{j + 1}: {what}{j + 1}" for j in range(n)]
+    return names
+
+
+def theta_error_all(records: Sequence[RunRecord]) -> Figure:
+    """‖θ_i − θ̂_i(t)‖ / ‖θ_i‖ per block for every run."""
+    fig, axes = plt.subplots(2, 2, figsize=(10.4, 6.4))
+    for k, run in enumerate(records):
+        nominal = run.setup.nominal.stacked()
+        for ax, (title, sl) in zip(axes.ravel(), _block_slices(run)):
+            scale = np.linalg.norm(nominal[sl]) or 1.0
+            err = np.linalg.norm(nominal[sl] - run.result.theta_hat[:, sl], axis=1) / scale
+            ax.plot(run.result.t, 100 * err, color=f"C{k}", lw=1.0, label=run.name)
+            ax.set(title=title, xlabel="time t [s]", ylabel="‖θ − θ̂‖ / ‖θ‖ [%]")
+    for ax in axes.ravel():
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Relative estimation error per block, every run")
+    caption = "100 % = as far from the truth as θ̂ = 0; 0 % = the true value."
+    return Figure("theta_error", "Estimation error, all runs", caption, _png(fig))
+
+
+def lyapunov_figure(records: Sequence[RunRecord], main: RunRecord) -> Figure:
+    """V1, V2, V3 and V of eqs. (34)-(37) for one run; V1 + V2 and V3 for every run; log scale."""
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    L = main.result.lyapunov
+    ax = axes[0]
+    for col, name in enumerate(("V1 (r1, z1, z2)", "V2 (s1, s2)", "V3 (θ̃)")):
+        ax.semilogy(main.result.t, _positive(L[:, col]), lw=1.0, label=name)
+    ax.semilogy(main.result.t, _positive(L.sum(axis=1)), "k--", lw=1.0, label="V = V1 + V2 + V3")
+    ax.set(title=f"(a) components, run {main.name}", xlabel="time t [s]", ylabel="V [mixed units, log]")
+    for run_k, run in enumerate(records):
+        Lr = run.result.lyapunov
+        axes[1].semilogy(run.result.t, _positive(Lr[:, 0] + Lr[:, 1]), color=f"C{run_k}", lw=1.0, label=run.name)
+        axes[2].semilogy(run.result.t, _positive(Lr[:, 2]), color=f"C{run_k}", lw=1.0, label=run.name)
+    axes[1].set(title="(b) V1 + V2, every run", xlabel="time t [s]", ylabel="V1 + V2 [log]")
+    axes[2].set(title="(c) V3, every run", xlabel="time t [s]", ylabel="V3 [log]")
+    for a in axes:
+        a.grid(True, which="both", alpha=0.3)
+        a.legend(fontsize=7)
+    fig.suptitle("Lyapunov function of eqs. (34)-(37) along the runs")
+    caption = (
+        "V1 = ½ r1ᵀD r1 + ½ z1ᵀz1 + ½ z2ᵀJ z2, V2 = ½ (s1ᵀs1 + s2ᵀs2), V3 = ½ Σ θ̃ᵢᵀ Γᵢ⁻¹ θ̃ᵢ (θ̃2 weighted by K), "
+        "with the true D, K, J and θ. Zeros are not drawn on the log scale. V3 is undefined (not drawn) "
+        "where a scheduled Γ ≤ 0: in varying_gains at t = 0 and for π ≤ t ≤ 2π."
+    )
+    return Figure("lyapunov", "Lyapunov function V(t) and its components", caption, _png(fig))
+
+
+def _positive(x: np.ndarray) -> np.ndarray:
+    """Values > 0, NaN elsewhere (log axes)."""
+    x = np.asarray(x, dtype=float)
+    return np.where(x > 0, x, np.nan)

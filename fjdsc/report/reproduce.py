@@ -1,0 +1,247 @@
+"""``fjdsc reproduce``: run every experiment of configs/paper/, write the run folders and the report.
+
+Layout of the output folder::
+
+    DIR/<experiment>/      one run folder per experiment (``run_files.write_run``)
+    DIR/figures/*.png      the report's figures
+    DIR/report.md          the report (refers to figures/)
+    DIR/report.html        the same report, self-contained (figures embedded)
+    DIR/claims.json        the claims' verdicts and measured numbers, for tools
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..config import load_experiment
+from ..errors import FjdscError
+from ..experiment import build, run
+from ..resources import configs_dir
+from ..run_files import write_run
+from ..simulation import Progress
+from .claims import ClaimResult, evaluate_claims
+from .content import ReportInputs, build_document
+from .criteria import BASELINE, ConvergenceCheck, Evidence, LawCount, Verdict
+from .provenance import package_versions, source_state
+from .records import RunRecord, count_law_calls, window_max_abs
+from .render import render_html, render_markdown
+
+#: The paper's order of its experiments (Figures 2, 3, 3, 4, 5); other configs follow alphabetically.
+PAPER_ORDER = ("baseline", "initial_50", "initial_80", "varying_gains", "disturbance")
+#: Default output folder.
+DEFAULT_OUT = Path("runs") / "reproduce"
+#: The tolerance check: its length [s] and how much tighter its tolerances are.
+CONVERGENCE_DURATION_S = 0.3
+CONVERGENCE_FACTOR = 100.0
+
+ProgressFactory = Callable[[int, int, str], "Progress | None"]
+
+
+class ReproduceError(FjdscError):
+    """A ``reproduce`` that cannot start: a bad duration, an output path that is a file, no paper configs."""
+
+
+@dataclass
+class ReproduceOutcome:
+    """What ``reproduce`` wrote.
+
+    Attributes:
+        out_dir: the output folder.
+        report_md: path of report.md.
+        report_html: path of report.html.
+        records: the finished runs.
+        claims: the claims' verdicts.
+        wall_time_s: wall time of runs, checks and report [s].
+    """
+
+    out_dir: Path
+    report_md: Path
+    report_html: Path
+    records: list[RunRecord]
+    claims: list[ClaimResult]
+    wall_time_s: float
+
+    @property
+    def any_diverged(self) -> bool:
+        """Whether a run stopped early."""
+        return any(r.result.diverged for r in self.records)
+
+
+def paper_configs(folder: Path | None = None) -> list[Path]:
+    """The YAML files of configs/paper/, in the paper's order.
+
+    Raises:
+        ReproduceError: the folder has no YAML file.
+    """
+    folder = folder or configs_dir() / "paper"
+    files = sorted(folder.glob("*.yaml")) if folder.is_dir() else []
+    if not files:
+        raise ReproduceError(f"no experiment configs (*.yaml) in {folder}")
+    rank = {name: i for i, name in enumerate(PAPER_ORDER)}
+    return sorted(files, key=lambda p: (rank.get(p.stem, len(rank)), p.stem))
+
+
+def check_options(out_dir: Path, duration: float | None) -> None:
+    """Refuse a duration that is not a positive finite number [s] or an output path that is a file.
+
+    Raises:
+        ReproduceError: naming the value and what was expected.
+    """
+    if duration is not None and not (math.isfinite(duration) and duration > 0):
+        raise ReproduceError(f"--duration must be a positive number of seconds, got {duration!r}")
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ReproduceError(f"output path {out_dir} exists and is not a folder; give another --out")
+
+
+def run_experiments(
+    configs: list[Path],
+    out_dir: Path,
+    duration: float | None,
+    progress: ProgressFactory | None = None,
+    on_run: Callable[[RunRecord], None] | None = None,
+) -> list[RunRecord]:
+    """Build, run and write each experiment.
+
+    Args:
+        configs: YAML files.
+        out_dir: runs go to ``out_dir/<experiment name>``.
+        duration: overrides every config's ``simulation.duration`` [s], or None.
+        progress: makes a progress callback per run from (index, count, name), or None.
+        on_run: called with each finished run.
+
+    Returns:
+        The finished runs, in the order of ``configs``.
+    """
+    overrides = {"simulation": {"duration": duration}} if duration is not None else None
+    records = []
+    for i, path in enumerate(configs):
+        exp = load_experiment(path, overrides)
+        setup = build(exp)
+        cpu = time.process_time()
+        result, metrics = run(setup, progress(i, len(configs), exp.name) if progress else None)
+        cpu = time.process_time() - cpu
+        run_dir = write_run(out_dir / exp.name, setup, result, metrics)
+        record = RunRecord(exp.name, path, setup, result, metrics, run_dir, cpu)
+        records.append(record)
+        if on_run is not None:
+            on_run(record)
+    return records
+
+
+def convergence_check(
+    record: RunRecord, duration: float = CONVERGENCE_DURATION_S, factor: float = CONVERGENCE_FACTOR
+) -> ConvergenceCheck:
+    """Re-run the start of a run with rtol, atol ``factor`` times smaller and compare max |e| and peak |u|.
+
+    Args:
+        record: the run to check (its config is loaded again).
+        duration: how much of its start to re-run [s] (at most its own length).
+        factor: tolerance reduction.
+    """
+    opts = record.setup.experiment.options
+    span = min(duration, record.duration)
+    exp = load_experiment(
+        record.config_path, {"simulation": {"duration": span, "rtol": opts.rtol / factor, "atol": opts.atol / factor}}
+    )
+    tight, _ = run(build(exp))
+    r = record.result
+    return ConvergenceCheck(
+        duration=span,
+        factor=factor,
+        max_abs_error=window_max_abs(r, r.error, 0.0, span),
+        max_abs_error_tight=window_max_abs(tight, tight.error, 0.0, span),
+        peak_abs_torque=window_max_abs(r, r.u, 0.0, span),
+        peak_abs_torque_tight=window_max_abs(tight, tight.u, 0.0, span),
+    )
+
+
+def reproduce(
+    out_dir: str | Path = DEFAULT_OUT,
+    duration: float | None = None,
+    command: str | None = None,
+    progress: ProgressFactory | None = None,
+    on_run: Callable[[RunRecord], None] | None = None,
+    status: Callable[[str], None] | None = None,
+) -> ReproduceOutcome:
+    """Run every paper experiment and write run folders, figures and the report.
+
+    Args:
+        out_dir: output folder (created; run folders and report files in it are replaced).
+        duration: overrides every config's duration [s] (shortened runs), or None.
+        command: the command line recorded in the report (default: the equivalent ``fjdsc reproduce``).
+        progress: makes a progress callback per run from (index, count, name), or None.
+        on_run: called with each finished run.
+        status: called with a short message before each stage after the runs.
+
+    Raises:
+        ReproduceError: a bad duration or output path, or no configs.
+        ConfigError, RobotModelError: from loading a config.
+    """
+    out_dir = Path(out_dir)
+    check_options(out_dir, duration)
+    configs = paper_configs()
+    start = time.perf_counter()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    records = run_experiments(configs, out_dir, duration, progress, on_run)
+    by_name = {r.name: r for r in records}
+    main = by_name.get(BASELINE, records[0])
+    if status is not None:
+        status(f"checking claims (with a tolerance check of {main.name})")
+    regressor, model = count_law_calls(main.setup, main.result)
+    evidence = Evidence(
+        by_name, LawCount(regressor, model), convergence_check(main) if not main.result.diverged else None
+    )
+    claims = evaluate_claims(evidence)
+    if command is None:
+        command = f"fjdsc reproduce --out {out_dir}" + (f" --duration {duration:g}" if duration is not None else "")
+    inputs = ReportInputs(
+        records,
+        claims,
+        command,
+        package_versions(),
+        source_state(),
+        evidence.convergence,
+        duration,
+        time.perf_counter() - start,
+    )
+    if status is not None:
+        status("drawing figures and writing the report")
+    doc = build_document(inputs)
+    figure_dir = out_dir / "figures"
+    figure_dir.mkdir(exist_ok=True)
+    for fig in doc.figures():
+        (figure_dir / f"{fig.key}.png").write_bytes(fig.png)
+    md, page = out_dir / "report.md", out_dir / "report.html"
+    md.write_text(render_markdown(doc), encoding="utf-8")
+    page.write_text(render_html(doc), encoding="utf-8")
+    (out_dir / "claims.json").write_text(
+        json.dumps(claims_as_json(claims), indent=2, ensure_ascii=False) + "\n", encoding="utf-8"
+    )
+    return ReproduceOutcome(out_dir, md, page, records, claims, time.perf_counter() - start)
+
+
+def claims_as_json(claims: list[ClaimResult]) -> list[dict]:
+    """The verdicts as plain data: key, where, criterion, measured, verdict."""
+    return [
+        {
+            "key": c.claim.key,
+            "where": c.claim.where,
+            "quote": c.claim.quote,
+            "criterion": c.claim.criterion,
+            "measured": c.outcome.measured,
+            "verdict": c.verdict.value,
+        }
+        for c in claims
+    ]
+
+
+def verdict_counts(claims: list[ClaimResult]) -> dict[str, int]:
+    """How many claims got each verdict."""
+    return {v.value: int(np.sum([c.verdict is v for c in claims])) for v in Verdict}

@@ -1,0 +1,301 @@
+"""``fjdsc reproduce``: runs, report sections and figures, claims, parameters, reproducibility, CLI errors."""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fjdsc.cli import EXIT_USER_ERROR, main
+from fjdsc.config import load_experiment
+from fjdsc.experiment import build, run
+from fjdsc.report import criteria as c
+from fjdsc.report.claims import CLAIMS, evaluate_claim
+from fjdsc.report.content import PAPER_FIGURES, SECTION_KEYS
+from fjdsc.report.criteria import Evidence, Verdict
+from fjdsc.report.document import Document, Paragraph, Section
+from fjdsc.report.parameters import agrees_with_print, parameter_table
+from fjdsc.report.provenance import deterministic_metrics
+from fjdsc.report.records import RunRecord, count_law_calls
+from fjdsc.report.render import render_html
+from fjdsc.report.reproduce import paper_configs, run_experiments
+from fjdsc.resources import configs_dir
+from fjdsc.result import Result, SolverStats, compute_metrics
+
+SHORT = 0.3  # [s] simulated per run
+SIGNAL_FIGURES = ("torque_baseline", "torque_start", "theta_hat_baseline", "theta_error", "lyapunov")
+REPORT_DIR = Path(__file__).resolve().parents[1] / "fjdsc" / "report"
+
+
+@pytest.fixture(scope="module")
+def short_report(tmp_path_factory):
+    """One ``fjdsc reproduce --duration 0.3`` through the command line: (output folder, stdout)."""
+    out = tmp_path_factory.mktemp("reproduce") / "out"
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        code = main(["reproduce", "--out", str(out), "--duration", str(SHORT)])
+    assert code == 0, buf.getvalue()
+    return out, buf.getvalue()
+
+
+def _section(md: str, key: str) -> str:
+    """The Markdown text of one section."""
+    start = md.index(f'<a id="{key}"></a>')
+    nxt = md.find('<a id="', start + 1)
+    return md[start : nxt if nxt > 0 else len(md)]
+
+
+def test_every_paper_experiment_gets_a_run_folder(short_report):
+    """Each config of configs/paper/ is run and written as a run folder with metrics, series and config."""
+    out, stdout = short_report
+    for config in paper_configs():
+        folder = out / config.stem
+        for name in ("metrics.json", "timeseries.csv", "config.yaml"):
+            assert (folder / name).is_file(), folder / name
+        assert json.loads((folder / "metrics.json").read_text())["sim_time_s"] == pytest.approx(SHORT)
+        assert config.stem in stdout
+
+
+def test_markdown_has_every_section_and_figure(short_report):
+    """report.md has each section heading and references every figure as an existing PNG."""
+    out, _ = short_report
+    md = (out / "report.md").read_text(encoding="utf-8")
+    for key in SECTION_KEYS:
+        assert f'<a id="{key}"></a>' in md, key
+    assert md.count("\n## ") == len(SECTION_KEYS)
+    for key in PAPER_FIGURES + SIGNAL_FIGURES:
+        assert f"](figures/{key}.png)" in md, key
+        png = (out / "figures" / f"{key}.png").read_bytes()
+        assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    assert "Figure 2" in _section(md, "figures") and "Figure 5" in _section(md, "figures")
+
+
+def test_html_is_self_contained(short_report):
+    """report.html embeds every figure as base64 PNG and references nothing over http(s)."""
+    out, _ = short_report
+    page = (out / "report.html").read_text(encoding="utf-8")
+    for key in SECTION_KEYS:
+        assert f'<section id="{key}">' in page, key
+    for key in PAPER_FIGURES + SIGNAL_FIGURES:
+        assert re.search(rf'<figure id="{key}"><img [^>]*src="data:image/png;base64,[A-Za-z0-9+/=]+"', page), key
+    assert not re.search(r"https?://", page, re.IGNORECASE)
+    assert not re.search(r"<(script|link|iframe)\b", page, re.IGNORECASE)
+    srcs = re.findall(r'src="([^"]*)"', page)
+    assert srcs and all(s.startswith("data:image/png;base64,") for s in srcs)
+
+
+def test_claims_table_lists_every_claim_with_a_verdict(short_report):
+    """Every claim appears in the claims section and claims.json with one of the three verdicts."""
+    out, _ = short_report
+    md = _section((out / "report.md").read_text(encoding="utf-8"), "claims")
+    data = json.loads((out / "claims.json").read_text(encoding="utf-8"))
+    assert [d["key"] for d in data] == [cl.key for cl in CLAIMS]
+    allowed = {v.value for v in Verdict}
+    for d in data:
+        assert d["verdict"] in allowed
+        assert f"(`{d['key']}`)" in md
+    by_key = {d["key"]: d["verdict"] for d in data}
+    # Runs of 0.3 s cannot decide claims about the last second or the first full period.
+    for key in ("fig2_small", "beginning_15", "insignificant", "fig5_weak"):
+        assert by_key[key] == Verdict.CANNOT_BE_CHECKED.value
+    for key in ("nn_comparison", "faster", "easier_gains", "less_error"):
+        assert by_key[key] == Verdict.CANNOT_BE_CHECKED.value
+
+
+def test_parameter_section_shows_paper_and_fjdsc_values(short_report):
+    """The parameter section lists the paper's θ1..θ4, fjdsc's β with its expressions, and flags 2.84."""
+    out, _ = short_report
+    md = _section((out / "report.md").read_text(encoding="utf-8"), "parameters")
+    setup = build(load_experiment("paper/baseline"))
+    for expr in setup.base.expressions():
+        assert expr in md
+    for printed in ("2.84", "0.9331", "0.2197", "0.0197", "1.42", "2.27"):
+        assert printed in md
+    assert f"{setup.nominal.theta1[0]:.6g}" in md
+    assert "fractions of its printed θ1" in md
+
+
+def test_reproducibility_section_records_command_versions_and_digests(short_report):
+    """The command, versions of fjdsc/numpy/scipy/pin/python and each config's SHA-256 are recorded."""
+    out, _ = short_report
+    md = _section((out / "report.md").read_text(encoding="utf-8"), "reproducibility")
+    assert f"fjdsc reproduce --out {out} --duration {SHORT:g}" in md
+    for package in ("python", "fjdsc", "numpy", "scipy", "pin"):
+        assert f"| {package} |" in md
+    for config in (configs_dir() / "paper").glob("*.yaml"):
+        assert hashlib.sha256(config.read_bytes()).hexdigest() in md
+
+
+def test_two_runs_give_identical_metrics(short_report, tmp_path):
+    """Running the paper configs again gives the same metrics, wall times excluded."""
+    out, _ = short_report
+    again = run_experiments(paper_configs(), tmp_path, SHORT)
+    assert again
+    for record in again:
+        first = json.loads((out / record.name / "metrics.json").read_text())
+        second = json.loads((tmp_path / record.name / "metrics.json").read_text())
+        assert deterministic_metrics(first) == deterministic_metrics(second), record.name
+        assert first["wall_time_s"] > 0 and second["wall_time_s"] > 0
+
+
+@pytest.mark.parametrize("argv", [["--duration", "-1"], ["--duration", "nan"], ["--duration", "0"]])
+def test_bad_duration_is_one_line_exit_2(argv, tmp_path, capsys):
+    """A non-positive or non-finite --duration prints one line and exits 2, writing nothing."""
+    out = tmp_path / "out"
+    assert main(["reproduce", "--out", str(out), *argv]) == EXIT_USER_ERROR
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("fjdsc: error:") and "--duration" in err and len(err.splitlines()) == 1
+    assert not out.exists()
+
+
+def test_output_path_that_is_a_file_is_one_line_exit_2(tmp_path, capsys):
+    """An --out that names a file prints one line and exits 2."""
+    target = tmp_path / "file.txt"
+    target.write_text("x")
+    assert main(["reproduce", "--out", str(target), "--duration", "0.1"]) == EXIT_USER_ERROR
+    err = capsys.readouterr().err.strip()
+    assert "not a folder" in err and len(err.splitlines()) == 1
+
+
+# -- verdicts on synthetic runs: the code follows the criteria ------------------------------
+@pytest.fixture(scope="module")
+def baseline_setup():
+    """The baseline's objects (no run)."""
+    return build(load_experiment("paper/baseline"))
+
+
+def _record(setup, name: str, error_of_t, duration: float = 3.0) -> RunRecord:
+    """A run record whose tracking error is error_of_t(t) [rad], shape (N, n); every other signal 0."""
+    t = np.arange(round(duration * 1000) + 1) / 1000.0
+    n, p = setup.rigid.n, setup.base.count
+    q_d = np.sin(2 * np.pi * t)[:, None] * np.ones(n)
+    zeros = np.zeros((len(t), n))
+    e = error_of_t(t)
+    result = Result(
+        joint_names=setup.rigid.joint_names,
+        t=t,
+        q_d=q_d,
+        dq_d=zeros,
+        q=q_d + e,
+        dq=zeros,
+        q_m=q_d + e,
+        dq_m=zeros,
+        u=zeros,
+        spring_torque=zeros,
+        tau_ext=zeros,
+        controller_state=np.zeros((len(t), 2 * n + p + 3 * n)),
+        theta_hat=np.zeros((len(t), p + 3 * n)),
+        peak_abs_torque=np.zeros(n),
+        stats=SolverStats("BDF"),
+        lyapunov=np.ones((len(t), 3)),
+    )
+    metrics = compute_metrics(result, np.ones(n))
+    return RunRecord(name, Path("synthetic.yaml"), setup, result, metrics)
+
+
+def _pulse(peak: float, steady: float):
+    """An error with |e| = peak at t = 0.03 s, decaying to a steady sinusoid of amplitude ``steady``."""
+    return lambda t: (peak * np.exp(-(((t - 0.03) / 0.01) ** 2)) + steady * np.sin(2 * np.pi * t))[:, None] * np.ones(2)
+
+
+def _claim(key: str):
+    return next(cl for cl in CLAIMS if cl.key == key)
+
+
+@pytest.mark.parametrize(("peak", "expected"), [(0.14, Verdict.HOLDS), (0.16, Verdict.DOES_NOT_HOLD)])
+def test_beginning_phase_verdict_follows_15_percent(baseline_setup, peak, expected):
+    """The beginning-phase claim holds below 15 % of the amplitude and fails above it."""
+    ev = Evidence({"baseline": _record(baseline_setup, "baseline", _pulse(peak, 0.01))})
+    assert evaluate_claim(_claim("beginning_15"), ev).verdict is expected
+
+
+@pytest.mark.parametrize(
+    ("steady", "small", "level"),
+    [
+        (0.01, Verdict.HOLDS, Verdict.DOES_NOT_HOLD),
+        (0.05, Verdict.HOLDS, Verdict.HOLDS),
+        (0.09, Verdict.DOES_NOT_HOLD, Verdict.DOES_NOT_HOLD),
+    ],
+)
+def test_about_5_percent_verdicts_follow_their_bands(baseline_setup, steady, small, level):
+    """'Small' means ≤ 7.5 % of A; 'about 5 %' as a level means 2.5-7.5 % of A."""
+    ev = Evidence({"baseline": _record(baseline_setup, "baseline", _pulse(0.1, steady))})
+    assert evaluate_claim(_claim("fig2_small"), ev).verdict is small
+    assert evaluate_claim(_claim("fig2_level"), ev).verdict is level
+
+
+def test_weak_within_01s_uses_the_last_excursion(baseline_setup):
+    """The 0.1 s claim fails when |e| exceeds 7.5 % of A after 0.1 s, and holds when it does not."""
+    late = _record(baseline_setup, "disturbance", lambda t: np.where(t > 0.5, 0.08, 0.0)[:, None] * np.ones(2))
+    early = _record(baseline_setup, "disturbance", _pulse(0.2, 0.02))
+    assert evaluate_claim(_claim("fig5_weak"), Evidence({"disturbance": late})).verdict is Verdict.DOES_NOT_HOLD
+    assert evaluate_claim(_claim("fig5_weak"), Evidence({"disturbance": early})).verdict is Verdict.HOLDS
+
+
+def test_missing_run_or_short_run_cannot_be_checked(baseline_setup):
+    """A claim whose run is absent, or too short for its window, is 'cannot be checked' with the reason."""
+    base = _record(baseline_setup, "baseline", _pulse(0.1, 0.01))
+    res = evaluate_claim(_claim("fig4_small"), Evidence({"baseline": base}))
+    assert res.verdict is Verdict.CANNOT_BE_CHECKED and "varying_gains" in res.outcome.measured
+    short = _record(baseline_setup, "baseline", _pulse(0.1, 0.01), duration=1.5)
+    res = evaluate_claim(_claim("fig2_small"), Evidence({"baseline": short}))
+    assert res.verdict is Verdict.CANNOT_BE_CHECKED and "too short" in res.outcome.measured
+
+
+def test_decreasing_errors_need_strict_order(baseline_setup):
+    """Figure 3's claim holds only when RMS error falls strictly from 0 % to 50 % to 80 % on every link."""
+    runs = {name: _record(baseline_setup, name, _pulse(0.1, s)) for name, s in zip(c.INITIAL_RUNS, (0.03, 0.02, 0.01))}
+    assert evaluate_claim(_claim("fig3_decrease"), Evidence(runs)).verdict is Verdict.HOLDS
+    runs["initial_80"] = _record(baseline_setup, "initial_80", _pulse(0.1, 0.04))
+    assert evaluate_claim(_claim("fig3_decrease"), Evidence(runs)).verdict is Verdict.DOES_NOT_HOLD
+
+
+@pytest.mark.parametrize(
+    ("nfev", "expected"), [((1000, 1100, 950), Verdict.HOLDS), ((1000, 2000, 1000), Verdict.DOES_NOT_HOLD)]
+)
+def test_equal_computing_times_count_rhs_evaluations_within_20_percent(baseline_setup, nfev, expected):
+    """'Equal almost' holds when each run's RHS evaluations are within ±20 % of the three runs' mean."""
+    runs = {}
+    for name, count in zip(c.INITIAL_RUNS, nfev):
+        record = _record(baseline_setup, name, _pulse(0.1, 0.01))
+        record.metrics["solver"]["nfev"] = count
+        runs[name] = record
+    assert evaluate_claim(_claim("fig3_times"), Evidence(runs)).verdict is expected
+
+
+def test_paper_theta_agreement_is_to_printed_digits(baseline_setup):
+    """A value agrees with the paper when it rounds to the printed digits; 2.754 does not round to 2.84."""
+    assert agrees_with_print(0.76596527, "0.766") and agrees_with_print(0.93312, "0.9331")
+    assert not agrees_with_print(2.75383, "2.84")
+    assert agrees_with_print(0.0, "0") and not agrees_with_print(1e-6, "0")
+    table, notes = parameter_table([_record(baseline_setup, "baseline", _pulse(0.1, 0.01))])
+    first = table.rows[0]
+    assert first[3] == "2.84" and first[5].startswith("no") and notes
+
+
+def test_law_uses_the_model_only_through_one_regressor_call():
+    """One evaluation of the control law makes one regressor evaluation and no call of D, C, G or dynamics."""
+    setup = build(load_experiment("paper/baseline", {"simulation": {"duration": 0.02}}))
+    result, _ = run(setup)
+    assert count_law_calls(setup, result) == (1, 0)
+    assert setup.controller.rigid is not None and type(setup.controller.rigid).__name__ == "RigidModel"
+
+
+def test_html_escapes_text():
+    """Report text is escaped in HTML; only the inline `code` and **bold** markup become tags."""
+    doc = Document("t", [Section("s", "S", [Paragraph("<script>x</script> `a<b` **c**")])])
+    page = render_html(doc)
+    assert "<script>" not in page and "&lt;script&gt;" in page
+    assert "<code>a&lt;b</code>" in page and "<strong>c</strong>" in page
+
+
+def test_report_modules_stay_small():
+    """Every module of fjdsc/report has fewer than 400 lines."""
+    for path in REPORT_DIR.glob("*.py"):
+        assert len(path.read_text(encoding="utf-8").splitlines()) < 400, path.name

@@ -13,31 +13,13 @@ import sys
 from pathlib import Path
 
 from .errors import FjdscError
+from .progress import terminal_progress
 
 EXIT_USER_ERROR = 2
 EXIT_DIVERGED = 3
 
 #: Modules that add subcommands: each has ``register(subparsers)``.
-COMMAND_MODULES: tuple[str, ...] = ()
-
-
-def _progress_bar(label: str):
-    """A one-line progress bar on stderr (only on a terminal)."""
-    if not sys.stderr.isatty():
-        return None
-    state = {"last": -1}
-
-    def update(fraction: float) -> None:
-        pct = int(100 * min(max(fraction, 0.0), 1.0))
-        if pct != state["last"]:
-            state["last"] = pct
-            bar = "#" * (pct // 4)
-            sys.stderr.write(f"\r{label} [{bar:<25}] {pct:3d}%")
-            if pct == 100:
-                sys.stderr.write("\n")
-            sys.stderr.flush()
-
-    return update
+COMMAND_MODULES: tuple[str, ...] = ("fjdsc.viewer.commands", "fjdsc.report.commands", "fjdsc.tuning_commands")
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -55,7 +37,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     status = 0
     for setup in setups:
         exp = setup.experiment
-        result, metrics = run(setup, _progress_bar(exp.name))
+        result, metrics = run(setup, terminal_progress(exp.name))
         if args.out:
             out = Path(args.out) if len(setups) == 1 else Path(args.out) / exp.name
         else:
@@ -72,7 +54,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         if result.diverged:
             print(f"fjdsc: {exp.name} diverged: {result.message}; partial results kept in {out}", file=sys.stderr)
             status = EXIT_DIVERGED
-        elif args.view:
+        if args.view:
             from .viewer.live import view_run
 
             view_run(out)
@@ -83,16 +65,13 @@ def cmd_params(args: argparse.Namespace) -> int:
     from .model.base_parameters import compute_base_parameters
     from .model.rigid import RobotSpec, load_robot
 
-    target = args.robot
-    is_path = target.endswith(".urdf") or Path(target).is_file()
-    gravity = tuple(float(g) for g in args.gravity) if args.gravity else (0.0, 0.0, -9.81)
-    spec = RobotSpec(urdf=target if is_path else None, name=None if is_path else target,
-                     locked_joints=tuple(args.lock or ()), gravity=gravity)
+    spec = RobotSpec.from_argument(args.robot, args.lock, args.gravity)
+    gravity = list(spec.gravity)
     rigid = load_robot(spec)
     base = compute_base_parameters(rigid)
     print(f"{spec.urdf_path()}: {rigid.n} joints ({', '.join(rigid.joint_names)}), "
           f"{rigid.n_standard_parameters} standard parameters, {base.count} base parameters "
-          f"(gravity {list(gravity)} m/s^2)")
+          f"(gravity {gravity} m/s^2)")
     width = max(len(e) for e in base.expressions())
     for i, (expr, value) in enumerate(zip(base.expressions(), base.nominal), start=1):
         print(f"  beta{i:<3d} = {expr:<{width}}  = {value: .6g}")

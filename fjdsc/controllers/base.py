@@ -6,11 +6,17 @@ A controller has an internal state x_c (filters, estimates) and a law
 
 The closed-loop co-simulation integrates x_c together with the plant; ``step``
 holds the law between samples and advances x_c itself (``advance``). Both
-modes call the same ``law``.
+modes evaluate the same law: ``step`` checks its inputs, stacks them in one
+vector and hands them to ``_law_stacked``, which by default unpacks them and
+calls ``law`` (a subclass may evaluate the law on the stack directly).
+
+A controller keeps state and scratch buffers: one controller per loop, not
+shared between threads.
 """
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from typing import NamedTuple
 
@@ -58,6 +64,8 @@ class Controller(ABC):
     n: int
     #: length of the internal state x_c
     state_size: int
+    #: where ``step`` stacks its checked inputs (length 7 n), or None for a fresh array each call
+    _stack_buffer: np.ndarray | None = None
 
     def __init__(self, reference: Reference | None = None) -> None:
         self.reference = reference
@@ -104,58 +112,115 @@ class Controller(ABC):
     ) -> np.ndarray:
         """Motor torque for one sample of a fixed- or variable-rate loop.
 
-        The first call starts the internal state on the measurement; each later
-        call first advances it over the elapsed time with the previous sample's
-        law held, then evaluates the law.
+        The first call starts the internal state on the measurement (``initial_state``);
+        each later call first advances it over the elapsed time ``t − time`` with the
+        previous sample's law held (``advance``), then evaluates the law at the new
+        sample. Call it once per sample with the newest measurement, and hold the
+        returned torque until the next call. ``reset()`` starts afresh.
 
         Args:
-            t: time of the sample [s]; must increase from call to call.
+            t: time of the sample [s]; must increase strictly from call to call.
             q: measured link positions, length n [rad].
             dq: measured link velocities, length n [rad/s].
-            q_m: measured motor positions reflected to the joints, length n [rad].
-            dq_m: measured motor velocities, length n [rad/s].
-            reference: (q_d, q̇_d, q̈_d) at t; default: the controller's own reference.
+            q_m: measured motor positions reflected to the joints (motor angle / gear ratio),
+                length n [rad].
+            dq_m: measured motor velocities reflected to the joints, length n [rad/s].
+            reference: (q_d, q̇_d, q̈_d) at t, each of length n [rad, rad/s, rad/s^2];
+                default: the controller's own reference sampled at t.
 
         Returns:
-            u, the motor torque per joint [N.m] to hold until the next sample.
+            u, the motor torque per joint reflected to the joints [N.m] (motor torque × gear
+            ratio), to hold until the next sample. A new array, yours to keep.
 
         Raises:
-            MeasurementError: an input of the wrong length, a NaN or infinite value, a time that
-                does not increase, or no reference. The internal state is then left unchanged.
+            MeasurementError: an input of the wrong shape, a NaN or infinite value, a time that
+                does not increase, no reference, or a law that gives a non-finite torque. The
+                internal state (``time``, ``state``) is then left unchanged, so the loop may
+                skip the sample and call again with the next one.
         """
-        y, ref = self._checked_inputs(t, q, dq, q_m, dq_m, reference)
+        s = self._checked_stack(t, q, dq, q_m, dq_m, reference)
         if self._t is None:
+            n = self.n
+            y = Measurement(*(s[i * n : (i + 1) * n].copy() for i in range(4)))
+            ref = ReferenceSample(*(s[i * n : (i + 1) * n].copy() for i in range(4, 7)))
             x = self.initial_state(t, y, ref)
         else:
             x = self.advance(self._x, self._last, t - self._t)
-        out = self.law(t, x, y, ref)
-        if not np.all(np.isfinite(out.u)) or not np.all(np.isfinite(out.dx)):
+        out = self._law_stacked(t, x, s)
+        check = float(out.u @ out.u) + float(out.dx @ out.dx)
+        if not check - check == 0.0 and not (np.isfinite(out.u).all() and np.isfinite(out.dx).all()):
             raise MeasurementError(f"the control law gave a non-finite torque at t={t} s; state left unchanged")
         self._t, self._x, self._last = float(t), x, out
         return out.u.copy()
 
-    def _checked_inputs(self, t, q, dq, q_m, dq_m, reference) -> tuple[Measurement, ReferenceSample]:
-        if not np.isfinite(t):
-            raise MeasurementError(f"time t must be finite, got {t}")
+    def _law_stacked(self, t: float, x: np.ndarray, s: np.ndarray) -> LawOutput:
+        """``law`` for the checked inputs stacked as s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d).
+
+        Subclasses may override it to skip unpacking; the default calls ``law``.
+        """
+        n = self.n
+        y = Measurement(*(s[i * n : (i + 1) * n] for i in range(4)))
+        ref = ReferenceSample(*(s[i * n : (i + 1) * n] for i in range(4, 7)))
+        return self.law(t, x, y, ref)
+
+    def _checked_stack(self, t, q, dq, q_m, dq_m, reference) -> np.ndarray:
+        """The inputs of ``step`` checked and stacked as (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d).
+
+        Shapes are checked one by one, finiteness once on the stack; on any failure the
+        inputs are checked again one by one to name the faulty one.
+        """
+        try:
+            t_ok = math.isfinite(t)
+        except TypeError:
+            t_ok = False
+        if not t_ok:
+            raise MeasurementError(f"time t must be a finite number [s], got {t!r}")
         if self._t is not None and not t > self._t:
             raise MeasurementError(f"time must increase: got t={t} s after t={self._t} s")
-        arrays = {}
-        for name, value in (("q", q), ("dq", dq), ("q_m", q_m), ("dq_m", dq_m)):
-            arrays[name] = self._checked_vector(name, value)
         if reference is None:
             if self.reference is None:
                 raise MeasurementError("no reference: pass reference=(q_d, dq_d, ddq_d) or build the controller with one")
-            ref = ReferenceSample(*self.reference.sample(t))
-        else:
-            if len(reference) != 3:
-                raise MeasurementError(f"reference must be (q_d, dq_d, ddq_d), got {len(reference)} items")
-            ref = ReferenceSample(*(self._checked_vector(f"reference {k}", v) for k, v in zip(ReferenceSample._fields, reference)))
-        return Measurement(**arrays), ref
+            reference = self.reference.sample(t)
+        elif len(reference) != 3:
+            raise MeasurementError(f"reference must be (q_d, dq_d, ddq_d), got {len(reference)} items")
+        n = self.n
+        q_d, dq_d, ddq_d = reference
+        values = (q, dq, q_m, dq_m, q_d, dq_d, ddq_d)
+        try:  # lengths here; concatenate rejects what is not 1-D numbers
+            if (len(q) != n or len(dq) != n or len(q_m) != n or len(dq_m) != n
+                    or len(q_d) != n or len(dq_d) != n or len(ddq_d) != n):
+                return self._checked_slowly(values)
+            s = np.concatenate(values, out=self._stack_buffer)
+        except (TypeError, ValueError):
+            return self._checked_slowly(values)
+        if not _all_finite(s):
+            return self._checked_slowly(values)
+        return s
+
+    def _checked_slowly(self, values) -> np.ndarray:
+        names = ("q", "dq", "q_m", "dq_m", "reference q_d", "reference dq_d", "reference ddq_d")
+        return np.concatenate([self._checked_vector(name, value) for name, value in zip(names, values)])
+
+    def _checked_inputs(self, t, q, dq, q_m, dq_m, reference) -> tuple[Measurement, ReferenceSample]:
+        """The inputs of ``step`` checked, as a measurement and a reference sample."""
+        s = self._checked_stack(t, q, dq, q_m, dq_m, reference)
+        n = self.n
+        return (Measurement(*(s[i * n : (i + 1) * n] for i in range(4))),
+                ReferenceSample(*(s[i * n : (i + 1) * n] for i in range(4, 7))))
 
     def _checked_vector(self, name: str, value) -> np.ndarray:
-        arr = np.asarray(value, dtype=float)
+        try:
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError) as e:
+            raise MeasurementError(f"{name} must be {self.n} numbers (one per joint), got {value!r}") from e
         if arr.shape != (self.n,):
             raise MeasurementError(f"{name} must have shape ({self.n},) (one entry per joint), got {arr.shape}")
         if not np.all(np.isfinite(arr)):
             raise MeasurementError(f"{name} has a non-finite entry: {arr.tolist()}")
         return arr
+
+
+def _all_finite(a: np.ndarray) -> bool:
+    """True when every entry of a float vector is finite (a·a is NaN or inf otherwise)."""
+    v = float(a @ a)
+    return v - v == 0.0 or bool(np.isfinite(a).all())  # inf − inf and NaN − NaN are NaN; an overflow is rechecked

@@ -10,6 +10,7 @@ with θ the standard inertial parameters of every body,
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +53,25 @@ class RobotSpec:
                 f"locked_positions has {len(self.locked_positions)} entries, "
                 f"expected one per locked joint ({len(self.locked_joints)})"
             )
+
+    @classmethod
+    def from_argument(
+        cls, target: str, locked_joints=None, gravity=None
+    ) -> "RobotSpec":
+        """A spec from a command-line argument: a URDF path (``*.urdf`` or an existing file) or a robot name.
+
+        Args:
+            target: the path or name.
+            locked_joints: joints to lock, or None.
+            gravity: gravity [m/s^2], or None for (0, 0, −9.81).
+        """
+        is_path = target.endswith(".urdf") or Path(target).is_file()
+        return cls(
+            urdf=target if is_path else None,
+            name=None if is_path else target,
+            locked_joints=tuple(locked_joints or ()),
+            gravity=tuple(float(g) for g in gravity) if gravity else (0.0, 0.0, -9.81),
+        )
 
     def urdf_path(self) -> Path:
         """The URDF file this spec names."""
@@ -154,11 +174,25 @@ class RigidModel:
         ``C(q, q̇) v = h((q̇+v)/2) − h((q̇−v)/2)``, and with a gravity-free copy of
         the model for the second call, two regressor calls give D a + C v + G.
         """
-        with_gravity = pin.computeJointTorqueRegressor(self.model, self.data, q, 0.5 * (dq + v), 0.5 * a)
+        x_minus = 0.5 * (dq - v)
+        return self.regressor_halves(q, dq - x_minus, x_minus, a)
+
+    def regressor_halves(self, q: np.ndarray, x_plus: np.ndarray, x_minus: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """Y(q, q̇, v, a) from the half-sum ``x_plus = (q̇+v)/2`` and half-difference ``x_minus = (q̇−v)/2``.
+
+        ``regressor`` with its two velocity arguments already formed, for callers that have
+        them (the DSC gets both from one matrix product):
+        ``Y = Y_g(q, x_plus, a) − Y_0(q, x_minus, 0)``, Y_0 without gravity.
+        """
+        with_gravity = pin.computeJointTorqueRegressor(self.model, self.data, q, x_plus, a)
         without = pin.computeJointTorqueRegressor(
-            self._model_no_gravity, self._data_no_gravity, q, 0.5 * (dq - v), -0.5 * a
+            self._model_no_gravity, self._data_no_gravity, q, x_minus, self._regressor_zero
         )
         return with_gravity - without
+
+    @cached_property
+    def _regressor_zero(self) -> np.ndarray:
+        return np.zeros(self.model.nv)
 
     def kinetic_energy(self, q: np.ndarray, dq: np.ndarray) -> float:
         """½ q̇ᵀ D(q) q̇ [J]."""

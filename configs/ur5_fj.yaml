@@ -1,0 +1,79 @@
+# UR5 (example-robot-data) with flexible joints under the adaptive DSC: every
+# joint moves at once about a non-singular posture; the estimates start at half
+# their true values, so the adaptation has work to do.
+name: ur5_fj
+description: >-
+  UR5 with harmonic-drive joint flexibility (K, J below), a six-joint sinusoidal
+  reference about q0 = (0, -1.2, 1.5, -1.9, -1.57, 0) rad, estimates from 50 % of
+  nominal, gains from `fjdsc gains` (docs/gain_selection.md).
+
+robot:
+  name: ur5                 # example-robot-data's ur5_robot.urdf; `urdf: path` works the same
+  gravity: [0.0, 0.0, -9.81]  # [m/s^2], base z up
+
+joints:
+  # K [N.m/rad]: the joint's torsional stiffness. UR joints are strain-wave
+  # (harmonic-drive) gears, ratio 101: joints 1-3 are UR "size 3" (150 N.m,
+  # a size-25/32 gear), joints 4-6 "size 1" (28 N.m, a size-14 gear). Harmonic
+  # Drive's catalogue stiffness of those sizes is K1..K3 = 2.0e4..4.4e4 and
+  # 2.9e3..4.7e3 N.m/rad (low-torque to high-torque region). We take the
+  # low-torque value K1: tracking about a posture works at small torques, and
+  # the joint's bearings and flanges only add compliance. Known to a factor ~2.
+  stiffness: [20000.0, 20000.0, 20000.0, 3000.0, 3000.0, 3000.0]
+  # J [kg.m^2]: rotor inertia reflected through the gear, J = N^2 J_rotor with
+  # N = 101 and J_rotor (motor rotor + wave generator) ~ 2e-5 kg.m^2 for the
+  # size-3 drive, ~ 5e-6 kg.m^2 for size 1: 0.20 and 0.05 kg.m^2. Same order as
+  # the 0.1 kg.m^2 "armature" of MuJoCo Menagerie's UR5e model.
+  motor_inertia: [0.20, 0.20, 0.20, 0.05, 0.05, 0.05]
+
+initial_state:
+  # q = q_d(0) = offset - amplitude (the reference starts at rest, phase -pi/2);
+  # q_m = q + K^-1 G(q): the springs hold the arm against gravity (static equilibrium).
+  q: [-0.4, -1.5, 1.2, -2.3, -1.97, -0.5]                             # [rad]
+  dq: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]                                   # [rad/s]
+  q_m: [-0.4, -1.500907, 1.199246, -2.30003, -1.97, -0.5]              # [rad]
+  dq_m: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]                                 # [rad/s]
+
+reference:
+  # q_d = offset + amplitude sin(2 pi f t + phase). The posture keeps the elbow bent
+  # and wrist 2 away from 0 (no wrist or elbow singularity): the smallest singular
+  # value of the tool Jacobian along the path is 0.18. Peak speed 2.2 rad/s < 3.15.
+  type: sinusoid
+  amplitude: [0.4, 0.3, 0.3, 0.4, 0.4, 0.5]       # [rad]
+  frequency: [0.5, 0.4, 0.5, 0.6, 0.6, 0.7]       # [Hz], unequal to excite more parameters
+  phase: -1.5707963267948966                      # [rad]: q_d'(0) = 0
+  offset: [0.0, -1.2, 1.5, -1.9, -1.57, 0.0]      # [rad]
+
+controller:
+  type: adaptive_dsc
+  # Printed by (docs/gain_selection.md explains each step):
+  #   fjdsc gains configs/ur5_fj.yaml --bandwidth 20
+  # a bandwidth ladder per joint (Lambda1 = w, Lambda2 = rho w d, Lambda3 = rho^2 w,
+  # Lambda4 = rho^3 w J, tau = 1/(rho^4 w), rho = 3) with w raised where the filter
+  # lag K tau w_ref / (Lambda1 Lambda2) would exceed 0.5 % of the amplitude; Gamma
+  # normalised to a 1 s adaptation time along the reference, eta to a 1 % bias.
+  gains:
+    Lambda1: [35.54, 26.17, 39.37, 33.8, 33.42, 85.89]  # [1/s]
+    Lambda2: [122.8, 181.3, 100.1, 24.45, 25.01, 4.416]  # [N.m.s/rad]
+    Lambda3: [319.9, 235.5, 354.3, 304.2, 300.8, 773]  # [1/s]
+    Lambda4: [191.9, 141.3, 212.6, 45.62, 45.12, 116]  # [N.m.s/rad]
+    tau1: [0.0003474, 0.0004718, 0.0003136, 0.0003653, 0.0003694, 0.0001437]  # [s]
+    tau2: [0.0003474, 0.0004718, 0.0003136, 0.0003653, 0.0003694, 0.0001437]  # [s]
+    Gamma1: [2.187, 0.3126, 1.623, 31.85, 13.88, 14.08, 3.822, 2.859, 0.3313, 0.1153, 2.631, 0.8245, 0.8817, 2.397, 2.664, 0.09669, 0.03275, 2.224, 0.2582, 0.06811, 0.9787, 0.3983, 0.04468, 0.09458, 0.06805, 0.05903, 0.05866, 0.1434, 0.1442, 0.01579, 0.02489, 0.04472, 0.009487, 0.00964, 0.01828, 0.01442]  # one per base parameter
+    Gamma2: [0.0002697, 8.727e-06, 2.801e-05, 0.0007848, 0.0008025, 0.0001417]
+    Gamma3: [3.371e+09, 5.442e+07, 4.759e+08, 3.954e+07, 3.91e+07, 1.005e+08]
+    Gamma4: [24.86, 81.13, 48.93, 2.904, 2.871, 2.502]
+    eta1: 0.0003648
+    eta2: 12.46
+    eta3: 2.966e-12
+    eta4: 0.0001233
+  theta_hat0:
+    fraction: 0.5           # every estimate (beta, K^-1, K, J) starts at 50 % of its true value
+
+simulation:
+  duration: 4.0             # [s]; the steady metrics are over the last second
+  mode: continuous
+  method: BDF
+  rtol: 1.0e-6
+  atol: 1.0e-8
+  output_rate: 500.0        # [Hz]

@@ -127,6 +127,9 @@ class AdaptiveDSC(Controller):
         self.state_size = 2 * n + p + 3 * n
         self._columns = np.asarray(base.columns)
         self._tau = np.concatenate([gains.tau1, gains.tau2])
+        # M depends on Λ and τ only: with constant Λ it is built once even when Γ, η are scheduled.
+        self._lambdas_constant = all(getattr(gains, f"Lambda{i}").is_constant for i in range(1, 5))
+        self._linear: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._constant = self._constants_at(0.0) if gains.is_constant else None
         self._advance_h: float | None = None
         self._advance_scale = np.empty(self.state_size)
@@ -153,13 +156,14 @@ class AdaptiveDSC(Controller):
         g = self.gains.at(t)
         gamma = np.concatenate([g["Gamma1"], g["Gamma2"], g["Gamma3"], g["Gamma4"]])
         eta = np.concatenate([np.broadcast_to(g[f"eta{i}"], np.shape(g[f"Gamma{i}"])) for i in range(1, 5)])
-        return _Constants(
-            M=_linear_rows(self.n, g),
-            filter_factors=np.vstack([1.0 / g["tau1"], 1.0 / (g["tau1"] * g["tau2"])]),
-            neg_gamma=-gamma,
-            neg_leak=-(eta * gamma),
-            Lambda3=np.asarray(g["Lambda3"], dtype=float),
-        )
+        if self._linear is None or not self._lambdas_constant:
+            self._linear = (
+                _linear_rows(self.n, g),
+                np.vstack([1.0 / g["tau1"], 1.0 / (g["tau1"] * g["tau2"])]),
+                np.asarray(g["Lambda3"], dtype=float),
+            )
+        M, filter_factors, Lambda3 = self._linear
+        return _Constants(M=M, filter_factors=filter_factors, neg_gamma=-gamma, neg_leak=-(eta * gamma), Lambda3=Lambda3)
 
     # -- the law ---------------------------------------------------------------
     def _evaluate(self, t: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

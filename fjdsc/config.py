@@ -25,6 +25,8 @@ from .simulation import SimulationOptions
 
 GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2",
               "Gamma1", "Gamma2", "Gamma3", "Gamma4", "eta1", "eta2", "eta3", "eta4")
+#: Options of ``controller.gains: {suggest: {...}}`` (arguments of ``fjdsc.tuning.suggest_gains``).
+SUGGEST_OPTIONS = ("bandwidth", "ratio", "error_budget", "adaptation_time", "leakage_bias")
 _SECTIONS = {
     "name": False, "description": False, "robot": True, "joints": True, "initial_state": False,
     "reference": True, "disturbance": False, "controller": True, "simulation": False,
@@ -57,7 +59,8 @@ class Experiment:
         initial_state: q, dq, q_m, dq_m (each a list, or None for zeros / q_m = q).
         reference: the reference section (type, amplitude [rad], frequency [Hz], phase [rad], offset [rad]).
         disturbance: the disturbance section or None.
-        gains: the gains section (values or schedules, sizes not yet checked).
+        gains: the gains section (values or schedules, sizes not yet checked), or
+            ``{"suggest": {...}}`` for gains from ``fjdsc.tuning.suggest_gains``.
         theta_hat0: initial estimates.
         options: simulation options.
     """
@@ -170,18 +173,26 @@ def parse_experiment(data: dict, source: Path | None = None) -> Experiment:
     _keys(controller, {"type": False, "gains": True, "theta_hat0": False}, src, "controller")
     _type(controller, "adaptive_dsc", src, "controller")
     gains = _section(controller, "gains", src, "controller.gains")
-    _keys(gains, {g: True for g in GAIN_NAMES}, src, "controller.gains")
-    for g in GAIN_NAMES:
-        key = f"controller.gains.{g}"
-        if g.startswith("tau"):
-            _positive(gains[g], src, key)
-        else:
-            parse_schedule(gains[g], src, key)
+    if "suggest" in gains:  # gains from fjdsc.tuning.suggest_gains, computed when the arm is built
+        _keys(gains, {"suggest": True}, src, "controller.gains")
+        suggest = gains["suggest"] if gains["suggest"] is not None else {}
+        _keys(suggest, {k: False for k in SUGGEST_OPTIONS}, src, "controller.gains.suggest")
+        for k, v in suggest.items():
+            _positive(v, src, f"controller.gains.suggest.{k}")
+        gains = {"suggest": {k: float(v) for k, v in suggest.items()}}
+    else:
+        _keys(gains, {g: True for g in GAIN_NAMES}, src, "controller.gains")
+        for g in GAIN_NAMES:
+            key = f"controller.gains.{g}"
+            if g.startswith("tau"):
+                _positive(gains[g], src, key)
+            else:
+                parse_schedule(gains[g], src, key)
     theta_hat0 = _initial_estimate(controller.get("theta_hat0", {"fraction": 0.0}), src)
 
     sim = data.get("simulation") or {}
     _keys(sim, {name: False for name in SimulationOptions.__dataclass_fields__}, src, "simulation")
-    values = {k: (_string(v, src, f"simulation.{k}") if k in ("mode", "method") else _number(v, src, f"simulation.{k}", allow_inf=k == "max_step"))
+    values = {k: (_string(v, src, f"simulation.{k}") if k in ("mode", "method") else _number(v, src, f"simulation.{k}", allow_inf=k in ("max_step", "max_wall_time")))
               for k, v in sim.items()}
     try:
         options = SimulationOptions(**values)

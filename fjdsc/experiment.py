@@ -33,6 +33,7 @@ class Setup:
         disturbance: the link-side torque, or None.
         x0: initial plant state (q, q̇, q_m, q̇_m).
         nominal: the true θ1..θ4 (β, K⁻¹, K, J).
+        gains_section: the ``controller.gains`` values used (the suggested ones when asked for).
     """
 
     experiment: Experiment
@@ -44,6 +45,11 @@ class Setup:
     disturbance: SinusoidDisturbance | None
     x0: np.ndarray
     nominal: ThetaHat
+    gains_section: dict
+
+
+#: Link bandwidth [rad/s] of ``gains: {suggest: {}}`` when none is given (as ``fjdsc gains``).
+DEFAULT_BANDWIDTH = 10.0
 
 
 def build(exp: Experiment) -> Setup:
@@ -77,16 +83,20 @@ def build(exp: Experiment) -> Setup:
             phase=vector_for_joints(d.get("phase", 0.0), n, src, "disturbance.phase"),
         )
 
-    init = exp.initial_state
-    q0 = vector_for_joints(init.get("q", 0.0), n, src, "initial_state.q")
-    x0 = np.concatenate([
-        q0,
-        vector_for_joints(init.get("dq", 0.0), n, src, "initial_state.dq"),
-        vector_for_joints(init["q_m"], n, src, "initial_state.q_m") if "q_m" in init else q0,
-        vector_for_joints(init.get("dq_m", 0.0), n, src, "initial_state.dq_m"),
-    ])
+    x0 = initial_state(exp.initial_state, plant, reference, src)
 
-    gains = build_gains(exp.gains, n, base.count, src)
+    if "suggest" in exp.gains:
+        from .tuning import suggest_gains
+
+        options = dict(exp.gains["suggest"])
+        bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
+        sampled = exp.options.mode == "sampled"
+        suggestion = suggest_gains(rigid, K, J, reference, bandwidth, base=base,
+                                   sample_rate=exp.options.sample_rate if sampled else None, **options)
+        gains_section = suggestion.gains
+    else:
+        gains_section = exp.gains
+    gains = build_gains(gains_section, n, base.count, src)
     nominal = ThetaHat(base.nominal, *plant.nominal_theta())
     est = exp.theta_hat0
     if est.fraction is not None:
@@ -103,7 +113,25 @@ def build(exp: Experiment) -> Setup:
         controller = AdaptiveDSC(rigid, base, gains, theta_hat0, reference)
     except FjdscError as e:
         raise ConfigError(str(e), source=src, key="controller.gains") from e
-    return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal)
+    return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal, gains_section)
+
+
+def initial_state(init: dict, plant: FlexibleJointPlant, reference: SinusoidReference, src: str) -> np.ndarray:
+    """x0 = (q, q̇, q_m, q̇_m) from the ``initial_state`` section; what it leaves out starts on the reference.
+
+    Defaults: q = q_d(0), q̇ = q̇_d(0), q_m = q + K⁻¹G(q) (the springs hold the arm
+    still against gravity), q̇_m = q̇.
+    """
+    n = plant.n
+    q_d0, dq_d0, _ = reference.sample(0.0)
+    q = vector_for_joints(init["q"], n, src, "initial_state.q") if "q" in init else q_d0
+    dq = vector_for_joints(init["dq"], n, src, "initial_state.dq") if "dq" in init else dq_d0
+    if "q_m" in init:
+        q_m = vector_for_joints(init["q_m"], n, src, "initial_state.q_m")
+    else:
+        q_m = q + plant.rigid.gravity(q) / plant.stiffness
+    dq_m = vector_for_joints(init["dq_m"], n, src, "initial_state.dq_m") if "dq_m" in init else dq
+    return np.concatenate([q, dq, q_m, dq_m])
 
 
 def _exact(value, size: int, src: str, key: str, what: str) -> np.ndarray:

@@ -61,7 +61,10 @@ def resolved_config(setup) -> dict:
         robot["name"] = Path(robot.pop("urdf")).stem  # a bundled arm: found again wherever fjdsc is
     raw["robot"] = robot
     raw.setdefault("description", setup.experiment.description)
+    q, dq, q_m, dq_m = setup.plant.split(setup.x0)
+    raw["initial_state"] = {"q": q, "dq": dq, "q_m": q_m, "dq_m": dq_m}  # as used, defaults filled in
     ctrl = dict(raw["controller"])
+    ctrl["gains"] = setup.gains_section  # the values used, also when they were suggested
     ctrl.setdefault("type", "adaptive_dsc")
     ctrl.setdefault("theta_hat0", {"fraction": 0.0})
     raw["controller"] = ctrl

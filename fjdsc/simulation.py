@@ -46,6 +46,8 @@ class SimulationOptions:
         sample_rate: control rate in sampled mode [Hz].
         plant_substep: largest RK4 step of the plant between samples [s].
         divergence_limit: a run whose |q|, |q̇|, |q_m| or |q̇_m| exceeds this [rad, rad/s] has diverged.
+        max_wall_time: a continuous run still integrating after this long [s] stops, marked
+            diverged (a loop going unstable makes the stiff integrator crawl).
     """
 
     duration: float = 5.0
@@ -58,13 +60,14 @@ class SimulationOptions:
     sample_rate: float = 1000.0
     plant_substep: float = 1e-4
     divergence_limit: float = 1e4
+    max_wall_time: float = 600.0
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise FjdscError(f"simulation mode must be one of {', '.join(MODES)}, got '{self.mode}'")
         if self.method not in _SOLVERS:
             raise FjdscError(f"integrator must be one of {', '.join(_SOLVERS)}, got '{self.method}'")
-        for name in ("duration", "rtol", "atol", "max_step", "output_rate", "sample_rate", "plant_substep", "divergence_limit"):
+        for name in ("duration", "rtol", "atol", "max_step", "output_rate", "sample_rate", "plant_substep", "divergence_limit", "max_wall_time"):
             if not getattr(self, name) > 0:
                 raise FjdscError(f"simulation {name} must be positive, got {getattr(self, name)}")
 
@@ -144,6 +147,11 @@ def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, pro
             if loop.exceeded(solver.y[: loop.k], options.divergence_limit):
                 diverged = True
                 message = f"state left |x| <= {options.divergence_limit:g} at t={solver.t:.6g} s"
+            elif time.perf_counter() - start > options.max_wall_time:
+                diverged = True
+                message = (f"stopped after {options.max_wall_time:g} s of wall time at t={solver.t:.6g} s "
+                           f"(step {solver.step_size:.3g} s): the loop is likely unstable; "
+                           "raise simulation.max_wall_time to go on")
             ts.append(solver.t)
             ys.append(solver.y.copy())
             interpolants.append(solver.dense_output())

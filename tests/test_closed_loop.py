@@ -57,3 +57,33 @@ def test_bdf_result_independent_of_tolerance():
     a, _ = run(build(load_experiment("paper/baseline", {"simulation": {"duration": 0.3}})))
     b, _ = run(build(load_experiment("paper/baseline", {"simulation": {"duration": 0.3, "rtol": 1e-8, "atol": 1e-10}})))
     np.testing.assert_allclose(a.error, b.error, atol=1e-4)
+
+
+def test_initial_state_defaults_start_on_the_reference_at_equilibrium(tmp_path):
+    """Without initial_state the arm starts at q_d(0), q̇_d(0) with q_m = q + K⁻¹G(q) (springs balance gravity)."""
+    import yaml
+
+    from fjdsc.experiment import initial_state
+    from fjdsc.resources import configs_dir
+
+    data = yaml.safe_load((configs_dir() / "paper" / "baseline.yaml").read_text())
+    data["robot"] = {"name": "two_link_fj", "gravity": [0.0, -9.8, 0.0]}
+    data["reference"].update({"phase": 0.3, "offset": 0.2})
+    del data["initial_state"]
+    path = tmp_path / "exp.yaml"
+    path.write_text(yaml.safe_dump(data))
+    setup = build(load_experiment(path))
+    q, dq, q_m, dq_m = setup.plant.split(setup.x0)
+    q_d, dq_d, _ = setup.reference.sample(0.0)
+    np.testing.assert_allclose(q, q_d)
+    np.testing.assert_allclose(dq, dq_d)
+    np.testing.assert_allclose(dq_m, dq_d)
+    np.testing.assert_allclose(setup.plant.spring_torque(q, q_m), setup.rigid.gravity(q), atol=1e-12)
+    explicit = initial_state({"q_m": [0.5, 0.5]}, setup.plant, setup.reference, str(path))
+    np.testing.assert_allclose(setup.plant.split(explicit)[2], 0.5)
+
+
+def test_wall_time_budget_stops_a_run():
+    """A run over its wall-time budget stops early, marked diverged, with the reason."""
+    result, metrics = run(build(load_experiment("paper/baseline", {"simulation": {"duration": 5.0, "max_wall_time": 0.05}})))
+    assert metrics["diverged"] and "wall time" in metrics["message"] and result.t[-1] < 5.0

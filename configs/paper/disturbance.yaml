@@ -12,7 +12,7 @@ joints:
   stiffness: 100.0          # K [N.m/rad], one value for all joints or a list
   motor_inertia: 0.0197     # J [kg.m^2]
 
-initial_state:              # [rad], [rad/s]; q_m defaults to q
+initial_state:              # [rad], [rad/s]; default: on the reference, q_m = q + K^-1 G(q)
   q: [0.0, 0.0]
   dq: [0.0, 0.0]
   q_m: [0.0, 0.0]

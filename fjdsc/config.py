@@ -310,6 +310,11 @@ def _list(v: Any, src: str, key: str) -> list:
 
 
 def _number(v: Any, src: str, key: str, allow_inf: bool = False) -> float:
+    if isinstance(v, str):  # YAML 1.1 reads 1e-3 and 2.0e4 (no dot, or no exponent sign) as strings
+        try:
+            v = float(v)
+        except ValueError:
+            pass
     if isinstance(v, bool) or not isinstance(v, (int, float)) or np.isnan(v) or (np.isinf(v) and not allow_inf):
         raise ConfigError(f"expected a finite number, got {v!r}", source=src, key=key)
     return float(v)

@@ -144,3 +144,16 @@ def test_yaml_tags_are_not_executed(tmp_path):
     path.write_text("robot: !!python/object/apply:os.system ['echo pwned']\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_experiment(path)
+
+
+def test_exponent_numbers_yaml_reads_as_strings(tmp_path, baseline_dict):
+    """1e-3 and 2.0e4, which YAML 1.1 reads as strings, are taken as the numbers they spell."""
+    text = yaml.safe_dump(baseline_dict).replace("tau1: 0.001", "tau1: 1e-3").replace("stiffness: 100.0", "stiffness: 1.0e2")
+    assert "tau1: 1e-3" in text and "stiffness: 1.0e2" in text
+    path = tmp_path / "exp.yaml"
+    path.write_text(text)
+    exp = load_experiment(path)
+    assert exp.gains["tau1"] == "1e-3"  # what YAML gave
+    setup = build(exp)
+    np.testing.assert_allclose(setup.controller.gains.tau1, 1e-3)
+    np.testing.assert_allclose(setup.plant.stiffness, 100.0)

@@ -28,3 +28,17 @@ def test_python_example_runs(tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     errors = [float(v) for v in re.findall(r"[-+]?\d+\.\d+(?:e[-+]?\d+)?", proc.stdout.split("=")[-1])]
     assert len(errors) == 2 and max(abs(e) for e in errors) < 0.05
+
+
+def test_own_arm_config_builds_and_runs(tmp_path):
+    """The README's config for an arm without a shipped config loads, builds and starts tracking."""
+    from fjdsc.config import load_experiment
+    from fjdsc.experiment import build, run
+
+    (config,) = _blocks("yaml")
+    path = tmp_path / "arm.yaml"
+    path.write_text(config)
+    setup = build(load_experiment(path, {"simulation": {"duration": 0.2}}))
+    assert setup.rigid.n == 7
+    _, metrics = run(setup)
+    assert not metrics["diverged"] and max(metrics["max_abs_error_ratio"]) < 0.05

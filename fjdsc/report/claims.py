@@ -142,7 +142,8 @@ CLAIMS: tuple[Claim, ...] = (
         "Computing time counted as the integrator's right-hand-side evaluations (each one evaluation of the "
         "control law and the plant, the dominant and same cost in every run): those of the 0/50/80 % runs each "
         "within ±20 % of their mean. Wall and CPU times are shown but do not decide: on this shared machine they "
-        "vary with its load between identical runs.",
+        "vary with its load between identical runs (this count replaced a first criterion on wall time, after two "
+        "identical reproductions gave opposite verdicts on it).",
         checks.fig3_times,
         if_not="fjdsc's computing work is set by the adaptive-step stiff BDF integrator, whose step count follows the "
         "start-up transient, and θ̂(0) changes that transient (the peak motor torque grows by an order of magnitude "

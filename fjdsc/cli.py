@@ -25,7 +25,7 @@ COMMAND_MODULES: tuple[str, ...] = ("fjdsc.viewer.commands", "fjdsc.report.comma
 def cmd_run(args: argparse.Namespace) -> int:
     from .config import load_experiment
     from .experiment import build, run
-    from .run_files import write_run
+    from .run_files import check_replaceable, write_run
 
     overrides = {"simulation": {"duration": args.duration}} if args.duration is not None else None
     # Check every config before running any, so a typo in the last one costs nothing.
@@ -34,14 +34,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     if len(set(names)) != len(names):
         raise FjdscError(f"experiment names must differ to share an output folder, got {names}")
     setups = [build(exp) for exp in experiments]
+    outs = [_run_folder(args.out, exp.name, len(setups)) for exp in experiments]
+    for out in outs:
+        check_replaceable(out)
     status = 0
-    for setup in setups:
+    for setup, out in zip(setups, outs):
         exp = setup.experiment
         result, metrics = run(setup, terminal_progress(exp.name))
-        if args.out:
-            out = Path(args.out) if len(setups) == 1 else Path(args.out) / exp.name
-        else:
-            out = Path("runs") / exp.name
         write_run(out, setup, result, metrics, plots=not args.no_plots)
         err = ", ".join(f"{v:.4g}" for v in metrics["max_abs_error"])
         steady = ", ".join(f"{v:.4g}" for v in metrics["steady_max_abs_error"])
@@ -59,6 +58,13 @@ def cmd_run(args: argparse.Namespace) -> int:
 
             view_run(out)
     return status
+
+
+def _run_folder(out: str | None, name: str, count: int) -> Path:
+    """Where a run goes: --out itself for one config, --out/<name> for several, runs/<name> by default."""
+    if out is None:
+        return Path("runs") / name
+    return Path(out) if count == 1 else Path(out) / name
 
 
 def cmd_params(args: argparse.Namespace) -> int:

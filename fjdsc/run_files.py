@@ -72,13 +72,26 @@ def resolved_config(setup) -> dict:
     return raw
 
 
+def check_replaceable(out_dir: Path) -> None:
+    """Refuse an output folder that holds something other than an earlier run (it would be replaced).
+
+    Raises:
+        FjdscError: out_dir is a file, or a non-empty folder without a ``metrics.json``.
+    """
+    if out_dir.exists() and not out_dir.is_dir():
+        raise FjdscError(f"output folder {out_dir} is a file; choose another --out")
+    if out_dir.is_dir() and any(out_dir.iterdir()) and not (out_dir / "metrics.json").is_file():
+        raise FjdscError(f"output folder {out_dir} holds files that are not an fjdsc run; choose another --out")
+
+
 def write_run(out_dir: Path, setup, result: Result, metrics: dict, plots: bool = True) -> Path:
-    """Write a run into out_dir, replacing what was there, all at once (no partial folder is left).
+    """Write a run into out_dir, replacing an earlier run there, all at once (no partial folder is left).
 
     Returns:
         out_dir.
     """
     out_dir = Path(out_dir)
+    check_replaceable(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
     try:

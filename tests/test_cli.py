@@ -130,3 +130,20 @@ def test_bad_second_config_runs_nothing(tmp_path, capsys):
     assert main(["run", "paper/baseline", str(tmp_path / "missing.yaml"), "--out", str(tmp_path / "out")]) == 2
     assert not (tmp_path / "out").exists()
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_out_folder_with_other_files_is_refused(tmp_path, capsys):
+    """--out pointing at a folder of other files is refused and nothing in it is touched."""
+    keep = tmp_path / "notes.txt"
+    keep.write_text("mine")
+    assert main(["run", "paper/baseline", "--out", str(tmp_path), "--duration", "0.05"]) == 2
+    assert "not an fjdsc run" in capsys.readouterr().err
+    assert keep.read_text() == "mine" and [p.name for p in tmp_path.iterdir()] == ["notes.txt"]
+
+
+def test_earlier_run_is_replaced(short_run, tmp_path):
+    """Running again into a run folder replaces that run."""
+    out = tmp_path / "again"
+    assert main(["run", "paper/baseline", "--out", str(out), "--duration", "0.05", "--no-plots"]) == 0
+    assert main(["run", "paper/baseline", "--out", str(out), "--duration", "0.1", "--no-plots"]) == 0
+    assert json.loads((out / "metrics.json").read_text())["sim_time_s"] == pytest.approx(0.1)

@@ -44,6 +44,9 @@ SAMPLES_PER_TAU = 2.0
 #: A joint's excitation counts as at least this fraction of the largest joint's (steps 4-5):
 #: a joint that carries almost no torque gets no huge Γ, which a transient would exploit.
 EXCITATION_FLOOR = 0.01
+#: A base parameter whose nominal value is ~0 counts as large enough to carry this fraction of
+#: the torque of a joint it acts on (its drift bound, step 4).
+PARAMETER_FLOOR = 0.01
 #: In sampled use θ̂2 = K̂⁻¹ and θ̂4 = Ĵ adapt this many times slower (docs/gain_selection.md, step 6).
 SAMPLED_SLOWDOWN = {"Gamma2": 10.0, "Gamma4": 1000.0}
 
@@ -197,6 +200,7 @@ def suggest_gains(
     adaptation_time: float = 1.0,
     leakage_bias: float = 0.01,
     sample_rate: float | None = None,
+    drift_fraction: float = 0.5,
     base: BaseParameters | None = None,
     samples: int = 200,
 ) -> GainSuggestion:
@@ -292,8 +296,29 @@ def suggest_gains(
     ddq_m = np.gradient(np.gradient(q_m, dt, axis=0), dt, axis=0)
     acc2 = np.mean(ddq_m**2, axis=0)
     acc2 = np.maximum(acc2, EXCITATION_FLOOR * np.max(acc2) + 1e-12)
-    m2, m3, m4 = K * tau2_mean / L2, defl2 / L4, acc2 / L4  # excitation of θ̂2, θ̂3, θ̂4 per joint
-    Gamma2, Gamma3, Gamma4 = 1.0 / (adaptation_time * m2), 1.0 / (adaptation_time * m3), 1.0 / (adaptation_time * m4)
+    # Excitations (mean squares) per joint: θ̂2's regressor u_r carries τ_d and the filter-lag torque
+    # K τ1 q̇_d that the link loop supplies as feedback; θ̂3's is the deflection, θ̂4's the motor acceleration.
+    lag2 = np.mean((K * tau * dqd) ** 2, axis=0)
+    u_d2 = np.mean((tau_d + J * ddq_m) ** 2, axis=0)  # the motor torque of the ideal motion
+    u_d2 = np.maximum(u_d2, EXCITATION_FLOOR * np.max(u_d2))
+    ur2 = tau2_mean + lag2
+    m2, m3, m4 = K * ur2 / L2, defl2 / L4, acc2 / L4  # excitation of θ̂2, θ̂3, θ̂4 per joint
+    # Drift bound: with the loop's whole torque as error signal (r1 ≈ u_r / Λ2, z2 ≈ u_d / Λ4),
+    # |θ̂'| T_a ≤ f |θ|:  Γ = f |θ| Λ / (T_a rms(regressor) rms(loop torque)).
+    f = drift_fraction
+    Gamma2 = f * (1.0 / K) * L2 / (adaptation_time * ur2)
+    Gamma3 = f * K * L4 / (adaptation_time * np.sqrt(defl2 * u_d2))
+    Gamma4 = f * J * L4 / (adaptation_time * np.sqrt(acc2 * u_d2))
+    # θ̂1: each base parameter is excited on every joint it acts on, r1_i ≈ u_r,i / Λ2,i.
+    T1 = np.sqrt(ur2)
+    Y_rms = np.sqrt(np.mean(Yb**2, axis=0))  # (n, p)
+    E1 = (Y_rms * (T1 / L2)[:, None]).sum(axis=0)
+    with np.errstate(divide="ignore"):
+        floor = PARAMETER_FLOOR * np.min(np.where(Y_rms > 0, T1[:, None] / Y_rms, np.inf), axis=0)
+    S1 = np.maximum(np.abs(base.nominal), np.where(np.isfinite(floor), floor, 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound1 = np.where(E1 > 0, f * S1 / (adaptation_time * E1), np.inf)
+    Gamma1 = np.minimum(Gamma1, bound1)
     if sample_rate is not None:
         # 6. Euler-stepped in a sampled loop, θ̂2 and θ̂4 are the first estimates to run away while the
         #    loop corrects a wrong start: θ̂2's law holds +Γ2 Λ2 r1² (u_r contains −Λ2 r1), θ̂4's
@@ -307,6 +332,14 @@ def suggest_gains(
     strong = np.diag(M1) >= 1e-3 * np.max(np.diag(M1))
     eta1 = leakage_bias * float(np.min(np.diag(M1)[strong]))
     eta2, eta3, eta4 = (leakage_bias * float(np.min(m)) for m in (m2, m3, m4))
+    # θ̂2's law holds +Γ2 Λ2 r1² (u_r contains −Λ2 r1): the lag feedback pushes K̂⁻¹ up on every
+    # joint, balanced by its excitation where τ_d dominates and only by the leakage where the lag
+    # does. Averaged, with x = K θ̂2 and s the lag's share of mean(u_r²):
+    #   x' ∝ (1 − x)(1 − s) + s / x² − (η2 / m2) x;  η2 keeps x ≤ 1 + f on every joint.
+    share = lag2 / ur2
+    x_max = 1.0 + f
+    mu = (share / x_max**2 - f * (1.0 - share)) / x_max
+    eta2 = max(eta2, float(np.max(mu * m2)))
 
     gains = {
         "Lambda1": L1, "Lambda2": L2, "Lambda3": L3, "Lambda4": L4, "tau1": tau, "tau2": tau.copy(),

@@ -51,7 +51,9 @@ controller:
   # a bandwidth ladder per joint (Lambda1 = w, Lambda2 = rho w d, Lambda3 = rho^2 w,
   # Lambda4 = rho^3 w J, tau = 1/(rho^4 w), rho = 3) with w raised where the filter
   # lag K tau w_ref / (Lambda1 Lambda2) would exceed 0.5 % of the amplitude; Gamma
-  # normalised to a 1 s adaptation time along the reference, eta to a 1 % bias.
+  # normalised to a 1 s adaptation time along the reference and bounded so that no
+  # estimate moves by more than its own size in 1 s; eta to a 1 % bias (eta2 also
+  # holding K-hat^-1 within 2x of K^-1 against the filter-lag drift).
   gains:
     Lambda1: [35.54, 26.17, 39.37, 33.8, 33.42, 85.89]  # [1/s]
     Lambda2: [122.8, 181.3, 100.1, 24.45, 25.01, 4.416]  # [N.m.s/rad]
@@ -59,12 +61,12 @@ controller:
     Lambda4: [191.9, 141.3, 212.6, 45.62, 45.12, 116]  # [N.m.s/rad]
     tau1: [0.0003474, 0.0004718, 0.0003136, 0.0003653, 0.0003694, 0.0001437]  # [s]
     tau2: [0.0003474, 0.0004718, 0.0003136, 0.0003653, 0.0003694, 0.0001437]  # [s]
-    Gamma1: [2.187, 0.3126, 1.623, 31.85, 13.88, 14.08, 3.822, 2.859, 0.3313, 0.1153, 2.631, 0.8245, 0.8817, 2.397, 2.664, 0.09669, 0.03275, 2.224, 0.2582, 0.06811, 0.9787, 0.3983, 0.04468, 0.09458, 0.06805, 0.05903, 0.05866, 0.1434, 0.1442, 0.01579, 0.02489, 0.04472, 0.009487, 0.00964, 0.01828, 0.01442]  # one per base parameter
-    Gamma2: [0.0002697, 8.727e-06, 2.801e-05, 0.0007848, 0.0008025, 0.0001417]
+    Gamma1: [2.187, 0.02731, 1.623, 17.07, 0.006746, 7.342, 0.006746, 0.359, 0.02504, 0.1153, 2.299, 0.006746, 0.5832, 0.006746, 0.05671, 0.01699, 0.01032, 0.006746, 0.006746, 0.06811, 0.006746, 0.006746, 0.018, 0.01549, 0.01113, 0.0054, 0.005972, 0.006746, 0.1442, 0.006153, 0.006811, 0.003809, 0.001824, 0.00228, 0.002493, 0.002344]  # one per base parameter
+    Gamma2: [0.0001012, 8.519e-06, 2.553e-05, 0.0006936, 0.0007074, 0.0001359]
     Gamma3: [3.371e+09, 5.442e+07, 4.759e+08, 3.954e+07, 3.91e+07, 1.005e+08]
-    Gamma4: [24.86, 81.13, 48.93, 2.904, 2.871, 2.502]
+    Gamma4: [2.61, 0.6625, 1.529, 0.1781, 0.1761, 0.2635]
     eta1: 0.0003648
-    eta2: 12.46
+    eta2: 14.14
     eta3: 2.966e-12
     eta4: 0.0001233
   theta_hat0:

@@ -26,7 +26,7 @@ from .simulation import SimulationOptions
 GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2",
               "Gamma1", "Gamma2", "Gamma3", "Gamma4", "eta1", "eta2", "eta3", "eta4")
 #: Options of ``controller.gains: {suggest: {...}}`` (arguments of ``fjdsc.tuning.suggest_gains``).
-SUGGEST_OPTIONS = ("bandwidth", "ratio", "error_budget", "adaptation_time", "leakage_bias")
+SUGGEST_OPTIONS = ("bandwidth", "ratio", "error_budget", "adaptation_time", "leakage_bias", "drift_fraction")
 _SECTIONS = {
     "name": False, "description": False, "robot": True, "joints": True, "initial_state": False,
     "reference": True, "disturbance": False, "controller": True, "simulation": False,

@@ -21,9 +21,14 @@ viscous torque −K τ1 q̇: a tracking error of about
 ``K τ1 ω_ref / (Λ1 Λ2) = K ω_ref / (ρ⁵ d ω³)`` of the amplitude. ω_i is the
 asked bandwidth, raised where that error would exceed the budget. The
 adaptation gains Γ are normalised so that the fastest mode of each estimate
-group has the time constant ``adaptation_time`` along the reference, and the
-leakages η bias the estimates by at most ``leakage_bias``. The procedure and
-its derivation are in ``docs/gain_selection.md``.
+group has the time constant ``adaptation_time`` along the reference, and
+bounded so that no estimate can move by more than ``drift_fraction`` times its
+own size in that time when the error signals carry the loop's whole torque
+(the estimates whose terms carry a small share of the torque, Ĵ and the wrist
+inertias, would otherwise swing through zero). The leakages η bias the
+estimates by at most ``leakage_bias``, η2 also holding K̂⁻¹ against the drift
+the filter-lag torque causes. The procedure and its derivation are in
+``docs/gain_selection.md``.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .controllers.dsc_gains import DSCGains
+from .joint_model import joint_closed_loop, sinusoid_error_ratio
 from .errors import FjdscError
 from .model.base_parameters import BaseParameters, compute_base_parameters
 from .model.rigid import RigidModel
@@ -44,8 +50,9 @@ SAMPLES_PER_TAU = 2.0
 #: A joint's excitation counts as at least this fraction of the largest joint's (steps 4-5):
 #: a joint that carries almost no torque gets no huge Γ, which a transient would exploit.
 EXCITATION_FLOOR = 0.01
-#: A base parameter whose nominal value is ~0 counts as large enough to carry this fraction of
-#: the torque of a joint it acts on (its drift bound, step 4).
+#: Step 4's drift bound on θ̂1: a base parameter's size counts as at least this fraction of the
+#: largest |β| of its kind (the URDF gives many as 0), its excitation as at least this fraction
+#: of the largest parameter's (one barely seen along the reference is seen in every transient).
 PARAMETER_FLOOR = 0.01
 #: In sampled use θ̂2 = K̂⁻¹ and θ̂4 = Ĵ adapt this many times slower (docs/gain_selection.md, step 6).
 SAMPLED_SLOWDOWN = {"Gamma2": 10.0, "Gamma4": 1000.0}
@@ -122,51 +129,6 @@ def _yaml_number(value) -> str:
     return "[" + ", ".join(items) + "]"
 
 
-def joint_closed_loop(
-    d: float, k: float, j: float, Lambda1: float, Lambda2: float, Lambda3: float, Lambda4: float,
-    tau1: float, tau2: float,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The linear closed loop of one joint under the DSC with exact estimates (no gravity, D = d).
-
-    State ``(q, q̇, q_m, q̇_m, α1, α2)``, input ``(q_d, q̇_d, q̈_d)``; the law is eqs. (9)-(28)
-    with θ̂ = θ, the plant eqs. (1)-(2) for one joint.
-
-    Args:
-        d: link inertia [kg.m^2].
-        k: joint stiffness [N.m/rad].
-        j: motor inertia reflected to the joint [kg.m^2].
-        Lambda1, Lambda2, Lambda3, Lambda4, tau1, tau2: the joint's gains (units of ``DSCGains``).
-
-    Returns:
-        (A, B) with ẋ = A x + B (q_d, q̇_d, q̈_d).
-    """
-    rows = np.eye(9)
-    q, dq, qm, dqm, al1, al2, qd, dqd, ddqd = rows
-    q_tilde = q - qd  # eq. (10)
-    v1 = dqd - Lambda1 * q_tilde
-    a1 = ddqd - Lambda1 * (dq - dqd)
-    r1 = dq - v1
-    u_r = d * a1 - Lambda2 * r1  # eq. (10), C = G = 0
-    alpha1_bar = q + u_r / k  # eq. (9)
-    dalpha1 = (alpha1_bar - al1) / tau1  # eq. (12)
-    z1 = qm - al1  # eq. (13)
-    alpha2_bar = dalpha1 - Lambda3 * z1  # eq. (20)
-    dalpha2 = (alpha2_bar - al2) / tau2  # eq. (21)
-    z2 = dqm - al2  # eq. (22)
-    u = k * (qm - q) + j * dalpha2 - Lambda4 * z2  # eq. (26)
-    ddq = k * (qm - q) / d  # eq. (1)
-    ddqm = (u - k * (qm - q)) / j  # eq. (2)
-    M = np.vstack([dq, ddq, dqm, ddqm, dalpha1, dalpha2])
-    return M[:, :6], M[:, 6:]
-
-
-def sinusoid_error_ratio(A: np.ndarray, B: np.ndarray, omega: float) -> float:
-    """|q − q_d| / |q_d| in steady state for q_d = sin(ω t) through the linear loop (A, B)."""
-    b = B[:, 0] + 1j * omega * B[:, 1] - omega**2 * B[:, 2]
-    x = np.linalg.solve(1j * omega * np.eye(A.shape[0]) - A, b)
-    return float(abs(x[0] - 1.0))
-
-
 def _reference_samples(reference: Reference, n: int, samples: int) -> tuple[np.ndarray, ...]:
     if isinstance(reference, SinusoidReference):
         f = np.asarray(reference.frequency, dtype=float)
@@ -178,6 +140,25 @@ def _reference_samples(reference: Reference, n: int, samples: int) -> tuple[np.n
     if qd.shape[1] != n:
         raise FjdscError(f"the reference has {qd.shape[1]} joints, the arm {n}")
     return t, qd, dqd, ddqd
+
+
+def _parameter_sizes(base: BaseParameters) -> np.ndarray:
+    """|β_k|, floored at PARAMETER_FLOOR × the largest |β| of the same kind (m, first moments, inertias)."""
+    kinds = np.array([_kind(base.names[c]) for c in base.columns])
+    size = np.abs(np.asarray(base.nominal, dtype=float))
+    for kind in set(kinds):
+        mask = kinds == kind
+        size[mask] = np.maximum(size[mask], PARAMETER_FLOOR * np.max(size[mask]))
+    return size
+
+
+def _kind(name: str) -> str:
+    return "inertia" if name.startswith("I") else ("mass" if name.startswith("m") and name[1].isdigit() else "moment")
+
+
+def _floored(mean_square: np.ndarray) -> np.ndarray:
+    """A per-joint mean square, at least EXCITATION_FLOOR of the largest joint's."""
+    return np.maximum(mean_square, EXCITATION_FLOOR * np.max(mean_square))
 
 
 def _joint_vector(name: str, value, n: int, unit: str) -> np.ndarray:
@@ -200,7 +181,7 @@ def suggest_gains(
     adaptation_time: float = 1.0,
     leakage_bias: float = 0.01,
     sample_rate: float | None = None,
-    drift_fraction: float = 0.5,
+    drift_fraction: float = 1.0,
     base: BaseParameters | None = None,
     samples: int = 200,
 ) -> GainSuggestion:
@@ -213,11 +194,16 @@ def suggest_gains(
        K τ1 ω_ref / (Λ1 Λ2) stays within the budget ε. With a sample rate f_s, ρ⁴ ω_i is
        capped at f_s / SAMPLES_PER_TAU (then the budget may be missed; a note says so).
     3. Λ1 = ω_i, Λ2 = ρ ω_i d_i, Λ3 = ρ² ω_i, Λ4 = ρ³ ω_i J_i, τ1 = τ2 = 1/(ρ⁴ ω_i).
-    4. Γ from the excitation along the ideal motion (q = q_d, u_r = τ_d = D q̈_d + C q̇_d + G):
-       Γ1 = c / diag(M1), M1 = mean(Y_bᵀ Λ2⁻¹ Y_b), c such that the fastest mode of Γ1 M1 is
-       1 / adaptation_time; Γ2 = Λ2 / (T_a K mean(τ_d²)); Γ3 = Λ4 / (T_a mean((τ_d/K)²));
-       Γ4 = Λ4 / (T_a mean(q̈_m²)) with q_m = q_d + τ_d / K.
-    5. η_i = leakage_bias × the smallest excitation of its group (leakage bias ≤ leakage_bias).
+    4. Γ from the excitation along the ideal motion (q = q_d, τ_d = D q̈_d + C q̇_d + G,
+       q_m = q_d + τ_d / K, u = τ_d + J q̈_m, link torque ms(u_r) = ms(τ_d) + ms(K τ1 q̇_d)),
+       each the smaller of a convergence rate 1 / T_a and a drift bound f = ``drift_fraction``:
+       Γ1 = min(c / diag(M1), f S² / (T_a e)), M1 = mean(Y_bᵀ Λ2⁻¹ Y_b), c such that the fastest
+       mode of Γ1 M1 is 1 / T_a, S = |β| (at least PARAMETER_FLOOR of the largest of its kind),
+       e = S Σ_i rms(Y_b,ik) rms(u_r,i) / Λ2,i (at least PARAMETER_FLOOR of the largest);
+       Γ2 = f Λ2 / (T_a K ms(u_r)); Γ3 = f Λ4 / (T_a ms(τ_d / K));
+       Γ4 = min(Λ4 / (T_a ms(q̈_m)), f J Λ4 / (T_a rms(q̈_m) rms(u))).
+    5. η_i = leakage_bias × the smallest excitation of its group (leakage bias ≤ leakage_bias);
+       η2 at least what keeps K θ̂2 ≤ 1 + f against the filter-lag drift on every joint.
     6. With a sample rate, Γ2 and Γ4 are divided by ``SAMPLED_SLOWDOWN``.
 
     Args:
@@ -232,6 +218,8 @@ def suggest_gains(
         leakage_bias: the largest relative bias the σ-modification may cause.
         sample_rate: the rate [Hz] of a sampled loop that will call ``Controller.step``,
             or None for the continuous-time law.
+        drift_fraction: f in (0, 1], the largest move of an estimate within T_a, as a fraction
+            of its own size, when the error signals carry the loop's whole torque.
         base: the arm's base parameters (computed when not given).
         samples: points along the reference for the averages.
 
@@ -239,7 +227,8 @@ def suggest_gains(
         The gains, with the linear model's predicted error and poles per joint.
 
     Raises:
-        FjdscError: a non-positive K, J, bandwidth, ratio ≤ 1, or a reference of another size.
+        FjdscError: a non-positive K, J, bandwidth, ratio ≤ 1, drift_fraction outside (0, 1],
+            or a reference of another size.
     """
     n = rigid.n
     K = _joint_vector("stiffness K", stiffness, n, "N.m/rad")
@@ -250,6 +239,8 @@ def suggest_gains(
             raise FjdscError(f"{name} must be positive, got {value}")
     if not ratio > 1:
         raise FjdscError(f"ratio must be > 1 (each loop faster than the one it serves), got {ratio}")
+    if not 0 < drift_fraction <= 1:
+        raise FjdscError(f"drift_fraction must be in (0, 1], got {drift_fraction}")
     if sample_rate is not None and not sample_rate > 0:
         raise FjdscError(f"sample_rate must be positive [Hz], got {sample_rate}")
     base = base if base is not None else compute_base_parameters(rigid)
@@ -280,45 +271,41 @@ def suggest_gains(
     L1, L2, L3, L4 = w, rho * w * d, rho**2 * w, rho**3 * w * J
     tau = 1.0 / (rho**4 * w)
 
-    # 4. Adaptation gains from the excitation along the ideal motion.
+    # 4. Adaptation gains: each estimate converges in T_a along the ideal motion (Γ M = 1/T_a), and
+    #    none can move by more than f times its own size in T_a when the error signal carries the
+    #    loop's whole torque (r1 ≈ u_r / Λ2, z2 ≈ u / Λ4). The second bound is the binding one for an
+    #    estimate whose term carries a small share of the torque: Ĵ, the wrist inertias.
+    f, T_a = drift_fraction, adaptation_time
     Yb = np.array([rigid.regressor(q, v, v, a)[:, base.columns] for q, v, a in zip(qd, dqd, ddqd)])
     tau_d = Yb @ base.nominal  # D q̈_d + C q̇_d + G along the reference
-    M1 = np.einsum("kij,i,kil->jl", Yb, 1.0 / L2, Yb) / len(Yb)
-    m1 = np.maximum(np.diag(M1), 1e-9 * np.max(np.diag(M1)))
-    S = 1.0 / np.sqrt(m1)
-    c1 = 1.0 / (adaptation_time * np.max(np.linalg.eigvalsh(S[:, None] * M1 * S[None, :])))
-    Gamma1 = c1 / m1
-    tau2_mean = np.mean(tau_d**2, axis=0)
-    tau2_mean = np.maximum(tau2_mean, EXCITATION_FLOOR * np.max(tau2_mean))  # weakly loaded joints
-    defl2 = tau2_mean / K**2
     q_m = qd + tau_d / K
     dt = t[1] - t[0]
     ddq_m = np.gradient(np.gradient(q_m, dt, axis=0), dt, axis=0)
-    acc2 = np.mean(ddq_m**2, axis=0)
-    acc2 = np.maximum(acc2, EXCITATION_FLOOR * np.max(acc2) + 1e-12)
-    # Excitations (mean squares) per joint: θ̂2's regressor u_r carries τ_d and the filter-lag torque
-    # K τ1 q̇_d that the link loop supplies as feedback; θ̂3's is the deflection, θ̂4's the motor acceleration.
-    lag2 = np.mean((K * tau * dqd) ** 2, axis=0)
-    u_d2 = np.mean((tau_d + J * ddq_m) ** 2, axis=0)  # the motor torque of the ideal motion
-    u_d2 = np.maximum(u_d2, EXCITATION_FLOOR * np.max(u_d2))
-    ur2 = tau2_mean + lag2
+    # Mean squares per joint (each at least EXCITATION_FLOOR of the largest joint's): the link torque
+    # u_r carries τ_d and the filter-lag torque K τ1 q̇_d the link loop supplies as feedback (step 2).
+    ur2 = _floored(np.mean(tau_d**2, axis=0)) + np.mean((K * tau * dqd) ** 2, axis=0)
+    lag_share = np.mean((K * tau * dqd) ** 2, axis=0) / ur2
+    u2 = _floored(np.mean((tau_d + J * ddq_m) ** 2, axis=0))  # motor torque u = τ_d + J q̈_m
+    defl2 = _floored(np.mean(tau_d**2, axis=0)) / K**2  # deflection x1 − q = τ_d / K
+    acc2 = _floored(np.mean(ddq_m**2, axis=0)) + 1e-12  # motor acceleration ≈ α̇2
+    # θ̂1 = β: convergence over the coupled matrix M1, drift bound per parameter of size S1.
+    M1 = np.einsum("kij,i,kil->jl", Yb, 1.0 / L2, Yb) / len(Yb)
+    m1 = np.maximum(np.diag(M1), 1e-9 * np.max(np.diag(M1)))
+    S = 1.0 / np.sqrt(m1)
+    c1 = 1.0 / (T_a * np.max(np.linalg.eigvalsh(S[:, None] * M1 * S[None, :])))
+    S1 = _parameter_sizes(base)
+    # |θ̂1'| ≤ Γ1 Σ_i rms(Y_ik) rms(u_r,i) / Λ2,i =: Γ1 e1 / S1; e1 in torque units, floored: a
+    # parameter barely seen along the reference is seen in every transient.
+    e1 = S1 * (np.sqrt(np.mean(Yb**2, axis=0)) * (np.sqrt(ur2) / L2)[:, None]).sum(axis=0)
+    e1 = np.maximum(e1, PARAMETER_FLOOR * np.max(e1))
+    Gamma1 = np.minimum(c1 / m1, f * S1**2 / (T_a * e1))
+    # θ̂2 = K̂⁻¹ (regressor u_r, loop Λ2), θ̂3 = K̂ (x1 − q, Λ4), θ̂4 = Ĵ (α̇2, Λ4):
+    # Γ = min(Λ / (T_a ms(φ)), f |θ| Λ / (T_a rms(φ) rms(loop torque))); for θ̂2, θ̂3 the two agree
+    # up to f, for θ̂4 the second is smaller by about J rms(q̈_m) / rms(u), the share of Ĵ's term.
     m2, m3, m4 = K * ur2 / L2, defl2 / L4, acc2 / L4  # excitation of θ̂2, θ̂3, θ̂4 per joint
-    # Drift bound: with the loop's whole torque as error signal (r1 ≈ u_r / Λ2, z2 ≈ u_d / Λ4),
-    # |θ̂'| T_a ≤ f |θ|:  Γ = f |θ| Λ / (T_a rms(regressor) rms(loop torque)).
-    f = drift_fraction
-    Gamma2 = f * (1.0 / K) * L2 / (adaptation_time * ur2)
-    Gamma3 = f * K * L4 / (adaptation_time * np.sqrt(defl2 * u_d2))
-    Gamma4 = f * J * L4 / (adaptation_time * np.sqrt(acc2 * u_d2))
-    # θ̂1: each base parameter is excited on every joint it acts on, r1_i ≈ u_r,i / Λ2,i.
-    T1 = np.sqrt(ur2)
-    Y_rms = np.sqrt(np.mean(Yb**2, axis=0))  # (n, p)
-    E1 = (Y_rms * (T1 / L2)[:, None]).sum(axis=0)
-    with np.errstate(divide="ignore"):
-        floor = PARAMETER_FLOOR * np.min(np.where(Y_rms > 0, T1[:, None] / Y_rms, np.inf), axis=0)
-    S1 = np.maximum(np.abs(base.nominal), np.where(np.isfinite(floor), floor, 0.0))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        bound1 = np.where(E1 > 0, f * S1 / (adaptation_time * E1), np.inf)
-    Gamma1 = np.minimum(Gamma1, bound1)
+    Gamma2 = f / (T_a * m2)
+    Gamma3 = f / (T_a * m3)
+    Gamma4 = np.minimum(1.0 / (T_a * m4), f * J * L4 / (T_a * np.sqrt(acc2 * u2)))
     if sample_rate is not None:
         # 6. Euler-stepped in a sampled loop, θ̂2 and θ̂4 are the first estimates to run away while the
         #    loop corrects a wrong start: θ̂2's law holds +Γ2 Λ2 r1² (u_r contains −Λ2 r1), θ̂4's
@@ -332,14 +319,13 @@ def suggest_gains(
     strong = np.diag(M1) >= 1e-3 * np.max(np.diag(M1))
     eta1 = leakage_bias * float(np.min(np.diag(M1)[strong]))
     eta2, eta3, eta4 = (leakage_bias * float(np.min(m)) for m in (m2, m3, m4))
-    # θ̂2's law holds +Γ2 Λ2 r1² (u_r contains −Λ2 r1): the lag feedback pushes K̂⁻¹ up on every
-    # joint, balanced by its excitation where τ_d dominates and only by the leakage where the lag
-    # does. Averaged, with x = K θ̂2 and s the lag's share of mean(u_r²):
-    #   x' ∝ (1 − x)(1 − s) + s / x² − (η2 / m2) x;  η2 keeps x ≤ 1 + f on every joint.
-    share = lag2 / ur2
+    # θ̂2's law holds +Γ2 Λ2 r1² (u_r contains −Λ2 r1): the lag torque pushes K̂⁻¹ up, held back by
+    # the excitation where τ_d dominates, only by the leakage where the lag does. Averaged, with
+    # x = K θ̂2 and s the lag's share of ms(u_r):  x' ∝ (1 − x)(1 − s) + s / x² − (η2 / m2) x.
+    # η2 keeps the balance x ≤ 1 + f on every joint.
     x_max = 1.0 + f
-    mu = (share / x_max**2 - f * (1.0 - share)) / x_max
-    eta2 = max(eta2, float(np.max(mu * m2)))
+    need = (lag_share / x_max**2 - (x_max - 1.0) * (1.0 - lag_share)) / x_max
+    eta2 = max(eta2, float(np.max(need * m2)))
 
     gains = {
         "Lambda1": L1, "Lambda2": L2, "Lambda3": L3, "Lambda4": L4, "tau1": tau, "tau2": tau.copy(),

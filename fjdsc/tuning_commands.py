@@ -28,6 +28,8 @@ def register(subparsers) -> None:
     p.add_argument("--error-budget", type=float, default=0.005, help="filter-lag error / amplitude (default 0.005)")
     p.add_argument("--adaptation-time", type=float, default=1.0, help="time constant of the fastest adaptation mode [s]")
     p.add_argument("--leakage-bias", type=float, default=0.01, help="largest relative bias of the leakage (default 0.01)")
+    p.add_argument("--drift-fraction", type=float, default=1.0,
+                   help="largest move of an estimate within one adaptation time, as a fraction of its size (default 1)")
     p.add_argument("--sample-rate", type=float, help="rate [Hz] of a loop calling Controller.step (caps 1/tau)")
     p.set_defaults(func=_cmd_gains)
 
@@ -60,7 +62,7 @@ def _cmd_gains(args) -> int:
         reference = SinusoidReference(*(_cli_vector(f"--{k}", getattr(args, k), n) for k in ("amplitude", "frequency", "phase", "offset")))
     suggestion = suggest_gains(
         rigid, K, J, reference, args.bandwidth, ratio=args.ratio, error_budget=args.error_budget,
-        adaptation_time=args.adaptation_time, leakage_bias=args.leakage_bias, sample_rate=args.sample_rate,
+        adaptation_time=args.adaptation_time, leakage_bias=args.leakage_bias, drift_fraction=args.drift_fraction, sample_rate=args.sample_rate,
     )
     print(suggestion.to_yaml(rigid.joint_names), end="")
     return 0

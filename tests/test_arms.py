@@ -173,3 +173,26 @@ def test_gains_command_needs_stiffness(capsys):
 
     assert main(["gains", "ur5"]) == EXIT_USER_ERROR
     assert "--stiffness" in capsys.readouterr().err
+
+
+def test_suggested_gains_keep_xarm7_bounded_with_motor_inertia_estimates_positive():
+    """On xarm7 (no tuned config) suggested gains track for 1 s from 50 % estimates, every Ĵ staying positive."""
+    setup = build(load_experiment("arms/xarm7_fj", {"simulation": {"duration": 1.0, "max_wall_time": 30.0}}))
+    result, metrics = run(setup)
+    n, p = setup.rigid.n, setup.base.count
+    assert not metrics["diverged"]
+    assert np.all(result.theta_hat[:, p + 2 * n :] > 0)
+    assert np.all(np.abs(result.error) <= 0.05 * setup.reference.amplitude)
+
+
+def test_adaptation_gains_scale_with_drift_fraction_over_adaptation_time(arms, base_sets):
+    """Γ2, Γ3, Γ4 are proportional to the drift fraction f (f ≤ 1) and inversely to the adaptation time T_a."""
+    rigid, base = arms["ur5"], base_sets["ur5"]
+    ref = SinusoidReference(np.full(6, 0.3), np.full(6, 0.5), np.full(6, -np.pi / 2),
+                            np.array([0.0, -1.2, 1.5, -1.9, -1.57, 0.0]))
+    K, J = np.array([2e4, 2e4, 2e4, 3e3, 3e3, 3e3]), np.array([0.2, 0.2, 0.2, 0.05, 0.05, 0.05])
+    g = {(f, T): suggest_gains(rigid, K, J, ref, 20.0, drift_fraction=f, adaptation_time=T, base=base).gains
+         for f, T in ((1.0, 1.0), (0.5, 1.0), (1.0, 2.0))}
+    for name in ("Gamma2", "Gamma3", "Gamma4"):
+        np.testing.assert_allclose(g[0.5, 1.0][name], 0.5 * np.asarray(g[1.0, 1.0][name]), rtol=1e-6)
+        np.testing.assert_allclose(g[1.0, 2.0][name], 0.5 * np.asarray(g[1.0, 1.0][name]), rtol=1e-6)

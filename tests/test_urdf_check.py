@@ -114,3 +114,12 @@ def test_unknown_robot_name():
     """An unknown robot name lists the arms that exist."""
     with pytest.raises(RobotModelError, match="unknown robot 'wall-e'.*panda.*ur5"):
         load_robot(RobotSpec(name="wall-e"))
+
+
+def test_joint_named_like_a_link_can_be_locked(tmp_path):
+    """A joint that shares its name with a link (so100's 'gripper') is locked; the link is renamed."""
+    body = (LINK.format(name="base", extra="") + LINK.format(name="l1", extra="") + LINK.format(name="grip", extra="")
+            + _joint("j1", "revolute", "base", "l1") + _joint("grip", "revolute", "l1", "grip"))
+    path = _write(tmp_path, body)
+    assert 'name="grip_link"' in check_urdf(path).xml
+    assert load_robot(RobotSpec(urdf=str(path), locked_joints=("grip",))).joint_names == ("j1",)

@@ -57,6 +57,27 @@ def resolve_mesh(filename: str, urdf_dir: Path, package_dirs: tuple[Path, ...]) 
     return candidate if candidate.is_file() else None
 
 
+def _rename_links_named_like_joints(root) -> None:
+    """Give a link that shares its name with a joint the name ``<name>_link``.
+
+    Pinocchio names a frame after each link and each joint, and cannot lock a
+    joint whose name also names a link frame ("several frames match").
+    """
+    joints = {j.get("name") for j in root.iter("joint")}
+    links = {link.get("name") for link in root.iter("link")}
+    for name in joints & links:
+        new = f"{name}_link"
+        while new in links or new in joints:
+            new += "_"
+        for link in root.iter("link"):
+            if link.get("name") == name:
+                link.set("name", new)
+        for tag in ("parent", "child"):
+            for ref in root.iter(tag):
+                if ref.get("link") == name:
+                    ref.set("link", new)
+
+
 def check_urdf(
     path: str | Path, package_dirs: tuple[Path, ...] = (), locked_joints: tuple[str, ...] = ()
 ) -> CheckedURDF:
@@ -132,6 +153,7 @@ def check_urdf(
                         f"(searched {path.parent} and {searched})"
                     )
 
+    _rename_links_named_like_joints(root)
     for element in root.iter("joint"):
         if element.get("type") == "continuous":
             element.set("type", "revolute")

@@ -1,0 +1,42 @@
+# xarm7 (example-robot-data) with flexible joints under the adaptive DSC, gains suggested by
+# the procedure of docs/gain_selection.md at run time: every joint moves 0.3 rad at 0.5 Hz about
+# a posture inside its limits; the estimates start at half their true values.
+name: xarm7_suggest
+description: >-
+  xarm7 with joint flexibility (K, J below), a sinusoidal reference of 0.3 rad at 0.5 Hz
+  on every joint, estimates from 50 % of nominal, gains from `gains: suggest`
+  (docs/gain_selection.md, "Other arms").
+
+robot:
+  name: xarm7               # example-robot-data's xarm7.urdf
+  gravity: [0.0, 0.0, -9.81]  # [m/s^2], base z up
+
+joints:
+  # K [N.m/rad]. xArm 7 joints are strain-wave geared (ratio ~ 100); joints 1-2 (50 N.m) ~ size 25 (K1 ~ 2e4),
+  # 3-4 (30 N.m) ~ size 20 (K1 ~ 1e4), 5-7 (20-30 N.m) ~ size 14 (K1 ~ 3e3). Known to a factor ~2.
+  stiffness: [20000.0, 20000.0, 10000.0, 10000.0, 3000.0, 3000.0, 3000.0]
+  # J [kg.m^2], reflected to the joint: N^2 J_rotor with N ~ 100, J_rotor ~ 2e-5 / 1e-5 / 5e-6 kg.m^2.
+  motor_inertia: [0.2, 0.2, 0.1, 0.1, 0.05, 0.05, 0.05]
+
+# initial_state left out: q = q_d(0), dq = 0, q_m = q + K^-1 G(q) (static equilibrium), dq_m = 0.
+
+reference:
+  # q_d = offset + 0.3 sin(pi t - pi/2) [rad]: starts at rest. Posture: joints 2, 4, 6 bent away from their limits; smallest singular value of the link_eef Jacobian 0.18.
+  type: sinusoid
+  amplitude: 0.3                                  # [rad]
+  frequency: 0.5                                  # [Hz]
+  phase: -1.5707963267948966                      # [rad]
+  offset: [0.0, -0.5, 0.0, 0.8, 0.0, 1.2, 0.0]      # [rad]
+
+controller:
+  type: adaptive_dsc
+  gains:
+    suggest: {bandwidth: 20.0}   # [rad/s]; the rest at the defaults of fjdsc.tuning.suggest_gains
+  theta_hat0:
+    fraction: 0.5           # every estimate (beta, K^-1, K, J) starts at 50 % of its true value
+
+simulation:
+  duration: 4.0             # [s]; the steady metrics are over the last second
+  mode: continuous
+  output_rate: 500.0        # [Hz]
+  max_wall_time: 120.0      # [s]: a run going unstable stops instead of crawling

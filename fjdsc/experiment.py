@@ -157,4 +157,10 @@ def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
     metrics["base_parameter_count"] = setup.base.count
     metrics["nominal_theta"] = setup.nominal.stacked().tolist()
     metrics["initial_theta_hat"] = setup.controller.theta_hat0.stacked().tolist()
+    limits = setup.rigid.effort_limits()  # NaN where the URDF states none
+    stated = np.isfinite(limits)
+    metrics["effort_limit"] = [float(v) if ok else None for v, ok in zip(limits, stated)]
+    metrics["max_abs_torque_to_limit"] = [
+        float(u / v) if ok else None for u, v, ok in zip(result.peak_abs_torque, limits, stated)
+    ]
     return result, metrics

@@ -147,3 +147,11 @@ def test_earlier_run_is_replaced(short_run, tmp_path):
     assert main(["run", "paper/baseline", "--out", str(out), "--duration", "0.05", "--no-plots"]) == 0
     assert main(["run", "paper/baseline", "--out", str(out), "--duration", "0.1", "--no-plots"]) == 0
     assert json.loads((out / "metrics.json").read_text())["sim_time_s"] == pytest.approx(0.1)
+
+
+def test_metrics_compare_torque_with_effort_limits(short_run):
+    """metrics.json gives the URDF effort limit per joint and the peak torque as a fraction of it."""
+    metrics = json.loads((short_run / "metrics.json").read_text())
+    assert len(metrics["effort_limit"]) == 2 and all(v > 0 for v in metrics["effort_limit"])
+    np.testing.assert_allclose(np.array(metrics["max_abs_torque_to_limit"]) * metrics["effort_limit"],
+                               metrics["max_abs_torque"])

@@ -23,11 +23,15 @@ COMMAND_MODULES: tuple[str, ...] = ("fjdsc.viewer.commands", "fjdsc.report.comma
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from .config import load_experiment
+    from .config import load_experiment, merge_overrides, parse_assignment
     from .experiment import build, run
     from .run_files import check_replaceable, write_run
 
-    overrides = {"simulation": {"duration": args.duration}} if args.duration is not None else None
+    overrides: dict = {}
+    for assignment in args.set or ():
+        merge_overrides(overrides, parse_assignment(assignment))
+    if args.duration is not None:
+        merge_overrides(overrides, {"simulation": {"duration": args.duration}})
     # Check every config before running any, so a typo in the last one costs nothing.
     experiments = [load_experiment(config, overrides) for config in args.config]
     names = [exp.name for exp in experiments]
@@ -93,6 +97,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="output folder (default: runs/<experiment name>); with several configs, "
                    "the folder that holds one folder per experiment")
     p.add_argument("--duration", type=float, help="override simulation.duration [s]")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override one config value, e.g. --set controller.theta_hat0.fraction=0 (repeatable)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--html", action="store_true", help="also write an offline HTML animation of the run")
     p.add_argument("--view", action="store_true", help="then play the run in a meshcat viewer")

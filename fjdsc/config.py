@@ -116,9 +116,39 @@ def load_experiment(path: str | Path, overrides: dict | None = None) -> Experime
         raise ConfigError(f"cannot read: {e.strerror}", source=src) from e
     if not isinstance(data, dict):
         raise ConfigError("expected a mapping of sections at the top level", source=src)
-    for section, sub in (overrides or {}).items():
-        data.setdefault(section, {}).update(sub)
+    merge_overrides(data, overrides or {})
     return parse_experiment(data, source=path)
+
+
+def merge_overrides(data: dict, overrides: dict) -> None:
+    """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing."""
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(data.get(key), dict):
+            merge_overrides(data[key], value)
+        else:
+            data[key] = value
+
+
+def parse_assignment(text: str) -> dict:
+    """``"controller.theta_hat0.fraction=0"`` as ``{"controller": {"theta_hat0": {"fraction": 0}}}``.
+
+    The value is read as YAML (safe_load): ``0.5``, ``[1, 2]``, ``{schedule: sin, amplitude: 1}``.
+
+    Raises:
+        ConfigError: no ``=``, an empty key, or a value that is not YAML.
+    """
+    key, sep, value = text.partition("=")
+    parts = key.strip().split(".")
+    if not sep or not all(parts):
+        raise ConfigError(f"expected KEY=VALUE with a dotted KEY such as simulation.duration=2, got {text!r}", key="--set")
+    try:
+        parsed = yaml.safe_load(value)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"value of {key} is not valid YAML: {str(e).splitlines()[0]}", key="--set") from e
+    out: dict = {parts[-1]: parsed}
+    for part in reversed(parts[:-1]):
+        out = {part: out}
+    return out
 
 
 def parse_experiment(data: dict, source: Path | None = None) -> Experiment:

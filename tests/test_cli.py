@@ -155,3 +155,20 @@ def test_metrics_compare_torque_with_effort_limits(short_run):
     assert len(metrics["effort_limit"]) == 2 and all(v > 0 for v in metrics["effort_limit"])
     np.testing.assert_allclose(np.array(metrics["max_abs_torque_to_limit"]) * metrics["effort_limit"],
                                metrics["max_abs_torque"])
+
+
+def test_set_overrides_nested_keys(tmp_path):
+    """--set controller.theta_hat0.fraction=0.8 reaches the run and its written config."""
+    out = tmp_path / "r"
+    assert main(["run", "paper/baseline", "--out", str(out), "--duration", "0.05", "--no-plots",
+                 "--set", "controller.theta_hat0.fraction=0.8", "--set", "simulation.rtol=1e-7"]) == 0
+    config = yaml.safe_load((out / "config.yaml").read_text())
+    assert config["controller"]["theta_hat0"] == {"fraction": 0.8}
+    assert config["simulation"]["rtol"] == pytest.approx(1e-7)
+    assert config["controller"]["gains"]["Lambda1"] == 60.0  # the rest of the section is kept
+
+
+def test_set_without_equals_is_one_line(capsys):
+    """A --set without KEY=VALUE exits 2 with one line."""
+    assert main(["run", "paper/baseline", "--set", "controller.theta_hat0.fraction"]) == 2
+    assert "expected KEY=VALUE" in capsys.readouterr().err

@@ -46,7 +46,6 @@ class FlexibleJointPlant:
         n = self.rigid.n
         self.stiffness = _positive_vector("stiffness K", self.stiffness, n, "N.m/rad")
         self.motor_inertia = _positive_vector("motor inertia J", self.motor_inertia, n, "kg.m^2")
-        self._zero = np.zeros(n)
 
     @property
     def n(self) -> int:

@@ -201,13 +201,6 @@ class Controller(ABC):
         names = ("q", "dq", "q_m", "dq_m", "reference q_d", "reference dq_d", "reference ddq_d")
         return np.concatenate([self._checked_vector(name, value) for name, value in zip(names, values)])
 
-    def _checked_inputs(self, t, q, dq, q_m, dq_m, reference) -> tuple[Measurement, ReferenceSample]:
-        """The inputs of ``step`` checked, as a measurement and a reference sample."""
-        s = self._checked_stack(t, q, dq, q_m, dq_m, reference)
-        n = self.n
-        return (Measurement(*(s[i * n : (i + 1) * n] for i in range(4))),
-                ReferenceSample(*(s[i * n : (i + 1) * n] for i in range(4, 7))))
-
     def _checked_vector(self, name: str, value) -> np.ndarray:
         try:
             arr = np.asarray(value, dtype=float)

@@ -148,7 +148,7 @@ def _urdf(tmp_path, joint_type):
 @pytest.mark.parametrize("joint_type, message", [
     ("floating", "joint 'j1' is floating: fjdsc controls fixed-base arms"),
     ("fixed", "no actuated joint"),
-    ("screw", "not a valid URDF.*allowed values"),
+    ("screw", "joint 'j1' has type 'screw', expected one of revolute"),
 ])
 def test_unsupported_urdf_gives_a_clear_error(tmp_path, joint_type, message):
     """A floating base, no actuated joint or an unknown joint type fails with one message naming the file."""

@@ -83,8 +83,8 @@ def test_no_actuated_joint(tmp_path):
 
 
 def test_unknown_joint_type(tmp_path):
-    """A joint type outside URDF's set is reported (by yourdfpy's validation or ours)."""
-    with pytest.raises(RobotModelError, match="j1|joint"):
+    """A joint type outside URDF's set is reported with the joint's name and the supported types."""
+    with pytest.raises(RobotModelError, match="joint 'j1' has type 'spherical', expected one of revolute"):
         check_urdf(_write(tmp_path, _arm("spherical")))
 
 

@@ -63,7 +63,7 @@ def _rename_links_named_like_joints(root) -> None:
     Pinocchio names a frame after each link and each joint, and cannot lock a
     joint whose name also names a link frame ("several frames match").
     """
-    joints = {j.get("name") for j in root.iter("joint")}
+    joints = {j.get("name") for j in root.findall("joint")}
     links = {link.get("name") for link in root.iter("link")}
     for name in joints & links:
         new = f"{name}_link"
@@ -107,6 +107,14 @@ def check_urdf(
     root = tree.getroot()
     if root.tag != "robot":
         raise RobotModelError(f"{path}: the root element is <{root.tag}>, expected <robot>")
+
+    for element in root.findall("joint"):  # named here: yourdfpy's message does not name the joint
+        jtype = element.get("type")
+        if jtype not in SUPPORTED_JOINT_TYPES + ("floating", "planar"):
+            raise RobotModelError(
+                f"{path}: joint '{element.get('name')}' has type '{jtype}', "
+                f"expected one of {', '.join(SUPPORTED_JOINT_TYPES)}"
+            )
 
     logging.getLogger("yourdfpy").setLevel(logging.CRITICAL)
     try:
@@ -154,7 +162,7 @@ def check_urdf(
                     )
 
     _rename_links_named_like_joints(root)
-    for element in root.iter("joint"):
+    for element in root.findall("joint"):
         if element.get("type") == "continuous":
             element.set("type", "revolute")
             limit = element.find("limit")

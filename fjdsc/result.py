@@ -45,7 +45,7 @@ class Result:
         spring_torque: K (q_m − q) [N.m], shape (N, n).
         tau_ext: link-side disturbance torque [N.m], shape (N, n).
         controller_state: x_c, shape (N, s).
-        theta_hat: stacked θ̂1..θ̂4, shape (N, p + 3n).
+        theta_hat: the controller's estimates (``Controller.estimates``; the DSC: θ̂1..θ̂4 stacked, shape (N, p + 3n)).
         peak_abs_torque: max |u| per joint over the output grid and every solver step [N.m].
         stats: integrator statistics.
         diverged: whether the run stopped early because it left its bounds.

@@ -269,7 +269,7 @@ def _result(loop, grid, y_grid, step_t, step_y, stats, diverged, message) -> Res
         spring_torque=plant.stiffness * (q_m - q),
         tau_ext=np.array([loop.tau_ext(ti) for ti in grid]),
         controller_state=xc,
-        theta_hat=xc[:, 2 * n :],
+        theta_hat=loop.controller.estimates(xc),
         peak_abs_torque=peak,
         stats=stats,
         diverged=diverged,

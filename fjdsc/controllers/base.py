@@ -84,6 +84,10 @@ class Controller(ABC):
     def advance(self, x: np.ndarray, out: LawOutput, h: float) -> np.ndarray:
         """x_c after a sample period h [s] with the law's inputs held (sampled use)."""
 
+    def estimates(self, x: np.ndarray) -> np.ndarray:
+        """The parameter estimates held in internal states x (shape (..., s)); none by default."""
+        return x[..., :0]
+
     # -- sampled use: the user's own loop -------------------------------------
     def reset(self) -> None:
         """Forget the internal state; the next ``step`` starts the controller afresh."""

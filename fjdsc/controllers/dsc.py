@@ -254,6 +254,10 @@ class AdaptiveDSC(Controller):
         return x + self._advance_scale * out.dx
 
     # -- views of the state ------------------------------------------------------
+    def estimates(self, x: np.ndarray) -> np.ndarray:
+        """θ̂1..θ̂4 stacked, from internal states x (shape (..., s)): x_c after α1, α2."""
+        return x[..., 2 * self.n :]
+
     def theta_hat(self, x: np.ndarray | None = None) -> ThetaHat:
         """θ̂1..θ̂4 in state x (default: the state of the last ``step``)."""
         x = self._x if x is None else x

@@ -103,7 +103,11 @@ CLAIMS: tuple[Claim, ...] = (
         checks.bounded,
         note="A simulation shows boundedness on [0, T] from these initial conditions only: 'global' (and the "
         "theorem's own 'uniformly semi-globally') cannot be shown by simulation.",
-        if_not="a run diverged or a signal still grows at the end of the run; see the measured column.",
+        if_not="a run diverged or a signal still grows at the end of the run; see the measured column. In the "
+        "disturbance run the motor torque u breaks into bursts of fast oscillation (a few per 5 s) while the link "
+        "error stays small; the bursts come back at the same times with tighter tolerances and with Radau, but "
+        "their size does not converge with the tolerance, so this verdict can change with the integrator "
+        "settings (run on to 10 s, bursts reach 1e4 N·m).",
     ),
     Claim(
         "beginning_15",

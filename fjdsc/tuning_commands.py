@@ -35,23 +35,18 @@ def register(subparsers) -> None:
 
 
 def _cmd_gains(args) -> int:
-    from .config import load_experiment, vector_for_joints
+    from .config import load_experiment
+    from .experiment import build
     from .model.rigid import RobotSpec, load_robot
     from .reference import SinusoidReference
     from .tuning import suggest_gains
 
     target = args.robot
+    base = None
     if target.endswith((".yaml", ".yml")):
-        exp = load_experiment(target)
-        rigid = load_robot(exp.robot)
-        n, src = rigid.n, str(exp.source)
-        K = vector_for_joints(exp.stiffness, n, src, "joints.stiffness")
-        J = vector_for_joints(exp.motor_inertia, n, src, "joints.motor_inertia")
-        r = exp.reference
-        reference = SinusoidReference(
-            *(vector_for_joints(r.get(k, default), n, src, f"reference.{k}")
-              for k, default in (("amplitude", None), ("frequency", None), ("phase", 0.0), ("offset", 0.0)))
-        )
+        setup = build(load_experiment(target))  # the arm, K, J and reference exactly as a run builds them
+        rigid, base, reference = setup.rigid, setup.base, setup.reference
+        K, J = setup.plant.stiffness, setup.plant.motor_inertia
     else:
         rigid = load_robot(RobotSpec.from_argument(target, args.lock, args.gravity))
         n = rigid.n
@@ -62,7 +57,8 @@ def _cmd_gains(args) -> int:
         reference = SinusoidReference(*(_cli_vector(f"--{k}", getattr(args, k), n) for k in ("amplitude", "frequency", "phase", "offset")))
     suggestion = suggest_gains(
         rigid, K, J, reference, args.bandwidth, ratio=args.ratio, error_budget=args.error_budget,
-        adaptation_time=args.adaptation_time, leakage_bias=args.leakage_bias, drift_fraction=args.drift_fraction, sample_rate=args.sample_rate,
+        adaptation_time=args.adaptation_time, leakage_bias=args.leakage_bias, drift_fraction=args.drift_fraction,
+        sample_rate=args.sample_rate, base=base,
     )
     print(suggestion.to_yaml(rigid.joint_names), end="")
     return 0

@@ -151,8 +151,7 @@ class Controller(ABC):
         else:
             x = self.advance(self._x, self._last, t - self._t)
         out = self._law_stacked(t, x, s)
-        check = float(out.u @ out.u) + float(out.dx @ out.dx)
-        if not check - check == 0.0 and not (np.isfinite(out.u).all() and np.isfinite(out.dx).all()):
+        if not (_all_finite(out.u) and _all_finite(out.dx)):
             raise MeasurementError(f"the control law gave a non-finite torque at t={t} s; state left unchanged")
         self._t, self._x, self._last = float(t), x, out
         return out.u.copy()

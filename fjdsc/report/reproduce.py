@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import load_experiment
-from ..errors import FjdscError
+from ..errors import FjdscError, ReproduceError
 from ..experiment import build, run
 from ..resources import configs_dir
 from ..run_files import write_run
@@ -42,10 +42,6 @@ CONVERGENCE_DURATION_S = 0.3
 CONVERGENCE_FACTOR = 100.0
 
 ProgressFactory = Callable[[int, int, str], "Progress | None"]
-
-
-class ReproduceError(FjdscError):
-    """A ``reproduce`` that cannot start: a bad duration, an output path that is a file, no paper configs."""
 
 
 @dataclass

@@ -16,8 +16,13 @@ from .controllers.dsc_gains import DSCGains, ThetaHat
 from .errors import (
     ConfigError,
     FjdscError,
+    FjdscWarning,
+    GainError,
     MeasurementError,
+    ReproduceError,
     RobotModelError,
+    RunFolderError,
+    SimulationError,
     ViewerError,
 )
 from .experiment import build, run
@@ -32,9 +37,9 @@ from .simulation import SimulationOptions, simulate
 __version__ = "0.1.0"
 
 __all__ = [
-    "AdaptiveDSC", "BaseParameters", "ConfigError", "Constant", "Controller", "DSCGains", "FjdscError",
+    "AdaptiveDSC", "BaseParameters", "ConfigError", "Constant", "Controller", "DSCGains", "FjdscError", "FjdscWarning", "GainError",
     "FlexibleJointPlant", "Measurement", "MeasurementError", "Reference", "ReferenceSample", "Result",
-    "RigidModel", "RobotModelError", "RobotSpec", "SimulationOptions", "Sinusoidal",
+    "ReproduceError", "RigidModel", "RobotModelError", "RunFolderError", "SimulationError", "RobotSpec", "SimulationOptions", "Sinusoidal",
     "SinusoidDisturbance", "SinusoidReference", "ThetaHat", "ViewerError", "build", "build_gains",
     "compute_base_parameters", "compute_metrics", "load_experiment", "load_robot", "run", "simulate",
 ]

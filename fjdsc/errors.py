@@ -125,3 +125,8 @@ class ViewerError(FjdscError):
 
 class ReproduceError(FjdscError):
     """``fjdsc reproduce`` cannot run (a missing paper config, an unwritable report)."""
+
+
+class FjdscWarning(UserWarning):
+    """Something a user should know that does not stop the work (a URDF joint without limits,
+    a suggested gain over an effort limit); the command line prints each as one line."""

@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from .config import Experiment, build_gains, vector_for_joints
+from .config.schema import InitialStateSection, SuggestedGains
 from .controllers.dsc import AdaptiveDSC
 from .controllers.dsc_gains import ThetaHat
-from .errors import ConfigError, FjdscError
+from .errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
 from .lyapunov import lyapunov_terms
 from .model.base_parameters import BaseParameters, compute_base_parameters
 from .model.rigid import RigidModel, load_robot
@@ -53,89 +56,129 @@ DEFAULT_BANDWIDTH = 10.0
 
 
 def build(exp: Experiment) -> Setup:
-    """Load the arm and build plant, reference and controller, checking every size against it.
+    """Load the arm and build plant, reference and controller, checking every size against it once.
+
+    What a user should know but that does not stop the run (a reference outside the URDF's
+    joint limits, the gain procedure's notes) is issued as ``FjdscWarning``.
 
     Raises:
         ConfigError: a vector whose length does not match the arm, naming the key.
-        RobotModelError: the arm cannot be loaded.
+        RobotModelError: the arm cannot be loaded (a locked joint that does not exist is a
+            ConfigError naming ``robot.locked_joints``).
     """
-    src = str(exp.source) if exp.source else "<config>"
-    rigid = load_robot(exp.robot)
+    cfg = exp.config
+    src = exp.source_of
+    rigid = _load_arm(exp)
     n = rigid.n
     base = compute_base_parameters(rigid)
-    K = vector_for_joints(exp.stiffness, n, src, "joints.stiffness")
-    J = vector_for_joints(exp.motor_inertia, n, src, "joints.motor_inertia")
+    K = vector_for_joints(cfg.joints.stiffness, n, src("joints.stiffness"), "joints.stiffness")
+    J = vector_for_joints(cfg.joints.motor_inertia, n, src("joints.motor_inertia"), "joints.motor_inertia")
     plant = FlexibleJointPlant(rigid, K, J)
 
-    r = exp.reference
-    reference = SinusoidReference(
-        amplitude=vector_for_joints(r["amplitude"], n, src, "reference.amplitude"),
-        frequency=vector_for_joints(r["frequency"], n, src, "reference.frequency"),
-        phase=vector_for_joints(r.get("phase", 0.0), n, src, "reference.phase"),
-        offset=vector_for_joints(r.get("offset", 0.0), n, src, "reference.offset"),
-    )
+    r = cfg.reference
+    reference = SinusoidReference(**{
+        k: vector_for_joints(getattr(r, k), n, src(f"reference.{k}"), f"reference.{k}")
+        for k in ("amplitude", "frequency", "phase", "offset")
+    })
+    _warn_outside_limits(rigid, reference, exp)
     disturbance = None
-    if exp.disturbance is not None:
-        d = exp.disturbance
-        disturbance = SinusoidDisturbance(
-            amplitude=vector_for_joints(d["amplitude"], n, src, "disturbance.amplitude"),
-            frequency=vector_for_joints(d["frequency"], n, src, "disturbance.frequency"),
-            phase=vector_for_joints(d.get("phase", 0.0), n, src, "disturbance.phase"),
-        )
+    if (d := cfg.disturbance) is not None:
+        disturbance = SinusoidDisturbance(**{
+            k: vector_for_joints(getattr(d, k), n, src(f"disturbance.{k}"), f"disturbance.{k}")
+            for k in ("amplitude", "frequency", "phase")
+        })
 
-    x0 = initial_state(exp.initial_state, plant, reference, src)
+    x0 = initial_state(cfg.initial_state, plant, reference, src)
 
-    if "suggest" in exp.gains:
+    gains_cfg = cfg.controller.gains
+    if isinstance(gains_cfg, SuggestedGains):
         from .tuning import suggest_gains
 
-        options = dict(exp.gains["suggest"])
+        options = gains_cfg.options()
         bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
         sampled = exp.options.mode == "sampled"
         suggestion = suggest_gains(rigid, K, J, reference, bandwidth, base=base,
                                    sample_rate=exp.options.sample_rate if sampled else None, **options)
+        for note in suggestion.notes:
+            warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=2)
         gains_section = suggestion.gains
+        gains = build_gains(gains_section, n, base.count, src("controller.gains"))
     else:
-        gains_section = exp.gains
-    gains = build_gains(gains_section, n, base.count, src)
+        gains_section = exp.raw["controller"]["gains"]
+        gains = build_gains(gains_cfg, n, base.count, src("controller.gains"), source_of=src)
     nominal = ThetaHat(base.nominal, *plant.nominal_theta())
-    est = exp.theta_hat0
+    est = cfg.controller.theta_hat0
     if est.fraction is not None:
         theta_hat0 = ThetaHat.fraction_of(nominal, est.fraction)
     else:
         key = "controller.theta_hat0"
         theta_hat0 = ThetaHat(
-            _exact(est.theta1, base.count, src, f"{key}.theta1", "base parameters"),
-            vector_for_joints(est.theta2, n, src, f"{key}.theta2"),
-            vector_for_joints(est.theta3, n, src, f"{key}.theta3"),
-            vector_for_joints(est.theta4, n, src, f"{key}.theta4"),
+            _exact(est.theta1, base.count, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
+            *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
         )
     try:
         controller = AdaptiveDSC(rigid, base, gains, theta_hat0, reference)
     except FjdscError as e:
-        raise ConfigError(str(e), source=src, key="controller.gains") from e
+        raise ConfigError(str(e), source=src("controller.gains"), key="controller.gains") from e
     return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal, gains_section)
 
 
-def initial_state(init: dict, plant: FlexibleJointPlant, reference: SinusoidReference, src: str) -> np.ndarray:
+def _load_arm(exp: Experiment) -> RigidModel:
+    """The experiment's arm; a URDF error about a config key (``locked_joints``) names the key."""
+    try:
+        return load_robot(exp.robot)
+    except RobotModelError as e:
+        key = getattr(e, "key", None)
+        if key:
+            raise ConfigError(str(e), source=exp.source_of(f"robot.{key}"), key=f"robot.{key}") from e
+        raise
+
+
+def _warn_outside_limits(rigid: RigidModel, reference: SinusoidReference, exp: Experiment) -> None:
+    """Warn when q_d leaves a joint's URDF range (the arm would hit its stop)."""
+    lower, upper = rigid.position_limits()
+    span = np.abs(reference.amplitude)
+    low, high = reference.offset - span, reference.offset + span
+    bounded = (upper > lower) & (upper - lower < 1e3)  # a joint stated without limits has none here
+    for j in np.flatnonzero(bounded & ((low < lower - 1e-9) | (high > upper + 1e-9))):
+        warnings.warn(
+            f"{exp.name}: reference: joint '{rigid.joint_names[j]}' moves over "
+            f"[{low[j]:.4g}, {high[j]:.4g}], outside its URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]",
+            FjdscWarning, stacklevel=3)
+
+
+def initial_state(init: InitialStateSection | dict | None, plant: FlexibleJointPlant, reference: SinusoidReference,
+                  source: str | Callable[[str], str] | None = None) -> np.ndarray:
     """x0 = (q, q̇, q_m, q̇_m) from the ``initial_state`` section; what it leaves out starts on the reference.
 
     Defaults: q = q_d(0), q̇ = q̇_d(0), q_m = q + K⁻¹G(q) (the springs hold the arm
-    still against gravity), q̇_m = q̇.
+    still against gravity), q̇_m = q̇. ``source`` is the file named in errors (or
+    ``key -> file``, as ``Experiment.source_of``).
     """
     n = plant.n
+    source_of = source if callable(source) else (lambda key: source)
+    if isinstance(init, dict):
+        init = InitialStateSection.model_validate(init)
+
+    def given(name: str) -> np.ndarray | None:
+        value = getattr(init, name) if init is not None else None
+        key = f"initial_state.{name}"
+        return None if value is None else vector_for_joints(value, n, source_of(key), key)
+
     q_d0, dq_d0, _ = reference.sample(0.0)
-    q = vector_for_joints(init["q"], n, src, "initial_state.q") if "q" in init else q_d0
-    dq = vector_for_joints(init["dq"], n, src, "initial_state.dq") if "dq" in init else dq_d0
-    if "q_m" in init:
-        q_m = vector_for_joints(init["q_m"], n, src, "initial_state.q_m")
-    else:
-        q_m = q + plant.rigid.gravity(q) / plant.stiffness
-    dq_m = vector_for_joints(init["dq_m"], n, src, "initial_state.dq_m") if "dq_m" in init else dq
+    q = given("q")
+    q = q_d0 if q is None else q
+    dq = given("dq")
+    dq = dq_d0 if dq is None else dq
+    q_m = given("q_m")
+    q_m = q + plant.rigid.gravity(q) / plant.stiffness if q_m is None else q_m
+    dq_m = given("dq_m")
+    dq_m = dq if dq_m is None else dq_m
     return np.concatenate([q, dq, q_m, dq_m])
 
 
 def _exact(value, size: int, src: str, key: str, what: str) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
+    arr = np.atleast_1d(np.asarray(value, dtype=float))
     if arr.shape != (size,):
         raise ConfigError(f"expected {size} entries (one per {what}), got {arr.size}", source=src, key=key)
     return arr

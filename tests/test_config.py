@@ -69,22 +69,22 @@ def test_overrides_apply():
     (["controller", "gains", "Lambda5"], 1.0, r"controller.gains.Lambda5: unknown key"),
     (["simulation", "solver"], "BDF", r"simulation.solver: unknown key"),
     (["robot", "urdf"], "missing.urdf", r"robot.urdf: URDF file not found"),
-    (["joints", "stiffness"], -100.0, r"joints.stiffness: expected positive values"),
-    (["joints", "motor_inertia"], 0.0, r"joints.motor_inertia: expected positive values"),
-    (["controller", "gains", "Lambda2"], 0.0, r"controller.gains.Lambda2: expected positive values"),
-    (["controller", "gains", "tau1"], -0.001, r"controller.gains.tau1: expected positive values"),
-    (["controller", "gains", "Gamma1"], {"schedule": "cos", "amplitude": 1.0}, r"Gamma1.schedule: unknown schedule 'cos'"),
-    (["controller", "gains", "eta1"], "big", r"controller.gains.eta1: expected a finite number"),
+    (["joints", "stiffness"], -100.0, r"joints.stiffness: expected a positive number, got -100.0"),
+    (["joints", "motor_inertia"], 0.0, r"joints.motor_inertia: expected a positive number, got 0.0"),
+    (["controller", "gains", "Lambda2"], 0.0, r"controller.gains.Lambda2: expected a positive number, got 0.0"),
+    (["controller", "gains", "tau1"], -0.001, r"controller.gains.tau1: expected a positive number, got -0.001"),
+    (["controller", "gains", "Gamma1"], {"schedule": "cos", "amplitude": 1.0}, r"controller.gains.Gamma1.schedule: unknown value 'cos', expected 'sin'"),
+    (["controller", "gains", "eta1"], "big", r"controller.gains.eta1: expected a positive number or a list of them, got 'big'"),
     (["controller", "gains", "Lambda1"], _DELETE, r"controller.gains.Lambda1: missing required key"),
-    (["controller", "type"], "pid", r"controller.type: unknown type 'pid', expected 'adaptive_dsc'"),
-    (["controller", "theta_hat0"], {"fraction": -0.5}, r"theta_hat0.fraction: fraction of nominal must be >= 0"),
+    (["controller", "type"], "pid", r"controller.type: unknown value 'pid', expected 'adaptive_dsc'"),
+    (["controller", "theta_hat0"], {"fraction": -0.5}, r"controller.theta_hat0.fraction: expected a number >= 0, got -0.5"),
     (["controller", "theta_hat0"], {"theta1": [0.0] * 6}, r"theta_hat0: missing theta2, theta3, theta4"),
-    (["reference", "type"], "spline", r"reference.type: unknown type 'spline'"),
-    (["reference", "frequency"], 0.0, r"reference.frequency: expected positive values"),
-    (["robot", "gravity"], [0.0, -9.8], r"robot.gravity: expected 3 entries, got 2"),
-    (["simulation", "method"], "Euler", r"integrator must be one of BDF, Radau, LSODA"),
-    (["simulation", "duration"], 0.0, r"simulation duration must be positive"),
-    (["simulation", "duration"], "long", r"simulation.duration: expected a finite number"),
+    (["reference", "type"], "spline", r"reference.type: unknown value 'spline', expected 'sinusoid'"),
+    (["reference", "frequency"], 0.0, r"reference.frequency: expected a positive number, got 0.0"),
+    (["robot", "gravity"], [0.0, -9.8], r"robot.gravity: expected 3 numbers \(gx, gy, gz\) \[m/s\^2\], got \[0.0, -9.8\]"),
+    (["simulation", "method"], "Euler", r"simulation.method: unknown value 'Euler', expected 'BDF', 'Radau' or 'LSODA'"),
+    (["simulation", "duration"], 0.0, r"simulation.duration: expected a positive number, got 0.0"),
+    (["simulation", "duration"], "long", r"simulation.duration: expected a positive number, got 'long'"),
     (["joints"], _DELETE, r"joints: missing required key"),
 ])
 def test_bad_values_name_the_key(tmp_path, baseline_dict, keys, value, match):
@@ -96,12 +96,12 @@ def test_bad_values_name_the_key(tmp_path, baseline_dict, keys, value, match):
 
 
 @pytest.mark.parametrize("keys, value, match", [
-    (["joints", "stiffness"], [100.0, 100.0, 100.0], r"joints.stiffness: expected a scalar or 2 entries, got 3"),
-    (["initial_state", "q"], [0.0], r"initial_state.q: expected a scalar or 2 entries, got 1"),
-    (["reference", "amplitude"], [1.0, 1.0, 1.0], r"reference.amplitude: expected a scalar or 2 entries, got 3"),
-    (["controller", "gains", "Gamma1"], [1e-5] * 5, r"controller.gains.Gamma1: expected a scalar or 6 entries, got 5"),
+    (["joints", "stiffness"], [100.0, 100.0, 100.0], r"joints.stiffness: expected a scalar or 2 entries \(one per joint\), got 3"),
+    (["initial_state", "q"], [0.0], r"initial_state.q: expected a scalar or 2 entries \(one per joint\), got 1"),
+    (["reference", "amplitude"], [1.0, 1.0, 1.0], r"reference.amplitude: expected a scalar or 2 entries \(one per joint\), got 3"),
+    (["controller", "gains", "Gamma1"], [1e-5] * 5, r"controller.gains.Gamma1: expected a scalar or 6 entries \(one per base parameter\), got 5"),
     (["controller", "theta_hat0"], {"theta1": [0.0] * 5, "theta2": 0.0, "theta3": 0.0, "theta4": 0.0},
-     r"theta_hat0.theta1: expected 6 entries \(one per base parameters\), got 5"),
+     r"theta_hat0.theta1: expected 6 entries \(one per base parameter\), got 5"),
 ])
 def test_wrong_vector_lengths_name_the_key(tmp_path, baseline_dict, keys, value, match):
     """A vector whose length does not fit the arm is reported with the expected length."""
@@ -153,7 +153,7 @@ def test_exponent_numbers_yaml_reads_as_strings(tmp_path, baseline_dict):
     path = tmp_path / "exp.yaml"
     path.write_text(text)
     exp = load_experiment(path)
-    assert exp.gains["tau1"] == "1e-3"  # what YAML gave
+    assert exp.raw["controller"]["gains"]["tau1"] == "1e-3"  # what YAML gave
     setup = build(exp)
     np.testing.assert_allclose(setup.controller.gains.tau1, 1e-3)
     np.testing.assert_allclose(setup.plant.stiffness, 100.0)

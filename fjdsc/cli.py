@@ -1,30 +1,56 @@
 """The ``fjdsc`` command: a thin layer over the Python API.
 
-A user's mistake (a bad config, a missing URDF) prints one line on stderr
-and exits with status 2; a run that diverges keeps its files, marked
-diverged, and exits with status 3.
+Exit codes: 0 done; 2 a user error (a bad config, a missing URDF, a folder in
+the way, a wrong argument), printed as one line on stderr, with the traceback
+only under ``-v``; 3 a run that diverged (its files kept, marked diverged);
+130 interrupted (SIGINT or SIGTERM). Warnings print as one line each, and
+``-q`` leaves only errors. Nothing heavy is imported before a command runs,
+so ``fjdsc --help`` and ``fjdsc --version`` answer at once.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
+import signal
 import sys
+import threading
+import traceback
+import warnings
 from pathlib import Path
-
-from .errors import FjdscError
-from .progress import terminal_progress
 
 EXIT_USER_ERROR = 2
 EXIT_DIVERGED = 3
+EXIT_INTERRUPTED = 130
+EXIT_BROKEN_PIPE = 141
 
 #: Modules that add subcommands: each has ``register(subparsers)``.
 COMMAND_MODULES: tuple[str, ...] = ("fjdsc.viewer.commands", "fjdsc.report.commands", "fjdsc.tuning_commands")
 
 
+class UsageError(Exception):
+    """A command line argparse refused (printed as one line, exit 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its errors raised (one line in ``main``) instead of usage plus error and exit."""
+
+    def error(self, message: str):  # type: ignore[override]
+        raise UsageError(f"{self.prog}: {message} (see '{self.prog} --help')")
+
+
+def _say(args: argparse.Namespace, message: str) -> None:
+    """An informational line on stderr, unless ``-q``."""
+    if not getattr(args, "quiet", False):
+        print(message, file=sys.stderr, flush=True)
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from .config import load_experiment, merge_overrides, parse_assignment
+    from .errors import ConfigError
     from .experiment import build, run
+    from .progress import terminal_progress
     from .run_files import check_replaceable, write_run
 
     overrides: dict = {}
@@ -36,7 +62,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     experiments = [load_experiment(config, overrides) for config in args.config]
     names = [exp.name for exp in experiments]
     if len(set(names)) != len(names):
-        raise FjdscError(f"experiment names must differ to share an output folder, got {names}")
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        raise ConfigError(f"experiment names must differ to share an output folder; named twice: {', '.join(repeated)}",
+                          key="name")
     setups = [build(exp) for exp in experiments]
     outs = [_run_folder(args.out, exp.name, len(setups)) for exp in experiments]
     for out in outs:
@@ -44,12 +72,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     status = 0
     for setup, out in zip(setups, outs):
         exp = setup.experiment
-        result, metrics = run(setup, terminal_progress(exp.name))
+        opts = exp.options
+        how = f"{opts.mode}, {opts.method}" if opts.mode == "continuous" else f"sampled at {opts.sample_rate:g} Hz"
+        _say(args, f"{exp.name}: simulating {opts.duration:g} s ({how}) ...")
+        result, metrics = run(setup, None if args.quiet else terminal_progress(exp.name))
+        existed = out.exists()
         write_run(out, setup, result, metrics, plots=not args.no_plots)
-        err = ", ".join(f"{v:.4g}" for v in metrics["max_abs_error"])
-        steady = ", ".join(f"{v:.4g}" for v in metrics["steady_max_abs_error"])
-        print(f"{exp.name}: max |e| = [{err}] rad, last-second max |e| = [{steady}] rad, "
-              f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated -> {out}")
+        print(run_summary(exp.name, metrics, _joint_units(setup.rigid), out))
+        if existed:
+            _say(args, f"{exp.name}: replaced the earlier run in {out}")
         if args.html:
             from .viewer.html import export_html
 
@@ -64,6 +95,35 @@ def cmd_run(args: argparse.Namespace) -> int:
     return status
 
 
+def run_summary(name: str, metrics: dict, units: list[tuple[str, str]], out: Path) -> str:
+    """One line: the errors, the peak torque (and its share of the URDF effort limit) and the cost.
+
+    Args:
+        name: the experiment.
+        metrics: the run's metrics.
+        units: (position, torque) unit per joint, e.g. ('rad', 'N.m') or ('m', 'N').
+        out: the run folder.
+    """
+    def joined(values, unit_index: int) -> str:
+        same = len({u[unit_index] for u in units}) == 1
+        text = ", ".join(f"{v:.4g}" + ("" if same else f" {u[unit_index]}") for v, u in zip(values, units))
+        return f"[{text}]" + (f" {units[0][unit_index]}" if same and units else "")
+
+    parts = [f"max |e| = {joined(metrics['max_abs_error'], 0)}",
+             f"last-second max |e| = {joined(metrics['steady_max_abs_error'], 0)}",
+             f"peak |u| = {joined(metrics['max_abs_torque'], 1)}"]
+    ratios = [r for r in metrics.get("max_abs_torque_to_limit") or [] if r is not None]
+    if ratios:
+        parts.append(f"{max(ratios):.2g} x effort limit at most" + (" (OVER)" if max(ratios) > 1 else ""))
+    parts.append(f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated")
+    return f"{name}: " + ", ".join(parts) + f" -> {out}"
+
+
+def _joint_units(rigid) -> list[tuple[str, str]]:
+    kinds = getattr(rigid, "joint_kinds", None)
+    return list(kinds()) if callable(kinds) else [("rad", "N.m")] * rigid.n
+
+
 def _run_folder(out: str | None, name: str, count: int) -> Path:
     """Where a run goes: --out itself for one config, --out/<name> for several, runs/<name> by default."""
     if out is None:
@@ -75,7 +135,12 @@ def cmd_params(args: argparse.Namespace) -> int:
     from .model.base_parameters import compute_base_parameters
     from .model.rigid import RobotSpec, load_robot
 
-    spec = RobotSpec.from_argument(args.robot, args.lock, args.gravity)
+    if args.robot.endswith((".yaml", ".yml")):  # an experiment: its robot section
+        from .config import load_experiment
+
+        spec = load_experiment(args.robot).robot
+    else:
+        spec = RobotSpec.from_argument(args.robot, args.lock, args.gravity)
     gravity = list(spec.gravity)
     rigid = load_robot(spec)
     base = compute_base_parameters(rigid)
@@ -88,15 +153,38 @@ def cmd_params(args: argparse.Namespace) -> int:
     return 0
 
 
+def finite_float(text: str) -> float:
+    """An argparse type: a finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text[:40]}'") from None
+    if value != value or value in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got '{text[:40]}'")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """An argparse type: a finite positive number."""
+    value = finite_float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got '{text[:40]}'")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="fjdsc", description="Adaptive dynamic surface control of flexible-joint arms.")
-    sub = parser.add_subparsers(dest="command", required=True)
+    from . import __version__
+
+    parser = _Parser(prog="fjdsc", description="Adaptive dynamic surface control of flexible-joint arms.")
+    parser.add_argument("--version", action="version", version=f"fjdsc {__version__}")
+    _verbosity(parser, suppress=False)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("run", help="run experiment configs and write metrics, time series and plots")
     p.add_argument("config", nargs="+", help="YAML files, or bundled config names such as paper/baseline")
-    p.add_argument("--out", help="output folder (default: runs/<experiment name>); with several configs, "
+    p.add_argument("-o", "--out", help="output folder (default: runs/<experiment name>); with several configs, "
                    "the folder that holds one folder per experiment")
-    p.add_argument("--duration", type=float, help="override simulation.duration [s]")
+    p.add_argument("--duration", type=positive_float, help="override simulation.duration [s]")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override one config value, e.g. --set controller.theta_hat0.fraction=0 (repeatable)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
@@ -105,27 +193,81 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("params", help="print an arm's base (minimal) inertial parameters")
-    p.add_argument("robot", help="a URDF path or a robot name (two_link_fj, ur5, panda, ...)")
+    p.add_argument("robot", help="a URDF path, a robot name (two_link_fj, ur5, panda, ...) or an experiment YAML")
     p.add_argument("--lock", nargs="*", metavar="JOINT", help="joints to lock (grippers)")
-    p.add_argument("--gravity", nargs=3, metavar=("GX", "GY", "GZ"), help="gravity [m/s^2] (default 0 0 -9.81)")
+    p.add_argument("--gravity", nargs=3, type=finite_float, metavar=("GX", "GY", "GZ"),
+                   help="gravity [m/s^2] (default 0 0 -9.81)")
     p.set_defaults(func=cmd_params)
 
     for module in COMMAND_MODULES:
         importlib.import_module(module).register(sub)
+    for command in sub.choices.values():  # -q / -v after the command name too
+        _verbosity(command, suppress=True)
     return parser
 
 
+def _verbosity(parser: argparse.ArgumentParser, suppress: bool) -> None:
+    """``-q`` and ``-v``; on a subcommand their default is left out, so ``fjdsc -v run`` keeps its -v."""
+    default = argparse.SUPPRESS if suppress else False
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("-q", "--quiet", action="store_true", default=default,
+                       help="print only results and errors (no progress, notes or warnings)")
+    group.add_argument("-v", "--verbose", action="store_true", default=default,
+                       help="print a traceback with an error")
+
+
+def _one_line(message: str) -> str:
+    return " ".join(str(message).split()) or "(no message)"
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"fjdsc: warning: {_one_line(message)}", file=sys.stderr, flush=True)
+
+
+def _terminate(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Run the ``fjdsc`` command line; returns the exit code."""
+    verbose = False
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None  # SIGTERM cleans up as SIGINT
     try:
-        return args.func(args)
-    except FjdscError as e:
-        print(f"fjdsc: error: {e}", file=sys.stderr)
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        verbose = args.verbose
+        with warnings.catch_warnings():
+            if args.quiet:
+                warnings.simplefilter("ignore")
+            else:
+                warnings.simplefilter("default")
+                warnings.showwarning = _show_warning
+            return args.func(args)
+    except UsageError as e:
+        print(_one_line(e), file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:
         print("fjdsc: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:  # e.g. `fjdsc params ur5 | head`: the reader left; say nothing more
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+    except Exception as e:  # noqa: BLE001 - the one place that turns every failure into one line
+        from .errors import FjdscError
+
+        if verbose:
+            traceback.print_exc()
+        if isinstance(e, FjdscError):
+            print(f"fjdsc: error: {_one_line(e)}", file=sys.stderr)
+        else:
+            print(f"fjdsc: error: unexpected {type(e).__name__}: {_one_line(e)[:300]} "
+                  "(rerun with -v for the traceback; please report it)", file=sys.stderr)
+        return EXIT_USER_ERROR
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
 from .errors import FjdscError
 
@@ -21,32 +21,45 @@ def register(subparsers) -> None:
     p.add_argument("--motor-inertia", nargs="+", type=float, metavar="J", help="J per joint or one for all [kg.m^2]")
     p.add_argument("--amplitude", nargs="+", type=float, default=[0.3], help="reference amplitude [rad] (default 0.3)")
     p.add_argument("--frequency", nargs="+", type=float, default=[0.5], help="reference frequency [Hz] (default 0.5)")
-    p.add_argument("--phase", nargs="+", type=float, default=[-np.pi / 2], help="reference phase [rad] (default -pi/2: starts at rest)")
+    p.add_argument("--phase", nargs="+", type=float, default=[-math.pi / 2], help="reference phase [rad] (default -pi/2: starts at rest)")
     p.add_argument("--offset", nargs="+", type=float, default=[0.0], help="posture the reference moves about [rad]")
-    p.add_argument("--bandwidth", type=float, default=10.0, help="smallest link bandwidth omega [rad/s] (default 10)")
-    p.add_argument("--ratio", type=float, default=3.0, help="spacing rho of the nested loops (default 3)")
-    p.add_argument("--error-budget", type=float, default=0.005, help="filter-lag error / amplitude (default 0.005)")
-    p.add_argument("--adaptation-time", type=float, default=1.0, help="time constant of the fastest adaptation mode [s]")
-    p.add_argument("--leakage-bias", type=float, default=0.01, help="largest relative bias of the leakage (default 0.01)")
-    p.add_argument("--drift-fraction", type=float, default=1.0,
+    # The procedure's options: a config's own `suggest` options are used unless given here.
+    p.add_argument("--bandwidth", type=float, help="smallest link bandwidth omega [rad/s] (default 10)")
+    p.add_argument("--ratio", type=float, help="spacing rho of the nested loops (default 3)")
+    p.add_argument("--error-budget", type=float, help="filter-lag error / amplitude (default 0.005)")
+    p.add_argument("--adaptation-time", type=float, help="time constant of the fastest adaptation mode [s] (default 1)")
+    p.add_argument("--leakage-bias", type=float, help="largest relative bias of the leakage (default 0.01)")
+    p.add_argument("--drift-fraction", type=float,
                    help="largest move of an estimate within one adaptation time, as a fraction of its size (default 1)")
     p.add_argument("--sample-rate", type=float, help="rate [Hz] of a loop calling Controller.step (caps 1/tau)")
     p.set_defaults(func=_cmd_gains)
 
 
+#: The procedure's options that ``fjdsc gains`` takes as flags (``--error-budget`` is ``error_budget``).
+_OPTIONS = ("bandwidth", "ratio", "error_budget", "adaptation_time", "leakage_bias", "drift_fraction")
+
+
 def _cmd_gains(args) -> int:
     from .config import load_experiment
-    from .experiment import build
+    from .config.schema import SuggestedGains
+    from .experiment import DEFAULT_BANDWIDTH, build
     from .model.rigid import RobotSpec, load_robot
     from .reference import SinusoidReference
     from .tuning import suggest_gains
 
     target = args.robot
     base = None
+    options: dict = {}
+    sample_rate = args.sample_rate
     if target.endswith((".yaml", ".yml")):
-        setup = build(load_experiment(target))  # the arm, K, J and reference exactly as a run builds them
+        exp = load_experiment(target)
+        setup = build(exp)  # the arm, K, J and reference exactly as a run builds them
         rigid, base, reference = setup.rigid, setup.base, setup.reference
         K, J = setup.plant.stiffness, setup.plant.motor_inertia
+        if isinstance(exp.config.controller.gains, SuggestedGains):  # what `run` used, unless a flag says otherwise
+            options = exp.config.controller.gains.options()
+        if sample_rate is None and exp.options.mode == "sampled":
+            sample_rate = exp.options.sample_rate
     else:
         rigid = load_robot(RobotSpec.from_argument(target, args.lock, args.gravity))
         n = rigid.n
@@ -55,16 +68,16 @@ def _cmd_gains(args) -> int:
                              "or an experiment YAML that has them")
         K, J = (_cli_vector(name, v, n) for name, v in (("--stiffness", args.stiffness), ("--motor-inertia", args.motor_inertia)))
         reference = SinusoidReference(*(_cli_vector(f"--{k}", getattr(args, k), n) for k in ("amplitude", "frequency", "phase", "offset")))
-    suggestion = suggest_gains(
-        rigid, K, J, reference, args.bandwidth, ratio=args.ratio, error_budget=args.error_budget,
-        adaptation_time=args.adaptation_time, leakage_bias=args.leakage_bias, drift_fraction=args.drift_fraction,
-        sample_rate=args.sample_rate, base=base,
-    )
+    options.update({k: getattr(args, k) for k in _OPTIONS if getattr(args, k) is not None})
+    bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
+    suggestion = suggest_gains(rigid, K, J, reference, bandwidth, sample_rate=sample_rate, base=base, **options)
     print(suggestion.to_yaml(rigid.joint_names), end="")
     return 0
 
 
-def _cli_vector(name: str, values: list[float], n: int) -> np.ndarray:
+def _cli_vector(name: str, values: list[float], n: int):
+    import numpy as np
+
     if len(values) == 1:
         return np.full(n, float(values[0]))
     if len(values) != n:

@@ -6,7 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from .reproduce import DEFAULT_OUT
+#: Where ``fjdsc reproduce`` writes by default (also the default of ``reproduce.reproduce``).
+DEFAULT_OUT = Path("runs") / "reproduce"
 
 
 def register(subparsers) -> None:

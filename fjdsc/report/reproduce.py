@@ -27,6 +27,7 @@ from ..resources import configs_dir
 from ..run_files import write_run
 from ..simulation import Progress
 from .claims import ClaimResult, evaluate_claims
+from .commands import DEFAULT_OUT
 from .content import ReportInputs, build_document
 from .criteria import BASELINE, ConvergenceCheck, Evidence, LawCount, Verdict
 from .provenance import package_versions, source_state
@@ -36,7 +37,6 @@ from .render import render_html, render_markdown
 #: The paper's order of its experiments (Figures 2, 3, 3, 4, 5); other configs follow alphabetically.
 PAPER_ORDER = ("baseline", "initial_50", "initial_80", "varying_gains", "disturbance")
 #: Default output folder.
-DEFAULT_OUT = Path("runs") / "reproduce"
 #: The tolerance check: its length [s] and how much tighter its tolerances are.
 CONVERGENCE_DURATION_S = 0.3
 CONVERGENCE_FACTOR = 100.0

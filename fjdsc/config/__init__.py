@@ -1,0 +1,29 @@
+"""Experiment files: YAML in, a checked ``Experiment`` out.
+
+Every key is known: an unknown one, a wrong type or length, a non-positive
+gain, stiffness or inertia, or a missing file is a ``ConfigError`` that names
+the file (or ``--set``), the dotted key and what was expected. YAML is read
+with ``safe_load``, bounded against hostile files. ``extends: other.yaml``
+lays a file over another. See ``configs/paper/baseline.yaml`` for a commented
+example of every section.
+
+Modules: ``values`` (numbers, vectors, names), ``schema`` (the typed
+sections), ``yaml_file`` (safe reading), ``loading`` (layers and errors),
+``sizing`` (sizes against the loaded arm).
+"""
+
+from .loading import (
+    SET_SOURCE, Experiment, load_experiment, merge_overrides, parse_assignment, parse_experiment,
+    resolve_config_path, schema_error,
+)
+from .schema import GAIN_NAMES, ExperimentConfig, SuggestOptions
+from .sizing import build_gains, gain_size, sized, vector_for_joints
+
+#: Options of ``controller.gains: {suggest: {...}}`` (arguments of ``fjdsc.tuning.suggest_gains``).
+SUGGEST_OPTIONS = tuple(SuggestOptions.model_fields)
+
+__all__ = [
+    "GAIN_NAMES", "SET_SOURCE", "SUGGEST_OPTIONS", "Experiment", "ExperimentConfig", "build_gains", "gain_size",
+    "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment", "resolve_config_path",
+    "schema_error", "sized", "vector_for_joints",
+]

@@ -1,0 +1,239 @@
+"""From a YAML file (with ``extends`` and ``--set`` overrides) to a checked ``Experiment``.
+
+Order of layers, later over earlier: the file named by ``extends`` (itself
+possibly extending another), the file, then the command line's ``--set``
+values. A mapping merges into a mapping; any other value replaces. Each
+error names the layer the faulty value came from: the file, or ``--set``.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from ..errors import ConfigError, FjdscError, quoted
+from ..model.rigid import RobotSpec
+from ..resources import configs_dir
+from ..simulation import SimulationOptions
+from .schema import UNION_TAG_MARK, ExperimentConfig, ThetaHat0
+from .yaml_file import parse_yaml, read_yaml
+
+#: Longest chain of ``extends``.
+MAX_EXTENDS = 8
+#: Where a ``--set`` value is said to come from in messages.
+SET_SOURCE = "--set"
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A checked experiment; sizes that depend on the arm are checked by ``experiment.build``.
+
+    Attributes:
+        name: short name (the file stem unless given); a plain folder name.
+        description: free text.
+        source: the file it came from, or None.
+        config: the typed sections.
+        raw: the merged YAML as a dict (no ``extends``), URDF paths made absolute.
+        robot: which arm.
+        options: simulation options.
+        set_keys: dotted keys given by ``--set`` (errors about them name ``--set``).
+    """
+
+    name: str
+    description: str
+    source: Path | None
+    config: ExperimentConfig
+    raw: dict
+    robot: RobotSpec
+    options: SimulationOptions
+    set_keys: tuple[str, ...] = ()
+
+    @property
+    def theta_hat0(self) -> ThetaHat0:
+        """θ̂(0) as the file gives it (``fraction`` or theta1..theta4)."""
+        return self.config.controller.theta_hat0
+
+    def source_of(self, key: str) -> str:
+        """Where the value at dotted ``key`` came from: ``--set`` or the file."""
+        if any(key == k or key.startswith(k + ".") for k in self.set_keys):
+            return SET_SOURCE
+        return str(self.source) if self.source else "<config>"
+
+
+def resolve_config_path(name_or_path: str | Path) -> Path:
+    """A config file from a path, or a bundled config by name (``paper/baseline``).
+
+    Raises:
+        ConfigError: neither a file nor a bundled config of that name exists.
+    """
+    text = str(name_or_path)
+    if not text or len(text) > 4096 or "\0" in text:
+        raise ConfigError(f"expected a config file or bundled config name, got {quoted(text)}")
+    path = Path(text)
+    if path.is_file():
+        return path
+    stem = text if text.endswith((".yaml", ".yml")) else f"{text}.yaml"
+    bundled = configs_dir() / stem
+    if ".." not in Path(stem).parts and bundled.is_file():
+        return bundled
+    if path.is_dir():
+        raise ConfigError("is a folder, expected a YAML file (several files: configs/paper/*.yaml)", source=text)
+    names = sorted(str(p.relative_to(configs_dir()).with_suffix("")) for p in configs_dir().rglob("*.yaml"))
+    raise ConfigError(f"no such config file; bundled configs are: {', '.join(names)}", source=text)
+
+
+def load_experiment(path: str | Path, overrides: dict | None = None) -> Experiment:
+    """Read and check an experiment file.
+
+    Args:
+        path: a YAML file, or a bundled config name such as ``paper/baseline``.
+        overrides: values laid over the file, e.g. ``{"simulation": {"duration": 0.5}}``
+            (what ``--set`` and ``--duration`` give); errors in them name ``--set``.
+
+    Raises:
+        ConfigError: naming the file (or ``--set``), the key and what was expected.
+    """
+    path = resolve_config_path(path)
+    data = _load_layers(path, chain=())
+    overrides = overrides or {}
+    merge_overrides(data, copy.deepcopy(overrides))
+    return parse_experiment(data, source=path, set_keys=tuple(_dotted_keys(overrides)))
+
+
+def _load_layers(path: Path, chain: tuple[Path, ...]) -> dict:
+    """The file at ``path`` merged over what it ``extends``, URDF paths made absolute per file."""
+    src = str(path)
+    resolved = path.resolve()
+    if resolved in chain:
+        raise ConfigError(f"extends itself through {' -> '.join(p.name for p in chain + (resolved,))}", source=src, key="extends")
+    if len(chain) >= MAX_EXTENDS:
+        raise ConfigError(f"more than {MAX_EXTENDS} files chained by 'extends'", source=src, key="extends")
+    data = read_yaml(path, src)
+    if not isinstance(data, dict):
+        raise ConfigError(f"expected a mapping of sections at the top level, got {quoted(data)}", source=src)
+    robot = data.get("robot")
+    if isinstance(robot, dict) and isinstance(robot.get("urdf"), str) and robot["urdf"]:
+        urdf = Path(robot["urdf"]).expanduser()
+        robot["urdf"] = str(urdf if urdf.is_absolute() else (path.parent / urdf).resolve())
+    parent = data.pop("extends", None)
+    if parent is None:
+        return data
+    if not isinstance(parent, str) or not parent:
+        raise ConfigError(f"expected a config file (relative to this one) or a bundled name, got {quoted(parent)}",
+                          source=src, key="extends")
+    parent_path = path.parent / parent
+    if not parent_path.is_file():
+        try:
+            parent_path = resolve_config_path(parent)
+        except ConfigError as e:
+            raise ConfigError(f"{parent}: no such file next to this one, nor a bundled config", source=src, key="extends") from e
+    base = _load_layers(parent_path, chain + (resolved,))
+    base.pop("name", None)  # a name belongs to its own file
+    merge_overrides(base, data)
+    return base
+
+
+def merge_overrides(data: dict, overrides: dict) -> None:
+    """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing."""
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(data.get(key), dict):
+            merge_overrides(data[key], value)
+        else:
+            data[key] = value
+
+
+def _dotted_keys(tree: dict, prefix: str = ""):
+    for key, value in tree.items():
+        dotted = f"{prefix}{key}"
+        if isinstance(value, dict) and value:
+            yield from _dotted_keys(value, dotted + ".")
+        else:
+            yield dotted
+
+
+def parse_assignment(text: str) -> dict:
+    """``"controller.theta_hat0.fraction=0"`` as ``{"controller": {"theta_hat0": {"fraction": 0}}}``.
+
+    The value is read as YAML (safe_load, bounded as a config is): ``0.5``, ``[1, 2]``,
+    ``{schedule: sin, amplitude: 1}``.
+
+    Raises:
+        ConfigError: no ``=``, an empty key, or a value that is not YAML.
+    """
+    key, sep, value = text.partition("=")
+    parts = key.strip().split(".")
+    if not sep or not all(parts) or len(key) > 256:
+        raise ConfigError(f"expected KEY=VALUE with a dotted KEY such as simulation.duration=2, got {quoted(text)}",
+                          source=SET_SOURCE)
+    parsed = parse_yaml(value, f"{SET_SOURCE} {key.strip()}")
+    out: dict = {parts[-1]: parsed}
+    for part in reversed(parts[:-1]):
+        out = {part: out}
+    return out
+
+
+def parse_experiment(data: dict, source: Path | None = None, set_keys: tuple[str, ...] = ()) -> Experiment:
+    """Check an experiment given as a dict (the parsed YAML); see ``load_experiment``.
+
+    Raises:
+        ConfigError: the first error found, naming its source, dotted key and what was expected.
+    """
+    src = str(source) if source else "<config>"
+    if not isinstance(data, dict):
+        raise ConfigError(f"expected a mapping of sections at the top level, got {quoted(data)}", source=src)
+    data = copy.deepcopy(data)
+    data.pop("extends", None)
+    try:
+        config = ExperimentConfig.model_validate(data)
+    except ValidationError as e:
+        raise schema_error(e, src, set_keys) from None
+    robot = config.robot
+    try:
+        spec = RobotSpec(urdf=robot.urdf, name=robot.name, locked_joints=robot.locked_joints,
+                         locked_positions=robot.locked_positions or (0.0,) * len(robot.locked_joints),
+                         gravity=robot.gravity)
+    except FjdscError as e:
+        raise ConfigError(str(e), source=src, key="robot") from e
+    if spec.urdf is not None and not Path(spec.urdf).is_file():
+        key = "robot.urdf"
+        raise ConfigError(f"URDF file not found: {spec.urdf}", source=_source(key, src, set_keys), key=key)
+    options = SimulationOptions(**config.simulation.model_dump())
+    name = config.name or (source.stem if source else "experiment")
+    return Experiment(name=name, description=config.description, source=source, config=config, raw=data,
+                      robot=spec, options=options, set_keys=set_keys)
+
+
+def _source(key: str, src: str, set_keys: tuple[str, ...]) -> str:
+    return SET_SOURCE if any(key == k or key.startswith(k + ".") for k in set_keys) else src
+
+
+def schema_error(error: ValidationError, src: str, set_keys: tuple[str, ...] = (),
+                 prefix: tuple[str, ...] = ()) -> ConfigError:
+    """The first of pydantic's errors as one line: ``source: dotted.key: message``.
+
+    Args:
+        error: pydantic's error.
+        src: the file the data came from.
+        set_keys: dotted keys given by ``--set``.
+        prefix: the keys above the validated model (``("controller", "gains")`` for a gains section).
+    """
+    first = error.errors(include_url=False)[0]
+    loc = list(prefix) + [str(part) for part in first["loc"] if not str(part).startswith(UNION_TAG_MARK)]
+    ctx = first.get("ctx") or {}
+    if first["type"] == "unknown_key":
+        loc.append(str(ctx.get("key", "?")))
+    key = ".".join(loc) or None
+    kind = first["type"]
+    if kind == "missing":
+        message = "missing required key"
+    elif kind == "literal_error":
+        message = f"unknown value {quoted(first.get('input'))}, expected {ctx.get('expected', '')}"
+    elif kind in ("fjdsc", "unknown_key"):
+        message = first["msg"]
+    else:  # a pydantic check of its own (e.g. tuple length, string length)
+        message = f"{first['msg'][:200]}, got {quoted(first.get('input'))}"
+    return ConfigError(message, source=_source(key or "", src, set_keys), key=key)

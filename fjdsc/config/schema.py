@@ -1,0 +1,272 @@
+"""The experiment file as typed sections (pydantic v2): every key known, every value checked once.
+
+Sizes that depend on the arm (n joints, p base parameters) are checked by
+``sizing.for_arm`` once the arm is loaded; everything else is checked here.
+Pydantic was chosen over hand-written checks because its error locations give
+the dotted key of every failure for free, and its models document the file
+format in one place. See ``configs/paper/baseline.yaml`` for a commented file.
+"""
+
+from __future__ import annotations
+
+import difflib
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic_core import PydanticCustomError
+
+from ..errors import quoted
+from .values import (
+    Gravity, NameList, NonNegativeNumber, NumberList, RunName, Number, PositiveNumber, PositiveOrInf, PositiveVector, Text, Vector,
+)
+
+GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2",
+              "Gamma1", "Gamma2", "Gamma3", "Gamma4", "eta1", "eta2", "eta3", "eta4")
+#: Most samples a run records (rows of timeseries.csv): 1e6 rows of ~100 columns is ~0.8 GB in memory.
+MAX_OUTPUT_SAMPLES = 1e6
+#: Most control samples of a sampled run.
+MAX_CONTROL_SAMPLES = 1e9
+
+
+class Section(BaseModel):
+    """A mapping whose keys are all known: an unknown key is named with the keys that exist."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known_keys(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            raise PydanticCustomError("fjdsc", "expected a mapping of keys ({keys}), got {got}",
+                                      {"keys": ", ".join(cls.model_fields), "got": quoted(data)})
+        for key in data:
+            if not isinstance(key, str) or key not in cls.model_fields:
+                close = difflib.get_close_matches(str(key), list(cls.model_fields), n=1) if isinstance(key, str) else []
+                hint = f" (did you mean '{close[0]}'?)" if close else ""
+                raise PydanticCustomError(
+                    "unknown_key", "unknown key{hint}; expected one of {keys}",
+                    {"key": quoted(key) if not isinstance(key, str) else key[:80], "hint": hint,
+                     "keys": ", ".join(cls.model_fields)},
+                )
+        return data
+
+
+class RobotSection(Section):
+    """``robot``: which arm, what is locked, gravity."""
+
+    urdf: Text | None = None
+    name: Text | None = Field(default=None, max_length=256)
+    locked_joints: NameList = ()
+    locked_positions: NumberList | None = None
+    gravity: Gravity = (0.0, 0.0, -9.81)
+
+    @model_validator(mode="after")
+    def _one_source(self) -> "RobotSection":
+        if (self.urdf is None) == (self.name is None):
+            raise PydanticCustomError("fjdsc", "give exactly one of 'urdf' (a path) or 'name' (a robot name)")
+        if self.name is not None and any(c in self.name for c in "/\\") :
+            raise PydanticCustomError("fjdsc", "a robot name has no path separators; give a file as 'urdf', got {got}",
+                                      {"got": quoted(self.name)})
+        if self.locked_positions is not None and len(self.locked_positions) != len(self.locked_joints):
+            raise PydanticCustomError("fjdsc", "locked_positions has {got} entries, expected one per locked joint ({n})",
+                                      {"got": len(self.locked_positions), "n": len(self.locked_joints)})
+        return self
+
+
+class JointsSection(Section):
+    """``joints``: K [N.m/rad] and J [kg.m^2], one value for all joints or one per joint."""
+
+    stiffness: PositiveVector
+    motor_inertia: PositiveVector
+
+
+class InitialStateSection(Section):
+    """``initial_state``: what is left out starts on the reference, q_m = q + K⁻¹G(q)."""
+
+    q: Vector | None = None
+    dq: Vector | None = None
+    q_m: Vector | None = None
+    dq_m: Vector | None = None
+
+
+class ReferenceSection(Section):
+    """``reference``: q_d = offset + amplitude sin(2π frequency t + phase) [rad, Hz, rad]."""
+
+    type: Literal["sinusoid"] = "sinusoid"
+    amplitude: Vector
+    frequency: PositiveVector
+    phase: Vector = 0.0
+    offset: Vector = 0.0
+
+
+class DisturbanceSection(Section):
+    """``disturbance``: a link-side torque amplitude sin(2π frequency t + phase) [N.m, Hz, rad]."""
+
+    type: Literal["sinusoid"] = "sinusoid"
+    amplitude: Vector
+    frequency: PositiveVector
+    phase: Vector = 0.0
+
+
+class SinSchedule(Section):
+    """A gain ``offset + amplitude sin(omega t + phase)`` (the paper's Γ sin(t) of Figure 4)."""
+
+    schedule: Literal["sin"]
+    amplitude: PositiveVector
+    omega: Number = 1.0
+    phase: Number = 0.0
+    offset: Vector = 0.0
+
+
+def _gain_form(value: Any) -> str:
+    return "*schedule" if isinstance(value, dict) else "*value"
+
+
+#: A gain: a positive number, a positive list, or a schedule.
+Gain = Annotated[
+    Union[Annotated[SinSchedule, Tag("*schedule")], Annotated[PositiveVector, Tag("*value")]],
+    Discriminator(_gain_form),
+]
+
+
+class ExplicitGains(Section):
+    """``controller.gains`` given value by value (eqs. 10-38); τ are constants [s]."""
+
+    Lambda1: Gain
+    Lambda2: Gain
+    Lambda3: Gain
+    Lambda4: Gain
+    tau1: PositiveVector
+    tau2: PositiveVector
+    Gamma1: Gain
+    Gamma2: Gain
+    Gamma3: Gain
+    Gamma4: Gain
+    eta1: Gain
+    eta2: Gain
+    eta3: Gain
+    eta4: Gain
+
+
+class SuggestOptions(Section):
+    """Options of ``fjdsc.tuning.suggest_gains`` (docs/gain_selection.md); what is left out takes its default."""
+
+    bandwidth: PositiveNumber | None = None
+    ratio: PositiveNumber | None = None
+    error_budget: PositiveNumber | None = None
+    adaptation_time: PositiveNumber | None = None
+    leakage_bias: PositiveNumber | None = None
+    drift_fraction: PositiveNumber | None = None
+
+    @model_validator(mode="after")
+    def _ranges(self) -> "SuggestOptions":
+        if self.ratio is not None and not self.ratio > 1:
+            raise PydanticCustomError("fjdsc", "ratio must be > 1 (each loop faster than the one it serves), got {got}",
+                                      {"got": self.ratio})
+        if self.drift_fraction is not None and not self.drift_fraction <= 1:
+            raise PydanticCustomError("fjdsc", "drift_fraction must be in (0, 1], got {got}", {"got": self.drift_fraction})
+        return self
+
+    def given(self) -> dict[str, float]:
+        """The options that were set, as keyword arguments of ``suggest_gains``."""
+        return {k: v for k, v in self.model_dump().items() if v is not None}
+
+
+class SuggestedGains(Section):
+    """``controller.gains: {suggest: {...}}``: gains from the arm's D(q), K, J and reference."""
+
+    suggest: SuggestOptions | None = None
+
+    def options(self) -> dict[str, float]:
+        """The procedure's options that were given."""
+        return self.suggest.given() if self.suggest is not None else {}
+
+
+def _gains_form(value: Any) -> str:
+    return "*suggest" if isinstance(value, dict) and "suggest" in value else "*explicit"
+
+
+Gains = Annotated[
+    Union[Annotated[SuggestedGains, Tag("*suggest")], Annotated[ExplicitGains, Tag("*explicit")]],
+    Discriminator(_gains_form),
+]
+
+
+class ThetaHat0(Section):
+    """``controller.theta_hat0``: a fraction of the nominal values, or the four vectors."""
+
+    fraction: NonNegativeNumber | None = None
+    theta1: Vector | None = None
+    theta2: Vector | None = None
+    theta3: Vector | None = None
+    theta4: Vector | None = None
+
+    @model_validator(mode="after")
+    def _one_form(self) -> "ThetaHat0":
+        thetas = {k: getattr(self, k) for k in ("theta1", "theta2", "theta3", "theta4")}
+        given = [k for k, v in thetas.items() if v is not None]
+        if self.fraction is not None and given:
+            raise PydanticCustomError("fjdsc", "give either 'fraction' or explicit theta1..theta4, not both")
+        if self.fraction is None:
+            if not given:
+                raise PydanticCustomError("fjdsc", "give 'fraction' (of nominal) or theta1, theta2, theta3, theta4")
+            missing = [k for k, v in thetas.items() if v is None]
+            if missing:
+                raise PydanticCustomError("fjdsc", "missing {missing} (or give 'fraction')", {"missing": ", ".join(missing)})
+        return self
+
+
+class ControllerSection(Section):
+    """``controller``: the law, its gains and θ̂(0)."""
+
+    type: Literal["adaptive_dsc"] = "adaptive_dsc"
+    gains: Gains
+    theta_hat0: ThetaHat0 = ThetaHat0(fraction=0.0)
+
+
+class SimulationSection(Section):
+    """``simulation``: the fields of ``fjdsc.simulation.SimulationOptions`` (a test holds the two equal)."""
+
+    duration: PositiveNumber = 5.0
+    mode: Literal["continuous", "sampled"] = "continuous"
+    method: Literal["BDF", "Radau", "LSODA"] = "BDF"
+    rtol: PositiveNumber = 1e-6
+    atol: PositiveNumber = 1e-8
+    max_step: PositiveOrInf = float("inf")
+    output_rate: PositiveNumber = 1000.0
+    sample_rate: PositiveNumber = 1000.0
+    plant_substep: PositiveNumber = 1e-4
+    divergence_limit: PositiveNumber = 1e4
+    max_wall_time: PositiveOrInf = 600.0
+
+    @model_validator(mode="after")
+    def _bounded_work(self) -> "SimulationSection":
+        rows = self.duration * self.output_rate
+        if rows > MAX_OUTPUT_SAMPLES:
+            raise PydanticCustomError(
+                "fjdsc", "duration x output_rate records {rows:.3g} samples, at most {most:.0e}: lower output_rate",
+                {"rows": rows, "most": MAX_OUTPUT_SAMPLES})
+        if self.mode == "sampled" and self.duration * self.sample_rate > MAX_CONTROL_SAMPLES:
+            raise PydanticCustomError(
+                "fjdsc", "duration x sample_rate is {n:.3g} control samples, at most {most:.0e}: lower sample_rate",
+                {"n": self.duration * self.sample_rate, "most": MAX_CONTROL_SAMPLES})
+        return self
+
+
+class ExperimentConfig(Section):
+    """A whole experiment file (after ``extends`` and ``--set`` are merged in)."""
+
+    name: RunName | None = None
+    description: Annotated[str, Field(max_length=100_000)] = ""
+    robot: RobotSection
+    joints: JointsSection
+    initial_state: InitialStateSection | None = None
+    reference: ReferenceSection
+    disturbance: DisturbanceSection | None = None
+    controller: ControllerSection
+    simulation: SimulationSection = SimulationSection()
+
+
+
+#: Location parts that start with this name a union member, not a key (left out of dotted keys).
+UNION_TAG_MARK = "*"

@@ -37,7 +37,7 @@ class _Parser(argparse.ArgumentParser):
     """argparse, with its errors raised (one line in ``main``) instead of usage plus error and exit."""
 
     def error(self, message: str):  # type: ignore[override]
-        raise UsageError(f"{self.prog}: {message} (see '{self.prog} --help')")
+        raise UsageError(f"{self.prog}: error: {message} (see '{self.prog} --help')")
 
 
 def _say(args: argparse.Namespace, message: str) -> None:
@@ -230,6 +230,8 @@ def _terminate(signum, frame):
 
 def main(argv: list[str] | None = None) -> int:
     """Run the ``fjdsc`` command line; returns the exit code."""
+    from .errors import FjdscWarning
+
     verbose = False
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None  # SIGTERM cleans up as SIGINT
@@ -238,10 +240,9 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
         verbose = args.verbose
         with warnings.catch_warnings():
-            if args.quiet:
-                warnings.simplefilter("ignore")
-            else:
-                warnings.simplefilter("default")
+            warnings.simplefilter("ignore")  # numpy's RuntimeWarnings of a diverging run are noise here
+            if not args.quiet:
+                warnings.filterwarnings("default", category=FjdscWarning)
                 warnings.showwarning = _show_warning
             return args.func(args)
     except UsageError as e:

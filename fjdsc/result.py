@@ -89,6 +89,11 @@ class Result:
         return float(self.t[-1] - self.t[0]) if len(self.t) else 0.0
 
 
+def _ratios(values: np.ndarray, scale: np.ndarray) -> list[float | None]:
+    """values / scale per joint, None where the scale is 0 (a joint held still has no relative error)."""
+    return [float(v / s) if s > 0 else None for v, s in zip(values, scale)]
+
+
 def compute_metrics(result: Result, amplitude: np.ndarray, steady_window: float = 1.0) -> dict:
     """Per-joint tracking and effort figures of a run, as plain lists and floats (for JSON).
 
@@ -99,7 +104,7 @@ def compute_metrics(result: Result, amplitude: np.ndarray, steady_window: float 
 
     Returns:
         ``max_abs_error``, ``steady_max_abs_error``, ``rms_error`` [rad], their ratios to the
-        amplitude, ``max_abs_torque`` [N.m], ``max_abs_deflection`` [rad], ``final_theta_hat``,
+        amplitude (None for a joint whose amplitude is 0), ``max_abs_torque`` [N.m], ``max_abs_deflection`` [rad], ``final_theta_hat``,
         ``sim_time_s``, ``wall_time_s``, solver statistics and ``diverged``.
     """
     e = result.error
@@ -115,8 +120,8 @@ def compute_metrics(result: Result, amplitude: np.ndarray, steady_window: float 
         "steady_max_abs_error": steady_max.tolist(),
         "rms_error": rms.tolist(),
         "reference_amplitude": amplitude.tolist(),
-        "max_abs_error_ratio": (max_abs / amplitude).tolist(),
-        "steady_max_abs_error_ratio": (steady_max / amplitude).tolist(),
+        "max_abs_error_ratio": _ratios(max_abs, amplitude),
+        "steady_max_abs_error_ratio": _ratios(steady_max, amplitude),
         "steady_window_s": steady_window,
         "max_abs_torque": result.peak_abs_torque.tolist(),
         "steady_max_abs_torque": np.max(np.abs(result.u[steady]), axis=0).tolist(),

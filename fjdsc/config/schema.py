@@ -17,7 +17,7 @@ from pydantic_core import PydanticCustomError
 
 from ..errors import quoted
 from .values import (
-    Gravity, NameList, NonNegativeNumber, NumberList, RunName, Number, PositiveNumber, PositiveOrInf, PositiveVector, Text, Vector,
+    Gravity, NameList, RobotName, NonNegativeNumber, NumberList, RunName, Number, PositiveNumber, PositiveOrInf, PositiveVector, Text, Vector,
 )
 
 GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2",
@@ -55,7 +55,7 @@ class RobotSection(Section):
     """``robot``: which arm, what is locked, gravity."""
 
     urdf: Text | None = None
-    name: Text | None = Field(default=None, max_length=256)
+    name: RobotName | None = None
     locked_joints: NameList = ()
     locked_positions: NumberList | None = None
     gravity: Gravity = (0.0, 0.0, -9.81)
@@ -64,9 +64,6 @@ class RobotSection(Section):
     def _one_source(self) -> "RobotSection":
         if (self.urdf is None) == (self.name is None):
             raise PydanticCustomError("fjdsc", "give exactly one of 'urdf' (a path) or 'name' (a robot name)")
-        if self.name is not None and any(c in self.name for c in "/\\") :
-            raise PydanticCustomError("fjdsc", "a robot name has no path separators; give a file as 'urdf', got {got}",
-                                      {"got": quoted(self.name)})
         if self.locked_positions is not None and len(self.locked_positions) != len(self.locked_joints):
             raise PydanticCustomError("fjdsc", "locked_positions has {got} entries, expected one per locked joint ({n})",
                                       {"got": len(self.locked_positions), "n": len(self.locked_joints)})
@@ -244,12 +241,12 @@ class SimulationSection(Section):
         rows = self.duration * self.output_rate
         if rows > MAX_OUTPUT_SAMPLES:
             raise PydanticCustomError(
-                "fjdsc", "duration x output_rate records {rows:.3g} samples, at most {most:.0e}: lower output_rate",
-                {"rows": rows, "most": MAX_OUTPUT_SAMPLES})
+                "fjdsc", "duration x output_rate records {rows} samples, at most {most}: lower output_rate",
+                {"rows": f"{rows:.3g}", "most": f"{MAX_OUTPUT_SAMPLES:.0e}"})
         if self.mode == "sampled" and self.duration * self.sample_rate > MAX_CONTROL_SAMPLES:
             raise PydanticCustomError(
-                "fjdsc", "duration x sample_rate is {n:.3g} control samples, at most {most:.0e}: lower sample_rate",
-                {"n": self.duration * self.sample_rate, "most": MAX_CONTROL_SAMPLES})
+                "fjdsc", "duration x sample_rate is {n} control samples, at most {most}: lower sample_rate",
+                {"n": f"{self.duration * self.sample_rate:.3g}", "most": f"{MAX_CONTROL_SAMPLES:.0e}"})
         return self
 
 

@@ -90,6 +90,13 @@ def text(value: Any) -> str:
     return value
 
 
+def robot_name(value: Any) -> str:
+    """A robot name (``ur5``, ``two_link_fj``, a URDF file stem): short, no path separators."""
+    if not isinstance(value, str) or not value or len(value) > 128 or not value.isprintable() or any(c in value for c in "/\\"):
+        raise _fail("a robot name such as ur5 or two_link_fj (a file goes in 'urdf')", value)
+    return value
+
+
 def name_list(value: Any) -> tuple[str, ...]:
     """A list of joint names (strings), duplicates refused."""
     if not isinstance(value, (list, tuple)) or len(value) > MAX_ENTRIES:
@@ -132,5 +139,6 @@ Text = Annotated[str, BeforeValidator(text)]
 Gravity = Annotated[tuple[float, float, float], BeforeValidator(gravity)]
 #: A list of numbers (one per locked joint, say).
 NumberList = Annotated[tuple[float, ...], BeforeValidator(_list_only)]
+RobotName = Annotated[str, BeforeValidator(robot_name)]
 RunName = Annotated[str, BeforeValidator(run_name)]
 NameList = Annotated[tuple[str, ...], BeforeValidator(name_list)]

@@ -66,12 +66,12 @@ class GainError(ConfigError):
     """A controller gain with the wrong size, sign or form.
 
     Attributes:
-        gain: the gain's name (``Lambda1``, ``Gamma1``, ...).
+        gain: the gain's name (``Lambda1``, ``Gamma1``, ...); the rest as ``ConfigError``.
     """
 
-    def __init__(self, gain: str, expected: str, got: str, *, source: str | None = None, key: str | None = None):
-        super().__init__(f"gain {gain}: expected {expected}, got {got}", source=source,
-                         key=key or f"controller.gains.{gain}", expected=expected, got=got)
+    def __init__(self, message: str, *, gain: str, source: str | None = None, key: str | None = None,
+                 expected: str | None = None, got: str | None = None):
+        super().__init__(message, source=source, key=key or f"controller.gains.{gain}", expected=expected, got=got)
         self.gain = gain
 
 

@@ -157,3 +157,40 @@ def test_exponent_numbers_yaml_reads_as_strings(tmp_path, baseline_dict):
     setup = build(exp)
     np.testing.assert_allclose(setup.controller.gains.tau1, 1e-3)
     np.testing.assert_allclose(setup.plant.stiffness, 100.0)
+
+
+def test_schema_simulation_keys_are_the_simulation_options():
+    """The schema's simulation section has exactly the fields (and defaults) of SimulationOptions."""
+    from dataclasses import fields
+
+    from fjdsc.config.schema import SimulationSection
+    from fjdsc.simulation import SimulationOptions
+
+    assert list(SimulationSection.model_fields) == [f.name for f in fields(SimulationOptions)]
+    assert SimulationOptions(**SimulationSection().model_dump()) == SimulationOptions()
+
+
+def test_gain_errors_carry_their_facts():
+    """A bad gain raises GainError with the gain, the key, what was expected and what came."""
+    from fjdsc.config import parse_assignment
+    from fjdsc.errors import GainError
+
+    with pytest.raises(GainError) as info:
+        load_experiment("paper/baseline", parse_assignment("controller.gains.Lambda2=-1"))
+    e = info.value
+    assert (e.gain, e.key, e.source, e.expected, e.got) == ("Lambda2", "controller.gains.Lambda2", "--set",
+                                                            "a positive number", "-1.0")
+    with pytest.raises(GainError) as info:
+        build(load_experiment("paper/baseline", parse_assignment("controller.gains.Gamma1=[1, 2]")))
+    assert (info.value.gain, info.value.expected, info.value.got) == ("Gamma1", "6 entries", "2")
+
+
+def test_extends_variants_equal_their_full_forms():
+    """The paper variants written with ``extends: baseline.yaml`` differ from the baseline only where they say."""
+    base = load_experiment("paper/baseline").config
+    for name, section in (("initial_50", "controller"), ("initial_80", "controller"), ("varying_gains", "controller"),
+                          ("disturbance", "disturbance")):
+        variant = load_experiment(f"paper/{name}").config
+        for field in ("robot", "joints", "initial_state", "reference", "simulation"):
+            assert getattr(variant, field) == getattr(base, field), (name, field)
+        assert getattr(variant, section) != getattr(base, section)

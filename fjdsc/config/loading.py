@@ -15,11 +15,11 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from ..errors import ConfigError, FjdscError, quoted
+from ..errors import ConfigError, FjdscError, GainError, quoted
 from ..model.rigid import RobotSpec
 from ..resources import configs_dir
 from ..simulation import SimulationOptions
-from .schema import UNION_TAG_MARK, ExperimentConfig, ThetaHat0
+from .schema import GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
 from .yaml_file import parse_yaml, read_yaml
 
 #: Longest chain of ``extends``.
@@ -236,4 +236,13 @@ def schema_error(error: ValidationError, src: str, set_keys: tuple[str, ...] = (
         message = first["msg"]
     else:  # a pydantic check of its own (e.g. tuple length, string length)
         message = f"{first['msg'][:200]}, got {quoted(first.get('input'))}"
-    return ConfigError(message, source=_source(key or "", src, set_keys), key=key)
+    facts = dict(source=_source(key or "", src, set_keys), key=key, expected=ctx.get("expected"),
+                 got=ctx.get("got"))
+    gain = gain_named_by(key)
+    return GainError(message, gain=gain, **facts) if gain else ConfigError(message, **facts)
+
+
+def gain_named_by(key: str | None) -> str | None:
+    """The gain a dotted key is about (``controller.gains.Gamma1.amplitude`` -> ``Gamma1``), or None."""
+    parts = (key or "").split(".")
+    return parts[2] if len(parts) >= 3 and parts[:2] == ["controller", "gains"] and parts[2] in GAIN_NAMES else None

@@ -13,8 +13,9 @@ import numpy as np
 from pydantic import ValidationError
 
 from ..controllers.dsc_gains import DSCGains
-from ..errors import ConfigError
+from ..errors import ConfigError, GainError
 from ..schedule import Constant, Sinusoidal
+from .loading import gain_named_by, schema_error
 from .schema import GAIN_NAMES, ExplicitGains, SinSchedule
 
 
@@ -29,8 +30,10 @@ def sized(value: Any, size: int, key: str, source: str | None = None, what: str 
         return np.full(size, float(arr))
     if arr.shape != (size,):
         per = f" (one per {what})" if what else ""
-        raise ConfigError(f"expected a scalar or {size} entries{per}, got {arr.size}", source=source, key=key,
-                          expected=f"{size} entries", got=str(arr.size))
+        facts = dict(source=source, key=key, expected=f"{size} entries", got=str(arr.size))
+        message = f"expected a scalar or {size} entries{per}, got {arr.size}"
+        gain = gain_named_by(key)
+        raise GainError(message, gain=gain, **facts) if gain else ConfigError(message, **facts)
     return arr.copy()
 
 
@@ -59,7 +62,6 @@ def build_gains(gains: dict | ExplicitGains, n: int, p: int, src: str | None = "
         ConfigError: a missing or unknown gain, a non-positive value or a wrong size, naming the key.
     """
     if not isinstance(gains, ExplicitGains):
-        from .loading import schema_error
 
         try:
             gains = ExplicitGains.model_validate(gains)

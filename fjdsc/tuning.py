@@ -39,7 +39,8 @@ import numpy as np
 
 from .controllers.dsc_gains import DSCGains
 from .joint_model import joint_closed_loop, sinusoid_error_ratio
-from .errors import FjdscError
+from .checks import per_joint, positive_number
+from .errors import ConfigError
 from .model.base_parameters import BaseParameters, compute_base_parameters
 from .model.rigid import RigidModel
 from .reference import Reference, SinusoidReference
@@ -138,7 +139,7 @@ def _reference_samples(reference: Reference, n: int, samples: int) -> tuple[np.n
     t = np.linspace(0.0, horizon, samples, endpoint=False)
     qd, dqd, ddqd = (np.array(x) for x in zip(*(reference.sample(ti) for ti in t)))
     if qd.shape[1] != n:
-        raise FjdscError(f"the reference has {qd.shape[1]} joints, the arm {n}")
+        raise ConfigError(f"the reference has {qd.shape[1]} joints, the arm {n}", key="reference")
     return t, qd, dqd, ddqd
 
 
@@ -159,14 +160,6 @@ def _kind(name: str) -> str:
 def _floored(mean_square: np.ndarray) -> np.ndarray:
     """A per-joint mean square, at least EXCITATION_FLOOR of the largest joint's."""
     return np.maximum(mean_square, EXCITATION_FLOOR * np.max(mean_square))
-
-
-def _joint_vector(name: str, value, n: int, unit: str) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
-    arr = np.full(n, float(arr)) if arr.ndim == 0 else arr
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-        raise FjdscError(f"{name} must be a positive scalar or {n} positive entries [{unit}], got {np.atleast_1d(arr).tolist()}")
-    return arr
 
 
 def suggest_gains(
@@ -227,22 +220,21 @@ def suggest_gains(
         The gains, with the linear model's predicted error and poles per joint.
 
     Raises:
-        FjdscError: a non-positive K, J, bandwidth, ratio ≤ 1, drift_fraction outside (0, 1],
+        ConfigError: a non-positive K, J, bandwidth, ratio ≤ 1, drift_fraction outside (0, 1],
             or a reference of another size.
     """
     n = rigid.n
-    K = _joint_vector("stiffness K", stiffness, n, "N.m/rad")
-    J = _joint_vector("motor inertia J", motor_inertia, n, "kg.m^2")
+    K = per_joint(stiffness, n, "stiffness K", "N.m/rad", positive=True)
+    J = per_joint(motor_inertia, n, "motor inertia J", "kg.m^2", positive=True)
     for name, value in (("bandwidth", bandwidth), ("error_budget", error_budget),
                         ("adaptation_time", adaptation_time), ("leakage_bias", leakage_bias)):
-        if not np.isfinite(value) or value <= 0:
-            raise FjdscError(f"{name} must be positive, got {value}")
+        positive_number(value, name)
     if not ratio > 1:
-        raise FjdscError(f"ratio must be > 1 (each loop faster than the one it serves), got {ratio}")
+        raise ConfigError(f"must be > 1 (each loop faster than the one it serves), got {ratio}", key="ratio")
     if not 0 < drift_fraction <= 1:
-        raise FjdscError(f"drift_fraction must be in (0, 1], got {drift_fraction}")
-    if sample_rate is not None and not sample_rate > 0:
-        raise FjdscError(f"sample_rate must be positive [Hz], got {sample_rate}")
+        raise ConfigError(f"must be in (0, 1], got {drift_fraction}", key="drift_fraction")
+    if sample_rate is not None:
+        positive_number(sample_rate, "sample_rate [Hz]")
     base = base if base is not None else compute_base_parameters(rigid)
     rho = float(ratio)
     notes: list[str] = []

@@ -40,7 +40,8 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     out = Path(args.out)
 
     def progress(index: int, count: int, name: str):
-        return terminal_progress(f"[{index + 1}/{count}] {name}")
+        status(f"[{index + 1}/{count}] {name}: simulating")
+        return None if getattr(args, "quiet", False) else terminal_progress(f"[{index + 1}/{count}] {name}")
 
     def on_run(record) -> None:
         m = record.metrics
@@ -53,8 +54,8 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
             flush=True,
         )
 
-    def status(message: str) -> None:
-        if sys.stderr.isatty():
+    def status(message: str) -> None:  # what is being done now, so a 20 s command is never silent
+        if not getattr(args, "quiet", False):
             print(f"{message} ...", file=sys.stderr, flush=True)
 
     outcome = reproduce(out, args.duration, command=_command(args), progress=progress, on_run=on_run, status=status)

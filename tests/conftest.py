@@ -1,6 +1,9 @@
-"""Shared fixtures: the real URDF arms, loaded once per test session."""
+"""Shared fixtures: the real URDF arms, loaded once per test session, and a headless chromium."""
 
 from __future__ import annotations
+
+import os
+import shutil
 
 import numpy as np
 import pytest
@@ -40,3 +43,46 @@ def paper_arm(arms):
 def rng():
     """A seeded random generator."""
     return np.random.default_rng(1234)
+
+
+#: Names chromium goes by on PATH, tried in order when ``FJDSC_CHROMIUM`` is not set.
+CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome")
+#: The flags of shared/NOTES.md; Playwright gives each launch a fresh profile folder itself.
+CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"]
+
+
+def find_chromium() -> tuple[str | None, str]:
+    """The chromium executable to test with, and where it was looked for.
+
+    ``$FJDSC_CHROMIUM`` when set (it must then be an executable file), else the first
+    of ``CHROMIUM_NAMES`` on PATH.
+    """
+    given = os.environ.get("FJDSC_CHROMIUM")
+    if given:
+        found = shutil.which(given)
+        return found, f"FJDSC_CHROMIUM={given} is not an executable"
+    for name in CHROMIUM_NAMES:
+        found = shutil.which(name)
+        if found:
+            return found, ""
+    return None, f"none of {', '.join(CHROMIUM_NAMES)} on PATH and FJDSC_CHROMIUM not set (apt-get install -y chromium)"
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """Headless chromium driven by Playwright; skipped where either is absent unless CI is set."""
+    executable, missing = find_chromium()
+    missing = "" if executable else missing
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        missing = missing or "playwright is not installed (pip install '.[test]')"
+    if missing:
+        if os.environ.get("CI"):
+            pytest.fail(f"CI is set but the browser test cannot run: {missing}")
+        pytest.skip(missing)
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=executable, headless=True, args=CHROMIUM_FLAGS)
+        yield b
+        b.close()

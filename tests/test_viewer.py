@@ -1,13 +1,13 @@
 """The viewer: scene poses follow the run, one-line errors, and the HTML and live viewer in a real browser.
 
-The browser tests drive Debian's chromium (``/usr/bin/chromium``) through
-Playwright; they skip only where chromium or Playwright is missing, and fail
-instead when the environment variable CI is set.
+The browser tests drive a chromium (``$FJDSC_CHROMIUM``, else the first of
+chromium, chromium-browser, google-chrome on PATH) through Playwright (the
+``browser`` fixture of conftest.py); they skip only where chromium or
+Playwright is missing, and fail instead when the environment variable CI is set.
 """
 
 from __future__ import annotations
 
-import os
 import shutil
 import socket
 import subprocess
@@ -27,10 +27,6 @@ from fjdsc.run_files import read_run
 from fjdsc.viewer.html import export_html, frame_times
 from fjdsc.viewer.scene import load_scene, read_motion
 
-CHROMIUM = "/usr/bin/chromium"
-#: The flags of shared/NOTES.md; Playwright gives each launch a fresh profile folder itself.
-CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"]
 ARM_NODE = ["meshcat", "fjdsc", "arm"]
 
 pytestmark = pytest.mark.filterwarnings("ignore:zmq.eventloop.ioloop is deprecated:DeprecationWarning")
@@ -60,26 +56,6 @@ def html_files(runs):
     for run in runs.values():
         assert main(["export-html", str(run)]) == 0
     return {name: run / "animation.html" for name, run in runs.items()}
-
-
-@pytest.fixture(scope="module")
-def browser():
-    """Headless chromium driven by Playwright; skipped where it is absent unless CI is set."""
-    missing = None
-    if not os.access(CHROMIUM, os.X_OK):
-        missing = f"{CHROMIUM} not found (apt-get install -y chromium)"
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        missing = missing or "playwright is not installed (pip install '.[test]')"
-    if missing:
-        if os.environ.get("CI"):
-            pytest.fail(f"CI is set but the browser test cannot run: {missing}")
-        pytest.skip(missing)
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_FLAGS)
-        yield b
-        b.close()
 
 
 class Page:
@@ -314,3 +290,24 @@ def test_live_viewer_serves_the_moving_arm(browser, runs):
     assert all(r.startswith((viewer.url.split("/static")[0], "ws://127.0.0.1")) for r in page.requests)
     assert page.errors == []
     page.page.close()
+
+
+# -- finding chromium ----------------------------------------------------------------
+def test_chromium_is_found_from_the_variable_or_path(tmp_path, monkeypatch):
+    """FJDSC_CHROMIUM wins when executable and is reported when not; else PATH is searched in order."""
+    from conftest import find_chromium
+
+    fake = tmp_path / "chromium-browser"
+    fake.write_text("#!/bin/sh\n")
+    fake.chmod(0o755)
+    monkeypatch.setenv("PATH", str(tmp_path))
+    monkeypatch.delenv("FJDSC_CHROMIUM", raising=False)
+    assert find_chromium()[0] == str(fake)
+    monkeypatch.setenv("FJDSC_CHROMIUM", str(tmp_path / "nothing"))
+    found, why = find_chromium()
+    assert found is None and "FJDSC_CHROMIUM" in why
+    monkeypatch.setenv("FJDSC_CHROMIUM", str(fake))
+    assert find_chromium()[0] == str(fake)
+    fake.unlink()
+    monkeypatch.delenv("FJDSC_CHROMIUM")
+    assert find_chromium()[0] is None

@@ -11,26 +11,31 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from fjdsc.cli import EXIT_USER_ERROR, main
 from fjdsc.config import load_experiment
 from fjdsc.experiment import build, run
 from fjdsc.report import criteria as c
 from fjdsc.report.claims import CLAIMS, evaluate_claim
-from fjdsc.report.content import PAPER_FIGURES, SECTION_KEYS
+from fjdsc.report.content import PAPER_AUTHORS, PAPER_FIGURES, PAPER_TITLE, SECTION_KEYS, paper_citation
 from fjdsc.report.criteria import Evidence, Verdict
-from fjdsc.report.document import Document, Paragraph, Section
+from fjdsc.report.document import BulletList, Document, Paragraph, Section, Table
 from fjdsc.report.parameters import agrees_with_print, parameter_table
-from fjdsc.report.provenance import deterministic_metrics
+from fjdsc.report.provenance import PACKAGE_DIR, deterministic_metrics, shown_path
 from fjdsc.report.records import RunRecord, count_law_calls
-from fjdsc.report.render import render_html
+from fjdsc.report.render import render_html, render_markdown
 from fjdsc.report.reproduce import paper_configs, run_experiments
 from fjdsc.resources import configs_dir
 from fjdsc.result import Result, SolverStats, compute_metrics
 
 SHORT = 0.3  # [s] simulated per run
 SIGNAL_FIGURES = ("torque_baseline", "torque_start", "theta_hat_baseline", "theta_error", "lyapunov")
-REPORT_DIR = Path(__file__).resolve().parents[1] / "fjdsc" / "report"
+ROOT = Path(__file__).resolve().parents[1]
+REPORT_DIR = ROOT / "fjdsc" / "report"
+#: Keys every CITATION.cff must have (Citation File Format 1.2.0), and every entry of its references.
+CFF_KEYS = ("cff-version", "message", "title", "authors")
+CFF_REFERENCE_KEYS = ("type", "title", "authors")
 
 
 @pytest.fixture(scope="module")
@@ -125,11 +130,86 @@ def test_reproducibility_section_records_command_versions_and_digests(short_repo
     """The command, versions of fjdsc/numpy/scipy/pin/python and each config's SHA-256 are recorded."""
     out, _ = short_report
     md = _section((out / "report.md").read_text(encoding="utf-8"), "reproducibility")
-    assert f"fjdsc reproduce --out {out} --duration {SHORT:g}" in md
+    assert f"fjdsc reproduce --out <report folder> --duration {SHORT:g}" in md
     for package in ("python", "fjdsc", "numpy", "scipy", "pin"):
         assert f"| {package} |" in md
     for config in (configs_dir() / "paper").glob("*.yaml"):
         assert hashlib.sha256(config.read_bytes()).hexdigest() in md
+
+
+#: Width of the browser window the report must fit [px].
+WINDOW_PX = 1000
+
+
+def _scroll_width(browser, page_file: Path) -> int:
+    """document.documentElement.scrollWidth of a page in a WINDOW_PX-wide chromium window [px]."""
+    page = browser.new_page(viewport={"width": WINDOW_PX, "height": 800})
+    try:
+        page.goto(page_file.resolve().as_uri())
+        return int(page.evaluate("document.documentElement.scrollWidth"))
+    finally:
+        page.close()
+
+
+def test_html_fits_a_1000_px_window(short_report, browser, tmp_path):
+    """report.html, and a page of unbroken 400-character tokens in text, lists, tables and code, need no
+    horizontal scrolling in a 1000-px-wide chromium window."""
+    out, _ = short_report
+    assert _scroll_width(browser, out / "report.html") <= WINDOW_PX
+    token = "a1b2c3d4" * 50
+    section = Section("s", "S " + token)
+    section.add(
+        Paragraph(f"{token} `{token}` **{token}**"),
+        BulletList((token, f"`/{token}/{token}.yaml`")),
+        Table(("run", "config", "digest") * 3, ((token, f"`{token}`", token) * 3,), token),
+    )
+    page = tmp_path / "wide.html"
+    page.write_text(render_html(Document("t", [section])), encoding="utf-8")
+    assert _scroll_width(browser, page) <= WINDOW_PX
+
+
+def test_report_prints_no_absolute_local_path(short_report):
+    """Neither report.md nor report.html names the output folder, fjdsc's folder or the home folder absolutely."""
+    out, _ = short_report
+    local = {str(out.absolute()), str(out.resolve()), str(PACKAGE_DIR), str(PACKAGE_DIR.parent), str(Path.home())}
+    for name in ("report.md", "report.html"):
+        text = (out / name).read_text(encoding="utf-8")
+        for path in local - {"/"}:
+            assert path not in text, (name, path)
+    md = (out / "report.md").read_text(encoding="utf-8")
+    assert "`<fjdsc checkout>/configs/paper/baseline.yaml`" in md or "`fjdsc/bundled/configs/paper/baseline.yaml`" in md
+
+
+def test_shown_path_is_relative_or_names_its_root(tmp_path):
+    """Paths in the report folder are relative; the package's, site-packages' and others' are never absolute."""
+    import sysconfig
+
+    assert shown_path(tmp_path / "baseline" / "config.yaml", tmp_path) == "baseline/config.yaml"
+    assert shown_path(tmp_path, tmp_path) == "<report folder>"
+    assert shown_path(PACKAGE_DIR / "bundled" / "x.urdf", tmp_path) == "fjdsc/bundled/x.urdf"
+    site = Path(sysconfig.get_paths()["purelib"])
+    if not PACKAGE_DIR.is_relative_to(site):
+        assert shown_path(site / "cmeel.prefix" / "a.urdf", tmp_path) == "<site-packages>/cmeel.prefix/a.urdf"
+    assert shown_path("/nowhere/robots/arm.urdf", tmp_path) == "<elsewhere>/arm.urdf"
+
+
+def test_report_cites_the_paper_as_citation_cff_does(short_report):
+    """CITATION.cff has the keys CFF 1.2.0 requires, its paper entry is the report's, and the report cites it."""
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text(encoding="utf-8"))
+    for key in CFF_KEYS:
+        assert cff.get(key), key
+    assert cff["cff-version"] == "1.2.0"
+    pyproject = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+    assert f'version = "{cff["version"]}"' in pyproject and f'license = {{ text = "{cff["license"]}" }}' in pyproject
+    assert (ROOT / "LICENSE").read_text(encoding="utf-8").startswith("BSD 3-Clause License")
+    for ref in cff["references"]:
+        for key in CFF_REFERENCE_KEYS:
+            assert ref.get(key), key
+    paper = next(ref for ref in cff["references"] if ref["title"] == PAPER_TITLE)
+    assert [(a["given-names"], a["family-names"]) for a in paper["authors"]] == list(PAPER_AUTHORS)
+    out, _ = short_report
+    for name in ("report.md", "report.html"):
+        assert paper_citation() in (out / name).read_text(encoding="utf-8"), name
 
 
 def test_two_runs_give_identical_metrics(short_report, tmp_path):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -13,7 +14,7 @@ from .claims import ClaimResult
 from .criteria import ConvergenceCheck, Verdict, per_link
 from .document import BulletList, Document, Paragraph, Section, Table
 from .parameters import initial_table, parameter_table
-from .provenance import SourceState, metrics_digest, sha256_file
+from .provenance import SourceState, metrics_digest, sha256_file, shown_command, shown_path
 from .records import RunRecord, peak_time, rms
 from .render import css_class
 from .signals import signals_section
@@ -22,6 +23,17 @@ from .signals import signals_section
 SECTION_KEYS = ("summary", "runs", "figures", "signals", "claims", "parameters", "reproducibility")
 #: Figure keys the paper's figures get.
 PAPER_FIGURES = ("fig2", "fig3", "fig4", "fig5")
+#: The paper's title, as its text gives it.
+PAPER_TITLE = "Adaptive dynamic surface control of a flexible-joint robot with parametric uncertainties"
+#: (given names, family name) of the five people the paper's "Contributors" section names, in its order.
+#: The paper's text gives no journal, year, volume, pages or DOI; CITATION.cff holds the same data.
+PAPER_AUTHORS = (("Chenggang", "Li"), ("Wen", "Cui"), ("Dengdeng", "Yan"), ("Yan", "Wang"), ("Chunming", "Wang"))
+
+
+def paper_citation() -> str:
+    """The paper as a reference line: "Li, C., Cui, W., ... and Wang, C. “Title”"."""
+    names = [f"{family}, {given[0]}." for given, family in PAPER_AUTHORS]
+    return f"{', '.join(names[:-1])} and {names[-1]} “{PAPER_TITLE}”"
 
 
 @dataclass
@@ -51,10 +63,7 @@ class ReportInputs:
 
 def build_document(inp: ReportInputs) -> Document:
     """The whole report as a ``Document``."""
-    doc = Document(
-        "fjdsc reproduction of “Adaptive dynamic surface control of a flexible-joint robot with "
-        "parametric uncertainties”, section 4"
-    )
+    doc = Document(f"fjdsc reproduction of “{PAPER_TITLE}”, section 4")
     doc.sections = [
         _summary(inp),
         _runs(inp),
@@ -67,12 +76,23 @@ def build_document(inp: ReportInputs) -> Document:
     return doc
 
 
+def _report_dir(inp: ReportInputs) -> Path:
+    """The folder the report is written to: the one holding the run folders (else the working folder)."""
+    return next((r.run_dir.parent for r in inp.records if r.run_dir is not None), Path.cwd())
+
+
 def _by_name(inp: ReportInputs) -> dict[str, RunRecord]:
     return {r.name: r for r in inp.records}
 
 
 def _summary(inp: ReportInputs) -> Section:
     s = Section("summary", "Summary")
+    s.add(
+        Paragraph(
+            f"Paper: {paper_citation()} (authors as its Contributors section names them; the text fjdsc holds "
+            "gives no journal, year or DOI). The same reference is in fjdsc's `CITATION.cff`."
+        )
+    )
     counts = {v: sum(1 for cl in inp.claims if cl.verdict is v) for v in Verdict}
     s.add(
         Paragraph(
@@ -300,21 +320,24 @@ def _parameters(inp: ReportInputs) -> Section:
 
 def _reproducibility(inp: ReportInputs) -> Section:
     s = Section("reproducibility", "Reproducibility")
-    s.add(Paragraph(f"Command: `{inp.command}`"))
+    here = _report_dir(inp)
+    s.add(Paragraph(f"Command: `{shown_command(inp.command, here)}`"))
     s.add(Table(("package", "version"), tuple(inp.versions.items()), "Versions."))
     s.add(Paragraph(f"fjdsc source: {inp.source.describe()}."))
     rows = [
-        (r.name, str(r.config_path.name), sha256_file(r.config_path), metrics_digest(r.metrics)) for r in inp.records
+        (r.name, f"`{shown_path(r.config_path, here)}`", sha256_file(r.config_path), metrics_digest(r.metrics))
+        for r in inp.records
     ]
-    urdfs = sorted({str(r.setup.rigid.spec.urdf_path()) for r in inp.records})
+    urdfs = sorted({r.setup.rigid.spec.urdf_path() for r in inp.records})
     s.add(
         Table(
             ("run", "config", "SHA-256 of the config file", "SHA-256 of metrics.json without wall times"),
             tuple(rows),
-            "Inputs and results.",
+            "Inputs and results. Paths are relative to this report's folder, or to the folder holding the fjdsc "
+            "package (`fjdsc/...`), or name their root (`<fjdsc checkout>`, `<site-packages>`, `~`).",
         )
     )
-    s.add(Paragraph("Robot: " + "; ".join(f"`{u}` (SHA-256 {sha256_file(u)})" for u in urdfs) + "."))
+    s.add(Paragraph("Robot: " + "; ".join(f"`{shown_path(u, here)}` (SHA-256 {sha256_file(u)})" for u in urdfs) + "."))
     s.add(
         Paragraph(
             "Two runs of the same configs with the same versions on the same machine give identical metrics apart "
@@ -337,4 +360,12 @@ def _reproducibility(inp: ReportInputs) -> Section:
     return s
 
 
-__all__ = ["PAPER_FIGURES", "SECTION_KEYS", "ReportInputs", "build_document"]
+__all__ = [
+    "PAPER_AUTHORS",
+    "PAPER_FIGURES",
+    "PAPER_TITLE",
+    "SECTION_KEYS",
+    "ReportInputs",
+    "build_document",
+    "paper_citation",
+]

@@ -6,9 +6,14 @@ import hashlib
 import importlib.metadata
 import json
 import platform
+import site
 import subprocess
+import sysconfig
 from dataclasses import dataclass
 from pathlib import Path
+
+#: The fjdsc package folder (``.../fjdsc``).
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
 #: Distributions whose versions decide the numbers.
 PACKAGES = ("fjdsc", "numpy", "scipy", "pin", "matplotlib", "pyyaml")
@@ -67,10 +72,65 @@ class SourceState:
         return self.commit + (" with uncommitted changes" if self.modified else "")
 
 
+def checkout_root() -> Path | None:
+    """The fjdsc checkout fjdsc is imported from, or None for an installed package."""
+    root = PACKAGE_DIR.parent
+    return root if (root / "pyproject.toml").is_file() else None
+
+
+def shown_path(path: str | Path, report_dir: str | Path) -> str:
+    """A path as the report prints it: relative, never an absolute path of this machine.
+
+    Relative to the report folder (``baseline/config.yaml``); else to the folder holding the
+    fjdsc package (``fjdsc/bundled/urdf/two_link_fj.urdf``); else under a named root:
+    ``<fjdsc checkout>/urdf/...``, ``<site-packages>/cmeel.prefix/...``, ``~/...``; else
+    ``<elsewhere>/`` and the file name (the report gives each input's SHA-256 beside it).
+
+    Args:
+        path: the file or folder.
+        report_dir: the folder the report is written to.
+    """
+    p = Path(path).absolute()
+    report_dir = Path(report_dir).absolute()
+    if p == report_dir:
+        return "<report folder>"
+    checkout = checkout_root()
+    roots: list[tuple[Path, str]] = [(report_dir, ""), (PACKAGE_DIR, "fjdsc")]
+    roots += [(checkout, "<fjdsc checkout>")] if checkout is not None else []
+    roots += [(Path(d), "<site-packages>") for d in _site_dirs()]
+    roots.append((Path.home(), "~"))
+    for root, label in roots:
+        rel = _relative(p, root)
+        if rel is not None:
+            return f"{label}/{rel}" if label else rel
+    return f"<elsewhere>/{p.name}"
+
+
+def _relative(path: Path, root: Path) -> str | None:
+    """path relative to root as a POSIX string (as given or with symlinks resolved), or None if outside."""
+    for p, r in ((path.absolute(), root.absolute()), (path.resolve(), root.resolve())):
+        if p.is_relative_to(r):
+            return p.relative_to(r).as_posix()
+    return None
+
+
+def shown_command(command: str, report_dir: str | Path) -> str:
+    """A command line with each absolute path in it shown by ``shown_path``."""
+    return " ".join(shown_path(w, report_dir) if Path(w).is_absolute() else w for w in command.split(" "))
+
+
+def _site_dirs() -> list[str]:
+    """Every site-packages folder of this Python (system, user, virtual environment)."""
+    dirs = {sysconfig.get_paths()[k] for k in ("purelib", "platlib")}
+    dirs.update(getattr(site, "getsitepackages", list)())
+    dirs.add(site.getusersitepackages())
+    return sorted(dirs, key=len, reverse=True)
+
+
 def source_state() -> SourceState:
     """Read (never change) the git state of the folder fjdsc is imported from."""
-    root = Path(__file__).resolve().parents[2]
-    if not (root / "pyproject.toml").is_file():  # an installed package, not a checkout
+    root = checkout_root()
+    if root is None:  # an installed package, not a checkout
         return SourceState("", False)
     try:
         commit = subprocess.run(

@@ -14,17 +14,23 @@ from .document import BulletList, Document, Figure, Paragraph, Section, Table
 
 _CODE = re.compile(r"`([^`]+)`")
 _BOLD = re.compile(r"\*\*([^*]+)\*\*")
+#: A run of this many characters without a space (a hash, a path) may break anywhere; shorter words never do.
+LONG_TOKEN = 24
+_LONG = re.compile(rf"\S{{{LONG_TOKEN},}}")
+_TAG = re.compile(r"(<[^>]*>)")
 
 _CSS = """
 body { font-family: system-ui, -apple-system, "Segoe UI", sans-serif; max-width: 1180px; margin: 2em auto;
-       padding: 0 1em; color: #1d1d1f; line-height: 1.45; }
+       padding: 0 1em; color: #1d1d1f; line-height: 1.45; overflow-wrap: break-word; }
 h1 { font-size: 1.7em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
-table { border-collapse: collapse; margin: .6em 0 1.4em; font-size: .86em; }
+table { border-collapse: collapse; margin: .6em 0 1.4em; font-size: .86em; max-width: 100%; }
 th, td { border: 1px solid #c8c8c8; padding: .3em .5em; vertical-align: top; text-align: left; }
+.long { overflow-wrap: anywhere; word-break: break-all; }
 th { background: #f0f0f2; }
 caption { caption-side: top; text-align: left; font-style: italic; padding-bottom: .3em; }
 code { background: #f3f3f5; padding: 0 .25em; border-radius: 3px; font-size: .92em; }
-figure { margin: 1.2em 0 2em; } figure img { max-width: 100%; border: 1px solid #ddd; }
+pre { white-space: pre-wrap; overflow-wrap: anywhere; }
+figure { margin: 1.2em 0 2em; } img { max-width: 100%; height: auto; } figure img { border: 1px solid #ddd; }
 figcaption { font-size: .9em; color: #444; } nav ol { columns: 2; }
 td.holds, td.ok { background: #e3f5e1; } td.does-not-hold, td.bad { background: #fbe3e1; }
 td.cannot-be-checked { background: #eeeeee; }
@@ -77,10 +83,13 @@ def render_markdown(doc: Document, figure_dir: str = "figures") -> str:
 
 # -- HTML -----------------------------------------------------------------------
 def inline_html(text: str) -> str:
-    """Escape text and turn ```code``` and ``**bold**`` into HTML."""
+    """Escape text and turn ```code``` and ``**bold**`` into HTML; long tokens may wrap anywhere."""
     out = html.escape(text, quote=False)
     out = _CODE.sub(r"<code>\1</code>", out)
-    return _BOLD.sub(r"<strong>\1</strong>", out)
+    out = _BOLD.sub(r"<strong>\1</strong>", out)
+    parts = _TAG.split(out)  # text and tags alternate; only text is wrapped
+    parts[::2] = [_LONG.sub(lambda m: f'<span class="long">{m.group(0)}</span>', t) for t in parts[::2]]
+    return "".join(parts)
 
 
 def _html_table(t: Table) -> str:

@@ -228,7 +228,7 @@ def _paper_figures(inp: ReportInputs) -> Section:
     initial = [runs[n] for n in c.INITIAL_RUNS if n in runs]
     if len(initial) == len(c.INITIAL_RUNS):
         labels = [
-            (r, "$e_{{{j}}}$, θ̂(0) = " + f"{100 * (r.setup.experiment.theta_hat0.fraction or 0):g} % of nominal")
+            (r, "$e_j$, θ̂(0) = " + f"{100 * (r.setup.experiment.theta_hat0.fraction or 0):g} % of nominal")
             for r in initial
         ]
         s.add(
@@ -246,16 +246,16 @@ def _paper_figures(inp: ReportInputs) -> Section:
             "fig4",
             c.VARYING_GAINS,
             "Figure 4: errors with original and sin(t)-modulated Γ, η",
-            "$e_{{{j}}}$: original Γ, η",
-            "$e_{{{jj}}}$: Γ, η × sin(t)",
+            "$e_j$: original Γ, η",
+            "$e_{jj}$: Γ, η × sin(t)",
             "e1, e2 with the original adaptation gains; e11, e22 with Γ_i = 5e-5 sin(t), η_i = 5e-4 sin(t).",
         ),
         (
             "fig5",
             c.DISTURBANCE,
             "Figure 5: errors without and with joint disturbances",
-            "$e_{{{j}}}$: no disturbance",
-            "$e_{{{jj}}}$: with disturbance",
+            "$e_j$: no disturbance",
+            "$e_{jj}$: with disturbance",
             "e1, e2 without; e11, e22 with the link-side disturbances 50 sin(2πt) and 35 sin(4πt) N·m.",
         ),
     ):

@@ -81,10 +81,11 @@ def checkout_root() -> Path | None:
 def shown_path(path: str | Path, report_dir: str | Path) -> str:
     """A path as the report prints it: relative, never an absolute path of this machine.
 
-    Relative to the report folder (``baseline/config.yaml``); else to the folder holding the
-    fjdsc package (``fjdsc/bundled/urdf/two_link_fj.urdf``); else under a named root:
-    ``<fjdsc checkout>/urdf/...``, ``<site-packages>/cmeel.prefix/...``, ``~/...``; else
-    ``<elsewhere>/`` and the file name (the report gives each input's SHA-256 beside it).
+    Inside the fjdsc package: from the package's name (``fjdsc/bundled/urdf/two_link_fj.urdf``);
+    in a site-packages folder: ``<site-packages>/cmeel.prefix/...``; in the report folder:
+    relative to it (``baseline/config.yaml``); else under a named root (``<fjdsc checkout>/urdf/...``,
+    ``~/...``); else ``<elsewhere>/`` and the file name (the report gives each input's SHA-256
+    beside it).
 
     Args:
         path: the file or folder.
@@ -95,9 +96,11 @@ def shown_path(path: str | Path, report_dir: str | Path) -> str:
     if p == report_dir:
         return "<report folder>"
     checkout = checkout_root()
-    roots: list[tuple[Path, str]] = [(report_dir, ""), (PACKAGE_DIR, "fjdsc")]
-    roots += [(checkout, "<fjdsc checkout>")] if checkout is not None else []
+    # the package and site-packages first: a report folder may hold a virtual environment
+    roots: list[tuple[Path, str]] = [(PACKAGE_DIR, "fjdsc")]
     roots += [(Path(d), "<site-packages>") for d in _site_dirs()]
+    roots.append((report_dir, ""))
+    roots += [(checkout, "<fjdsc checkout>")] if checkout is not None else []
     roots.append((Path.home(), "~"))
     for root, label in roots:
         rel = _relative(p, root)

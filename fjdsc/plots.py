@@ -75,7 +75,12 @@ def heading(fig, title: str, legend_from=None, ncol: int = 4) -> None:
 
 
 def steady_window(t: np.ndarray, window: float = STEADY_WINDOW_S) -> tuple[np.ndarray, str]:
-    """Mask of the steady window (the last ``window`` s, or the second half of a run shorter than 2 windows), and its name."""
+    """Mask of the steady window and its name: the last ``window`` s, or the second half of a shorter run.
+
+    Args:
+        t: sample times [s].
+        window: length of the window [s]; runs shorter than two windows get their second half.
+    """
     span = float(t[-1] - t[0]) if len(t) else 0.0
     if span >= 2 * window:
         return t >= t[-1] - window, f"last {window:g} s"

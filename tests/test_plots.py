@@ -127,7 +127,7 @@ def synthetic_result(n: int = 2, duration: float = 5.0) -> Result:
 
 @pytest.mark.parametrize("n", [2, 6])
 def test_run_plots_hide_no_data_and_fill_the_steady_window(n, tmp_path, drawn):
-    """tracking.png, error.png and torque.png: no legend or note over a curve; steady errors span ≥ 50 % of their axis."""
+    """tracking.png, error.png, torque.png: nothing over a curve; steady errors span ≥ 50 % of their axis."""
     paths = plots.plot_run(synthetic_result(n), tmp_path, title="synthetic")
     assert [p.name for p in paths] == ["tracking.png", "error.png", "torque.png"]
     assert all(p.read_bytes().startswith(b"\x89PNG") for p in paths)

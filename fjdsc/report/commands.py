@@ -22,7 +22,7 @@ def register(subparsers) -> None:
         description="Run the paper's experiments, remake its figures, check its claims and write "
         "report.md and a self-contained report.html.",
     )
-    p.add_argument("--out", default=str(DEFAULT_OUT), help=f"output folder (default: {DEFAULT_OUT})")
+    p.add_argument("-o", "--out", default=str(DEFAULT_OUT), help=f"output folder (default: {DEFAULT_OUT})")
     p.add_argument("--duration", type=float, help="override every config's simulation.duration [s] (shortened runs)")
     p.set_defaults(func=cmd_reproduce)
 

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from .errors import FjdscError
@@ -23,9 +25,12 @@ COMMAND_MODULES: tuple[str, ...] = ("fjdsc.viewer.commands", "fjdsc.report.comma
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from contextlib import ExitStack
+
     from .config import load_experiment, merge_overrides, parse_assignment
     from .experiment import build, run
-    from .run_files import check_replaceable, write_run
+    from .run_files import write_run
+    from .run_folder import check_run_name, prepare_output
 
     overrides: dict = {}
     for assignment in args.set or ():
@@ -34,33 +39,38 @@ def cmd_run(args: argparse.Namespace) -> int:
         merge_overrides(overrides, {"simulation": {"duration": args.duration}})
     # Check every config before running any, so a typo in the last one costs nothing.
     experiments = [load_experiment(config, overrides) for config in args.config]
+    for config, exp in zip(args.config, experiments):
+        check_run_name(exp.name, source=str(config))
     names = [exp.name for exp in experiments]
     if len(set(names)) != len(names):
         raise FjdscError(f"experiment names must differ to share an output folder, got {names}")
-    setups = [build(exp) for exp in experiments]
-    outs = [_run_folder(args.out, exp.name, len(setups)) for exp in experiments]
-    for out in outs:
-        check_replaceable(out)
     status = 0
-    for setup, out in zip(setups, outs):
-        exp = setup.experiment
-        result, metrics = run(setup, terminal_progress(exp.name))
-        write_run(out, setup, result, metrics, plots=not args.no_plots)
-        err = ", ".join(f"{v:.4g}" for v in metrics["max_abs_error"])
-        steady = ", ".join(f"{v:.4g}" for v in metrics["steady_max_abs_error"])
-        print(f"{exp.name}: max |e| = [{err}] rad, last-second max |e| = [{steady}] rad, "
-              f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated -> {out}")
-        if args.html:
-            from .viewer.html import export_html
+    with ExitStack() as folders_held:
+        # Every output folder checked and locked before any building or simulating (fjdsc.run_folder).
+        folders = [folders_held.enter_context(prepare_output(_run_folder(args.out, exp.name, len(experiments))))
+                   for exp in experiments]
+        setups = [build(exp) for exp in experiments]
+        for setup, folder in zip(setups, folders):
+            exp = setup.experiment
+            result, metrics = run(setup, terminal_progress(exp.name))
+            out = write_run(folder, setup, result, metrics, plots=not args.no_plots)
+            err = ", ".join(f"{v:.4g}" for v in metrics["max_abs_error"])
+            steady = ", ".join(f"{v:.4g}" for v in metrics["steady_max_abs_error"])
+            if folder.existed:
+                print(f"replaced the earlier run in {out}")
+            print(f"{exp.name}: max |e| = [{err}] rad, last-second max |e| = [{steady}] rad, "
+                  f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated -> {out}")
+            if args.html:
+                from .viewer.html import export_html
 
-            print(f"animation: {export_html(out)}")
-        if result.diverged:
-            print(f"fjdsc: {exp.name} diverged: {result.message}; partial results kept in {out}", file=sys.stderr)
-            status = EXIT_DIVERGED
-        if args.view:
-            from .viewer.live import view_run
+                print(f"animation: {export_html(out)}")
+            if result.diverged:
+                print(f"fjdsc: {exp.name} diverged: {result.message}; partial results kept in {out}", file=sys.stderr)
+                status = EXIT_DIVERGED
+    for folder in folders if args.view else ():
+        from .viewer.live import view_run
 
-            view_run(out)
+        view_run(folder.target)
     return status
 
 
@@ -115,7 +125,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _terminate(signum, frame) -> None:
+    """SIGTERM is handled as Ctrl-C: the same clean-up runs (run folders stay whole)."""
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _terminate)
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -10,17 +10,16 @@ j = 1..n a column ``<quantity>_<j>``: ``q_d``, ``q``, ``dq``, ``q_m``, ``dq_m``
 from __future__ import annotations
 
 import json
-import shutil
-import tempfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from .errors import FjdscError
+from .errors import RunFolderError, quoted
 from .resources import urdf_dir
 from .result import Result
+from .run_folder import OutputFolder, prepare_output
 
 JOINT_SERIES = ("q_d", "q", "dq", "q_m", "dq_m", "u", "e", "spring_torque", "tau_ext")
 
@@ -72,44 +71,44 @@ def resolved_config(setup) -> dict:
     return raw
 
 
-def check_replaceable(out_dir: Path) -> None:
-    """Refuse an output folder that holds something other than an earlier run (it would be replaced).
+def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict, plots: bool = True) -> Path:
+    """Write a run into a folder, replacing an earlier fjdsc run there, all at once.
 
-    Raises:
-        FjdscError: out_dir is a file, or a non-empty folder without a ``metrics.json``.
-    """
-    if out_dir.exists() and not out_dir.is_dir():
-        raise FjdscError(f"output folder {out_dir} is a file; choose another --out")
-    if out_dir.is_dir() and any(out_dir.iterdir()) and not (out_dir / "metrics.json").is_file():
-        raise FjdscError(f"output folder {out_dir} holds files that are not an fjdsc run; choose another --out")
+    The files are written into a temporary sibling and swapped in by rename (see ``fjdsc.run_folder``):
+    an interrupt leaves the earlier run or the new one, never neither.
 
-
-def write_run(out_dir: Path, setup, result: Result, metrics: dict, plots: bool = True) -> Path:
-    """Write a run into out_dir, replacing an earlier run there, all at once (no partial folder is left).
+    Args:
+        out_dir: the run folder, or one already prepared by ``prepare_output`` (then it stays locked).
+        setup, result, metrics: the run.
+        plots: also draw the PNG plots.
 
     Returns:
-        out_dir.
+        The run folder.
+
+    Raises:
+        RunFolderError: the folder cannot be written or holds files fjdsc did not write.
     """
-    out_dir = Path(out_dir)
-    check_replaceable(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
+    if not isinstance(out_dir, OutputFolder):
+        with prepare_output(out_dir) as folder:
+            return write_run(folder, setup, result, metrics, plots)
+    folder = out_dir
     try:
+        tmp = folder.new_dir()
         names, table = timeseries_columns(result, setup.base.count)
         np.savetxt(tmp / "timeseries.csv", table, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-        (tmp / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-        (tmp / "config.yaml").write_text(yaml.safe_dump(_plain(resolved_config(setup)), sort_keys=False))
+        (tmp / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n", encoding="utf-8")
+        (tmp / "config.yaml").write_text(yaml.safe_dump(_plain(resolved_config(setup)), sort_keys=False),
+                                         encoding="utf-8")
         if plots:
             from .plots import plot_run  # matplotlib only when plots are wanted
 
             plot_run(result, tmp, title=setup.experiment.name)
-        if out_dir.exists():
-            shutil.rmtree(out_dir)
-        tmp.rename(out_dir)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return out_dir
+        return folder.commit()
+    except OSError as e:
+        raise RunFolderError(f"cannot write run folder {folder.target}: {e.strerror or e}",
+                             path=str(folder.target)) from e
+    finally:
+        folder.discard()
 
 
 def _plain(value):
@@ -151,25 +150,90 @@ class RunData:
 
 
 def read_run(path: str | Path) -> RunData:
-    """Read a run folder written by ``write_run``.
+    """Read a run folder written by ``write_run``, checking each file.
 
     Raises:
-        FjdscError: the folder or one of its files is missing or unreadable.
+        RunFolderError: the folder or one of its files is missing, not UTF-8, or not what fjdsc writes
+            (naming the file and what is wrong in it).
     """
     path = Path(path)
     if not path.is_dir():
-        raise FjdscError(f"run folder not found: {path}")
+        raise RunFolderError(f"run folder not found: {path}", path=str(path))
     files = {name: path / name for name in ("timeseries.csv", "metrics.json", "config.yaml")}
     for name, f in files.items():
         if not f.is_file():
-            raise FjdscError(f"{path} has no {name}: not a run folder written by 'fjdsc run'")
-    try:
-        header = files["timeseries.csv"].open().readline().strip().split(",")
-        table = np.loadtxt(files["timeseries.csv"], delimiter=",", skiprows=1, ndmin=2)
-        metrics = json.loads(files["metrics.json"].read_text())
-        config = yaml.safe_load(files["config.yaml"].read_text())
-    except (ValueError, json.JSONDecodeError, yaml.YAMLError) as e:
-        raise FjdscError(f"{path}: unreadable run files: {e}") from e
-    if table.shape[1] != len(header):
-        raise FjdscError(f"{files['timeseries.csv']}: {table.shape[1]} columns for {len(header)} names")
+            raise RunFolderError(f"{path} has no {name}: not a run folder written by 'fjdsc run'", path=str(f))
+    metrics = _read_metrics(files["metrics.json"])
+    config = _read_mapping(files["config.yaml"])
+    header, table = read_table(files["timeseries.csv"])
     return RunData(path, config, metrics, {name: table[:, i] for i, name in enumerate(header)})
+
+
+def _text(file: Path) -> str:
+    try:
+        return file.read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise RunFolderError(f"{file}: not UTF-8 text (byte {e.start}); not a file fjdsc wrote",
+                             path=str(file)) from e
+    except OSError as e:
+        raise RunFolderError(f"{file}: cannot be read: {e.strerror or e}", path=str(file)) from e
+
+
+def _read_mapping(file: Path) -> dict:
+    """metrics.json (JSON) or config.yaml (YAML) as a mapping, or an error naming the file."""
+    is_json = file.suffix == ".json"
+    try:
+        data = json.loads(_text(file)) if is_json else yaml.safe_load(_text(file))
+    except (json.JSONDecodeError, yaml.YAMLError) as e:
+        detail = f"{e.msg} at line {e.lineno}" if is_json else str(e).splitlines()[0]
+        raise RunFolderError(f"{file}: not {'JSON' if is_json else 'YAML'} ({detail})", path=str(file)) from e
+    if not isinstance(data, dict):
+        raise RunFolderError(f"{file}: expected a {'JSON object' if is_json else 'mapping of config sections'}, "
+                             f"got {type(data).__name__}", path=str(file))
+    return data
+
+
+def _read_metrics(file: Path) -> dict:
+    metrics = _read_mapping(file)
+    names = metrics.get("joint_names")
+    if not (isinstance(names, list) and names and all(isinstance(n, str) for n in names)):
+        raise RunFolderError(f"{file}: key joint_names: expected a list of joint names, got {quoted(names)}",
+                             path=str(file))
+    return metrics
+
+
+def read_table(file: Path) -> tuple[list[str], np.ndarray]:
+    """The header and the rows of timeseries.csv, every row as long as the header and numeric.
+
+    Raises:
+        RunFolderError: naming the file, and the line and column of the first bad cell.
+    """
+    text = _text(file)
+    lines = text.splitlines()
+    header = lines[0].strip().split(",") if lines else []
+    if not header or header[0] != "t" or len(set(header)) != len(header):
+        raise RunFolderError(f"{file}: line 1: expected a header of unique column names starting with t",
+                             path=str(file))
+    if len(lines) < 2:
+        raise RunFolderError(f"{file}: no rows after the header (truncated?)", path=str(file))
+    if not text.endswith("\n"):
+        raise RunFolderError(f"{file}: line {len(lines)}: cut short (no end of line): the file is truncated",
+                             path=str(file))
+    try:
+        table = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+    except ValueError:
+        table = None
+    if table is None or table.shape[1] != len(header):
+        for number, line in enumerate(lines[1:], start=2):  # find the first bad row to name it
+            cells = line.split(",")
+            if len(cells) != len(header):
+                raise RunFolderError(f"{file}: line {number}: {len(cells)} cells for {len(header)} columns",
+                                     path=str(file))
+            for name, cell in zip(header, cells):
+                try:
+                    float(cell)
+                except ValueError:
+                    raise RunFolderError(f"{file}: line {number}, column {name}: not a number: {quoted(cell)}",
+                                         path=str(file)) from None
+        raise RunFolderError(f"{file}: unreadable table", path=str(file))
+    return header, table

@@ -137,7 +137,7 @@ def test_out_folder_with_other_files_is_refused(tmp_path, capsys):
     keep = tmp_path / "notes.txt"
     keep.write_text("mine")
     assert main(["run", "paper/baseline", "--out", str(tmp_path), "--duration", "0.05"]) == 2
-    assert "not an fjdsc run" in capsys.readouterr().err
+    assert "1 file fjdsc did not write: 'notes.txt'" in capsys.readouterr().err
     assert keep.read_text() == "mine" and [p.name for p in tmp_path.iterdir()] == ["notes.txt"]
 
 

@@ -13,14 +13,13 @@ from __future__ import annotations
 import base64
 import html as html_text
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
 from ..errors import ViewerError
+from ..run_folder import record_files, write_file_atomic
 from .scene import ROOT, ArmScene, load_scene
 
 #: Seconds [s, wall time] the last frame is held before the animation starts again.
@@ -217,15 +216,9 @@ def export_html(
     page = html_document(scene, commands, speed)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", dir=out.parent)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(page)
-            os.chmod(tmp, 0o644)  # mkstemp makes it private; the animation is meant to be shared
-            os.replace(tmp, out)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        write_file_atomic(out, page)
+        if out.parent.resolve() == Path(run_dir).resolve():
+            record_files(out.parent, [out.name])  # the run folder's marker: fjdsc wrote this file too
     except OSError as e:
         raise ViewerError(f"cannot write {out}: {e.strerror or e}") from e
     return out

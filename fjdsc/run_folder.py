@@ -1,0 +1,379 @@
+"""Output folders that cannot lose a user's data: a marker, a lock, checks before any work, an atomic swap.
+
+fjdsc writes a marker file, ``.fjdsc-run``, in every folder it writes: a small
+JSON object with the fjdsc version, the format number and the names of the
+files it wrote there. It replaces only a folder that carries its marker and
+holds no file missing from the marker's list; any other non-empty folder is
+refused with a :class:`RunFolderError` naming what is in the way.
+
+A run is written into a temporary sibling ``.<name>.new-XXXX``, then the old
+folder is renamed aside to ``.<name>.old-XXXX``, the new one renamed into
+place (signals held back between the two renames) and the old one removed.
+An interrupt at any point leaves the old run or the new one complete in place.
+
+While a folder is being prepared, written and swapped, fjdsc holds an
+exclusive ``fcntl.flock`` on ``.<name>.lock`` beside it: a second run into the
+same folder is refused at once. Temporary siblings that a killed process left
+are removed (or, when the folder itself is gone, its aside copy restored)
+the next time the lock is taken.
+
+Test hooks: the environment variables ``FJDSC_TEST_PAUSE_BEFORE_SWAP`` and
+``FJDSC_TEST_PAUSE_IN_SWAP`` (seconds) make the swap sleep just before it
+starts, and between its two renames, so that a test can interrupt it there.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import json
+import os
+import shutil
+import signal
+import tempfile
+import time
+from collections.abc import Iterable
+from pathlib import Path
+
+from .errors import ConfigError, RunFolderError, quoted
+
+#: The marker file's name and the format number it records.
+MARKER = ".fjdsc-run"
+MARKER_FORMAT = 1
+#: Longest experiment name (it becomes a folder name).
+MAX_NAME_LENGTH = 100
+_SWAP_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+
+
+def check_run_name(name: object, *, source: str | None = None) -> str:
+    """Refuse an experiment name that is not a plain folder name (it must not lead out of --out).
+
+    Args:
+        name: the experiment's ``name``.
+        source: the config file it came from, for the message.
+
+    Returns:
+        name, unchanged.
+
+    Raises:
+        ConfigError: (key ``name``) not a string, empty, ``.``/``..``, starting with ``.``, holding ``/``,
+            ``\\`` or a control character, or longer than ``MAX_NAME_LENGTH``.
+    """
+    expected = f"a plain folder name (letters, digits, '-', '_'; at most {MAX_NAME_LENGTH} characters)"
+    problem = None
+    if not isinstance(name, str):
+        problem = f"expected {expected}, got {type(name).__name__} {quoted(name)}"
+    elif not name.strip():
+        problem = "the name is empty"
+    elif "/" in name or "\\" in name:
+        problem = "the name holds a path separator"
+    elif name.startswith("."):
+        problem = "the name starts with '.'"
+    elif len(name) > MAX_NAME_LENGTH:
+        problem = f"the name has {len(name)} characters"
+    elif any(ord(c) < 32 or ord(c) == 127 for c in name):
+        problem = "the name holds a control character"
+    if problem is not None:
+        raise ConfigError(f"{problem}; expected {expected}" if isinstance(name, str) else problem,
+                          source=source, key="name", expected=expected, got=quoted(name))
+    return name
+
+
+def read_marker(folder: Path) -> dict | None:
+    """The marker of a folder fjdsc wrote, or None when it has none (or an unreadable one)."""
+    try:
+        data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or not isinstance(data.get("files"), list):
+        return None
+    return data
+
+
+def write_marker(folder: Path, files: Iterable[str], kind: str = "run") -> None:
+    """Write (atomically) the marker that says fjdsc wrote ``files`` in ``folder``."""
+    from importlib import import_module
+
+    data = {"fjdsc": getattr(import_module("fjdsc"), "__version__", "unknown"), "format": MARKER_FORMAT,
+            "kind": kind, "files": sorted(set(files) - {MARKER})}
+    write_file_atomic(folder / MARKER, json.dumps(data, indent=2) + "\n")
+
+
+def record_files(folder: Path, names: Iterable[str]) -> None:
+    """Add files fjdsc wrote later (``animation.html``) to a folder's marker; nothing when it has none."""
+    marker = read_marker(folder)
+    if marker is not None:
+        write_marker(folder, [*marker["files"], *names], marker.get("kind", "run"))
+
+
+def write_file_atomic(path: Path, data: str | bytes) -> Path:
+    """Write a file by writing a temporary sibling and renaming it over ``path`` (never half a file).
+
+    Raises:
+        OSError: the folder is not writable.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data.encode("utf-8") if isinstance(data, str) else data)
+        os.chmod(tmp, 0o644)  # mkstemp makes it private; fjdsc's outputs are meant to be shared
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def foreign_entries(folder: Path) -> list[str]:
+    """Names in ``folder`` that fjdsc did not write (all of them when it has no marker)."""
+    marker = read_marker(folder)
+    mine = set(marker["files"]) | {MARKER} if marker is not None else set()
+    return sorted(p.name for p in folder.iterdir() if p.name not in mine)
+
+
+def _describe(names: list[str], limit: int = 5) -> str:
+    shown = ", ".join(quoted(n, 40) for n in names[:limit]) + (", ..." if len(names) > limit else "")
+    return f"{len(names)} file{'s' if len(names) != 1 else ''} fjdsc did not write: {shown}"
+
+
+def _forbidden(target: Path) -> str | None:
+    """Why a folder must never be replaced (it is /, the home folder, or the working folder or above)."""
+    real = target.resolve()
+    cwd = Path.cwd().resolve()
+    if real == Path(real.anchor):
+        return "is the root folder"
+    if real == Path.home().resolve():
+        return "is the home folder"
+    if real == cwd or real in cwd.parents:
+        return "is the working folder or holds it"
+    return None
+
+
+def check_path(target: Path, label: str = "output folder") -> None:
+    """Refuse a path fjdsc cannot write a folder at, before anything is written.
+
+    Raises:
+        RunFolderError: a component of the path is a file, the target is a file or a symbolic link, or the
+            nearest existing folder is not writable.
+    """
+    absolute = Path(os.path.abspath(target))
+    for part in reversed(absolute.parents):
+        if part.exists() and not part.is_dir():
+            raise RunFolderError(f"{label} {target}: {part} is a file, not a folder; choose another --out",
+                                 path=str(target))
+    if target.is_symlink():
+        raise RunFolderError(f"{label} {target} is a symbolic link; give the folder it points to", path=str(target))
+    if target.exists() and not target.is_dir():
+        raise RunFolderError(f"{label} {target} is a file; choose another --out", path=str(target))
+    existing = next(p for p in (absolute, *absolute.parents) if p.exists())
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise RunFolderError(f"{label} {target}: {existing} is not writable; choose another --out", path=str(target))
+
+
+def _pause(variable: str) -> None:
+    """Sleep for ``$variable`` seconds (a test hook to interrupt the swap at a known point)."""
+    seconds = os.environ.get(variable)
+    if seconds:
+        time.sleep(float(seconds))
+
+
+class OutputFolder:
+    """A folder fjdsc is about to write: checked, locked, and replaced atomically when written.
+
+    Made by :func:`prepare_output`; use it as a context manager so that the lock and any temporary
+    folder are removed whatever happens.
+
+    Attributes:
+        target: the folder.
+        existed: whether an earlier fjdsc folder was there when it was prepared (it will be replaced).
+        kind: what the marker calls the folder (``run``, ``reproduce``).
+    """
+
+    def __init__(self, target: Path, kind: str = "run"):
+        self.target = Path(target)
+        self.kind = kind
+        self.existed = False
+        self._lock_fd: int | None = None
+        self._lock_path = self.target.parent / f".{self.target.name}.lock"
+        self._created: list[Path] = []
+        self._tmp: Path | None = None
+
+    # -- preparing ----------------------------------------------------------------------------------
+    def prepare(self) -> OutputFolder:
+        """Check the path, create its parent, take the lock, clean stale siblings and check the folder.
+
+        Raises:
+            RunFolderError: as ``check_path`` and ``check_replaceable``, or another run holds the lock.
+        """
+        check_path(self.target)
+        why = _forbidden(self.target)
+        if why is not None:
+            raise RunFolderError(f"output folder {self.target} {why}; give a folder of its own, e.g. "
+                                 f"--out runs/NAME", path=str(self.target))
+        if self.target.is_dir():
+            self.check_replaceable()  # before anything is written, even the lock file
+        try:
+            self._make_parent()
+            self._lock()
+            self._clean_stale()
+            if self.target.is_dir():
+                self.check_replaceable()  # again under the lock
+                self.existed = read_marker(self.target) is not None
+        except BaseException:
+            self.release()
+            raise
+        return self
+
+    def check_replaceable(self) -> None:
+        """Refuse a folder holding files fjdsc did not write.
+
+        Raises:
+            RunFolderError: naming the folder and (some of) those files.
+        """
+        try:
+            foreign = foreign_entries(self.target)
+        except OSError as e:
+            raise RunFolderError(f"output folder {self.target} cannot be read: {e.strerror or e}",
+                                 path=str(self.target)) from e
+        if foreign:
+            has_marker = read_marker(self.target) is not None
+            raise RunFolderError(
+                f"output folder {self.target} holds {_describe(foreign)}"
+                f"{'' if has_marker else ' (it has no ' + MARKER + ' marker)'}; "
+                f"move them or choose another --out", path=str(self.target))
+
+    def _make_parent(self) -> None:
+        missing = [p for p in (self.target.parent, *self.target.parent.parents) if not p.exists()]
+        try:
+            for p in reversed(missing):
+                p.mkdir()
+                self._created.append(p)
+        except OSError as e:
+            raise RunFolderError(f"cannot create {p} for output folder {self.target}: {e.strerror or e}",
+                                 path=str(self.target)) from e
+
+    def _lock(self) -> None:
+        for _ in range(10):  # retry when the lock file was removed by its holder in between
+            try:
+                fd = os.open(self._lock_path, os.O_RDWR | os.O_CREAT, 0o644)
+            except OSError as e:
+                raise RunFolderError(f"cannot write in {self.target.parent} for output folder {self.target}: "
+                                     f"{e.strerror or e}", path=str(self.target)) from e
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                os.close(fd)
+                raise RunFolderError(f"output folder {self.target} is being written by another fjdsc run "
+                                     f"(lock {self._lock_path}); wait for it or choose another --out",
+                                     path=str(self.target)) from None
+            try:
+                same = os.fstat(fd).st_ino == os.stat(self._lock_path).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                self._lock_fd = fd
+                return
+            os.close(fd)
+        raise RunFolderError(f"cannot take the lock {self._lock_path}", path=str(self.target))
+
+    def _siblings(self) -> list[Path]:
+        name = self.target.name
+        return sorted(p for p in self.target.parent.iterdir()
+                      if p.name.startswith((f".{name}.new-", f".{name}.old-")) and p.is_dir() and not p.is_symlink())
+
+    def _clean_stale(self) -> None:
+        """Under the lock: remove what a killed fjdsc left beside the folder, restoring a run set aside."""
+        for p in self._siblings():
+            if read_marker(p) is None and any(p.iterdir()):
+                continue  # not fjdsc's: leave it
+            if p.name.startswith(f".{self.target.name}.old-") and not self.target.exists():
+                os.rename(p, self.target)  # killed between the two renames: the old run goes back
+                continue
+            shutil.rmtree(p, ignore_errors=True)
+
+    # -- writing ------------------------------------------------------------------------------------
+    def new_dir(self) -> Path:
+        """A fresh temporary sibling to write the new folder into (it carries a marker from the start)."""
+        if self._lock_fd is None:
+            raise RunFolderError(f"output folder {self.target} was not prepared", path=str(self.target))
+        self.discard()
+        self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.new-", dir=self.target.parent))
+        write_marker(self._tmp, [], self.kind)
+        return self._tmp
+
+    def commit(self) -> Path:
+        """Swap the written temporary folder into place: old aside, new in, old removed.
+
+        Returns:
+            the target folder.
+        """
+        tmp = self._tmp
+        if tmp is None:
+            raise RunFolderError(f"nothing written for {self.target}", path=str(self.target))
+        write_marker(tmp, (p.name for p in tmp.iterdir()), self.kind)
+        _pause("FJDSC_TEST_PAUSE_BEFORE_SWAP")
+        old = None
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, _SWAP_SIGNALS)  # the two renames happen together
+        try:
+            if self.target.exists():
+                old = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.old-", dir=self.target.parent))
+                os.rename(self.target, old)  # replaces the empty folder mkdtemp made
+            _pause("FJDSC_TEST_PAUSE_IN_SWAP")
+            try:
+                os.rename(tmp, self.target)
+            except BaseException:
+                if old is not None:
+                    os.rename(old, self.target)
+                raise
+            self._tmp = None
+        finally:
+            try:
+                if old is not None and self._tmp is None:
+                    shutil.rmtree(old, ignore_errors=True)
+            finally:
+                signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        return self.target
+
+    def discard(self) -> None:
+        """Remove the temporary folder, if any (the earlier run stays as it was)."""
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+
+    def release(self) -> None:
+        """Remove the temporary folder and the lock, and any parent folder made for nothing."""
+        self.discard()
+        if self._lock_fd is not None:
+            try:
+                os.unlink(self._lock_path)  # while still held: a waiting run then retries on a new file
+            except OSError:
+                pass
+            os.close(self._lock_fd)
+            self._lock_fd = None
+        for p in reversed(self._created):
+            if p.exists() and not any(p.iterdir()):
+                p.rmdir()
+        self._created = [p for p in self._created if p.exists()]
+
+    def __enter__(self) -> OutputFolder:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()
+
+
+def prepare_output(target: str | Path, kind: str = "run") -> OutputFolder:
+    """Check an output folder and lock it, before any simulation (see the module's docstring).
+
+    Args:
+        target: the folder to write (replaced when fjdsc wrote it before).
+        kind: what the marker calls it.
+
+    Returns:
+        The prepared, locked folder; release it (``with``) when done.
+
+    Raises:
+        RunFolderError: the path cannot hold the folder, or the folder holds files fjdsc did not write, or
+            another run is writing it.
+    """
+    return OutputFolder(Path(target), kind).prepare()

@@ -124,11 +124,23 @@ def write_file_atomic(path: Path, data: str | bytes) -> Path:
     return path
 
 
-def foreign_entries(folder: Path) -> list[str]:
-    """Names in ``folder`` that fjdsc did not write (all of them when it has no marker)."""
+def foreign_entries(folder: Path, prefix: str = "") -> list[str]:
+    """Names under ``folder`` that fjdsc did not write (all of them when it has no marker).
+
+    A listed sub-folder (a run folder inside a report folder) counts as fjdsc's only with its own marker,
+    and then only as far as its own marker goes.
+    """
     marker = read_marker(folder)
-    mine = set(marker["files"]) | {MARKER} if marker is not None else set()
-    return sorted(p.name for p in folder.iterdir() if p.name not in mine)
+    mine = set(marker["files"]) if marker is not None else set()
+    foreign = []
+    for p in sorted(folder.iterdir()):
+        if p.name == MARKER and marker is not None:
+            continue
+        if p.name not in mine:
+            foreign.append(prefix + p.name)
+        elif p.is_dir() and not p.is_symlink():
+            foreign += foreign_entries(p, f"{prefix}{p.name}/")
+    return foreign
 
 
 def _describe(names: list[str], limit: int = 5) -> str:

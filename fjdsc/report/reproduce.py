@@ -7,6 +7,10 @@ Layout of the output folder::
     DIR/report.md          the report (refers to figures/)
     DIR/report.html        the same report, self-contained (figures embedded)
     DIR/claims.json        the claims' verdicts and measured numbers, for tools
+
+The folder follows ``fjdsc.run_folder``'s rules: it is checked and locked before any run, carries the
+marker (as do its run folders and figures/), is written beside an earlier report and swapped in whole,
+and is refused when it holds files fjdsc did not write.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from ..errors import FjdscError, ReproduceError
 from ..experiment import build, run
 from ..resources import configs_dir
 from ..run_files import write_run
+from ..run_folder import check_run_name, prepare_output, write_file_atomic, write_marker
 from ..simulation import Progress
 from .claims import ClaimResult, evaluate_claims
 from .content import ReportInputs, build_document
@@ -102,12 +107,14 @@ def run_experiments(
     duration: float | None,
     progress: ProgressFactory | None = None,
     on_run: Callable[[RunRecord], None] | None = None,
+    write_dir: Path | None = None,
 ) -> list[RunRecord]:
     """Build, run and write each experiment.
 
     Args:
         configs: YAML files.
         out_dir: runs go to ``out_dir/<experiment name>``.
+        write_dir: where they are written first when ``out_dir`` is swapped in later (default out_dir).
         duration: overrides every config's ``simulation.duration`` [s], or None.
         progress: makes a progress callback per run from (index, count, name), or None.
         on_run: called with each finished run.
@@ -119,12 +126,13 @@ def run_experiments(
     records = []
     for i, path in enumerate(configs):
         exp = load_experiment(path, overrides)
+        check_run_name(exp.name, source=str(path))
         setup = build(exp)
         cpu = time.process_time()
         result, metrics = run(setup, progress(i, len(configs), exp.name) if progress else None)
         cpu = time.process_time() - cpu
-        run_dir = write_run(out_dir / exp.name, setup, result, metrics)
-        record = RunRecord(exp.name, path, setup, result, metrics, run_dir, cpu)
+        write_run((write_dir or out_dir) / exp.name, setup, result, metrics)
+        record = RunRecord(exp.name, path, setup, result, metrics, out_dir / exp.name, cpu)
         records.append(record)
         if on_run is not None:
             on_run(record)
@@ -184,8 +192,38 @@ def reproduce(
     check_options(out_dir, duration)
     configs = paper_configs()
     start = time.perf_counter()
-    out_dir.mkdir(parents=True, exist_ok=True)
-    records = run_experiments(configs, out_dir, duration, progress, on_run)
+    with prepare_output(out_dir, kind="reproduce") as folder:  # checked and locked before any run
+        tmp = folder.new_dir()
+        records = run_experiments(configs, out_dir, duration, progress, on_run, write_dir=tmp)
+        if command is None:
+            command = f"fjdsc reproduce --out {out_dir}" + (f" --duration {duration:g}" if duration is not None else "")
+        claims = write_report(tmp, records, command, duration, start, status)
+        folder.commit()
+    return ReproduceOutcome(out_dir, out_dir / "report.md", out_dir / "report.html", records, claims,
+                            time.perf_counter() - start)
+
+
+def write_report(
+    out_dir: Path,
+    records: list[RunRecord],
+    command: str,
+    duration: float | None,
+    start: float,
+    status: Callable[[str], None] | None = None,
+) -> list[ClaimResult]:
+    """Check the claims on finished runs and write figures/, report.md, report.html and claims.json.
+
+    Args:
+        out_dir: the folder to write into.
+        records: the finished runs.
+        command: the command line recorded in the report.
+        duration: the shortened duration of every run [s], or None.
+        start: ``time.perf_counter()`` when the runs started.
+        status: called with a short message before each stage.
+
+    Returns:
+        The claims' verdicts.
+    """
     by_name = {r.name: r for r in records}
     main = by_name.get(BASELINE, records[0])
     if status is not None:
@@ -195,8 +233,6 @@ def reproduce(
         by_name, LawCount(regressor, model), convergence_check(main) if not main.result.diverged else None
     )
     claims = evaluate_claims(evidence)
-    if command is None:
-        command = f"fjdsc reproduce --out {out_dir}" + (f" --duration {duration:g}" if duration is not None else "")
     inputs = ReportInputs(
         records,
         claims,
@@ -213,14 +249,12 @@ def reproduce(
     figure_dir = out_dir / "figures"
     figure_dir.mkdir(exist_ok=True)
     for fig in doc.figures():
-        (figure_dir / f"{fig.key}.png").write_bytes(fig.png)
-    md, page = out_dir / "report.md", out_dir / "report.html"
-    md.write_text(render_markdown(doc), encoding="utf-8")
-    page.write_text(render_html(doc), encoding="utf-8")
-    (out_dir / "claims.json").write_text(
-        json.dumps(claims_as_json(claims), indent=2, ensure_ascii=False) + "\n", encoding="utf-8"
-    )
-    return ReproduceOutcome(out_dir, md, page, records, claims, time.perf_counter() - start)
+        write_file_atomic(figure_dir / f"{fig.key}.png", fig.png)
+    write_marker(figure_dir, (p.name for p in figure_dir.iterdir()), kind="figures")
+    write_file_atomic(out_dir / "report.md", render_markdown(doc))
+    write_file_atomic(out_dir / "report.html", render_html(doc))
+    write_file_atomic(out_dir / "claims.json", json.dumps(claims_as_json(claims), indent=2, ensure_ascii=False) + "\n")
+    return claims
 
 
 def claims_as_json(claims: list[ClaimResult]) -> list[dict]:

@@ -30,8 +30,10 @@ import os
 import shutil
 import signal
 import tempfile
+import threading
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import ConfigError, RunFolderError, quoted
@@ -41,7 +43,7 @@ MARKER = ".fjdsc-run"
 MARKER_FORMAT = 1
 #: Longest experiment name (it becomes a folder name).
 MAX_NAME_LENGTH = 100
-_SWAP_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+_SWAP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 def check_run_name(name: object, *, source: str | None = None) -> str:
@@ -182,6 +184,28 @@ def check_path(target: Path, label: str = "output folder") -> None:
         raise RunFolderError(f"{label} {target}: {existing} is not writable; choose another --out", path=str(target))
 
 
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back during a block, then deliver them (to their own handlers) after it.
+
+    Python runs signal handlers in the main thread between bytecodes, whichever thread the signal came
+    to, so a handler that only takes note of the signal keeps the block whole (masking the signal in one
+    thread would not). Outside the main thread nothing is held: no signal raises there.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = {s: signal.signal(s, lambda signum, frame: caught.append(signum)) for s in _SWAP_SIGNALS}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        if caught:
+            signal.raise_signal(caught[0])
+
+
 def _pause(variable: str) -> None:
     """Sleep for ``$variable`` seconds (a test hook to interrupt the swap at a known point)."""
     seconds = os.environ.get(variable)
@@ -310,6 +334,7 @@ class OutputFolder:
             raise RunFolderError(f"output folder {self.target} was not prepared", path=str(self.target))
         self.discard()
         self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.new-", dir=self.target.parent))
+        os.chmod(self._tmp, 0o755)  # mkdtemp makes it private; a run folder is meant to be shared
         write_marker(self._tmp, [], self.kind)
         return self._tmp
 
@@ -324,26 +349,21 @@ class OutputFolder:
             raise RunFolderError(f"nothing written for {self.target}", path=str(self.target))
         write_marker(tmp, (p.name for p in tmp.iterdir()), self.kind)
         _pause("FJDSC_TEST_PAUSE_BEFORE_SWAP")
-        old = None
-        held = signal.pthread_sigmask(signal.SIG_BLOCK, _SWAP_SIGNALS)  # the two renames happen together
-        try:
+        with _signals_held():  # the renames and the removal of the old run happen together
+            old = None
             if self.target.exists():
                 old = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.old-", dir=self.target.parent))
                 os.rename(self.target, old)  # replaces the empty folder mkdtemp made
-            _pause("FJDSC_TEST_PAUSE_IN_SWAP")
             try:
+                _pause("FJDSC_TEST_PAUSE_IN_SWAP")
                 os.rename(tmp, self.target)
             except BaseException:
-                if old is not None:
+                if old is not None and not self.target.exists():
                     os.rename(old, self.target)
                 raise
             self._tmp = None
-        finally:
-            try:
-                if old is not None and self._tmp is None:
-                    shutil.rmtree(old, ignore_errors=True)
-            finally:
-                signal.pthread_sigmask(signal.SIG_SETMASK, held)
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
         return self.target
 
     def discard(self) -> None:

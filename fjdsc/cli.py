@@ -30,7 +30,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .config import load_experiment, merge_overrides, parse_assignment
     from .experiment import build, run
     from .run_files import write_run
-    from .run_folder import check_run_name, prepare_output
+    from .run_folder import check_folder, check_run_name, prepare_output
 
     overrides: dict = {}
     for assignment in args.set or ():
@@ -44,6 +44,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     names = [exp.name for exp in experiments]
     if len(set(names)) != len(names):
         raise FjdscError(f"experiment names must differ to share an output folder, got {names}")
+    if args.out is not None and len(experiments) > 1:
+        check_folder(Path(args.out))  # the folder that holds the run folders: never ., ~ or /
     status = 0
     with ExitStack() as folders_held:
         # Every output folder checked and locked before any building or simulating (fjdsc.run_folder).

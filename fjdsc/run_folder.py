@@ -206,6 +206,20 @@ def _signals_held() -> Iterator[None]:
             signal.raise_signal(caught[0])
 
 
+def check_folder(target: Path) -> None:
+    """Refuse a folder fjdsc must never write as a whole (``/``, home, the working folder or above it)
+    or cannot write at all (see ``check_path``); writes nothing.
+
+    Raises:
+        RunFolderError: naming the folder and why.
+    """
+    check_path(target)
+    why = _forbidden(target)
+    if why is not None:
+        raise RunFolderError(f"output folder {target} {why}; give a folder of its own, e.g. --out runs/NAME",
+                             path=str(target))
+
+
 def _pause(variable: str) -> None:
     """Sleep for ``$variable`` seconds (a test hook to interrupt the swap at a known point)."""
     seconds = os.environ.get(variable)
@@ -241,11 +255,7 @@ class OutputFolder:
         Raises:
             RunFolderError: as ``check_path`` and ``check_replaceable``, or another run holds the lock.
         """
-        check_path(self.target)
-        why = _forbidden(self.target)
-        if why is not None:
-            raise RunFolderError(f"output folder {self.target} {why}; give a folder of its own, e.g. "
-                                 f"--out runs/NAME", path=str(self.target))
+        check_folder(self.target)
         if self.target.is_dir():
             self.check_replaceable()  # before anything is written, even the lock file
         try:
@@ -271,6 +281,10 @@ class OutputFolder:
         except OSError as e:
             raise RunFolderError(f"output folder {self.target} cannot be read: {e.strerror or e}",
                                  path=str(self.target)) from e
+        marker = read_marker(self.target)
+        if marker is not None and marker.get("kind", "run") != self.kind:
+            raise RunFolderError(f"output folder {self.target} holds an fjdsc {marker.get('kind')} folder, not a "
+                                 f"{self.kind} folder; choose another --out", path=str(self.target))
         if foreign:
             has_marker = read_marker(self.target) is not None
             raise RunFolderError(

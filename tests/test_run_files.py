@@ -73,11 +73,13 @@ def config_named(tmp_path: Path, name: object) -> Path:
 def no_build(monkeypatch):
     """Fails the test if an experiment is built (a refusal must come before any building or simulating)."""
     import fjdsc.experiment
+    import fjdsc.report.reproduce
 
     def refuse(*args, **kwargs):
         raise AssertionError("an experiment was built although its output folder is refused")
 
     monkeypatch.setattr(fjdsc.experiment, "build", refuse)
+    monkeypatch.setattr(fjdsc.report.reproduce, "build", refuse)
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -178,6 +180,19 @@ def test_working_home_and_root_folders_are_refused(where, tmp_path, monkeypatch,
     err = one_line(capsys.readouterr().err)
     assert f"output folder {out} is the" in err, err
     assert snapshot(tmp_path) == before
+
+
+@pytest.mark.parametrize("out", [".", "..", "~"])
+def test_several_configs_refuse_working_and_home_folders(out, tmp_path, monkeypatch, capsys, no_build):
+    """With several configs, the folder holding the runs cannot be the working folder, above it, or home."""
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.setenv("HOME", str(work))
+    monkeypatch.chdir(work)
+    target = str(work) if out == "~" else out
+    assert main(["run", "paper/baseline", "paper/initial_50", "--out", target, *QUICK]) == 2
+    assert f"output folder {target} is the" in one_line(capsys.readouterr().err)
+    assert list(tmp_path.iterdir()) == [work] and list(work.iterdir()) == []
 
 
 def test_empty_cwd_is_refused_too(tmp_path, monkeypatch, capsys, no_build):
@@ -325,6 +340,74 @@ def test_released_folder_leaves_no_lock_and_no_parent_made_for_nothing(tmp_path)
     """Preparing and releasing without writing leaves the tree as it was (parents it made are removed)."""
     with prepare_output(tmp_path / "a" / "b" / "out"):
         assert (tmp_path / "a" / "b" / ".out.lock").is_file()
+    assert list(tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------------------------------------------------------------------
+# fjdsc reproduce follows the same rules.
+
+@pytest.fixture(scope="module")
+def report_folder(tmp_path_factory) -> Path:
+    """A short ``fjdsc reproduce`` output folder."""
+    out = tmp_path_factory.mktemp("report") / "out"
+    assert main(["reproduce", "--out", str(out), "--duration", "0.05"]) == 0
+    return out
+
+
+def test_report_folder_and_its_parts_carry_markers(report_folder):
+    """The report folder, each of its run folders and figures/ carry markers listing exactly what they hold."""
+    for folder in [report_folder, *(p for p in report_folder.iterdir() if p.is_dir())]:
+        marker = read_marker(folder)
+        assert marker is not None, folder
+        assert set(marker["files"]) == {p.name for p in folder.iterdir()} - {MARKER}, folder
+    assert read_marker(report_folder)["kind"] == "reproduce" and read_marker(report_folder / "baseline")["kind"] == "run"
+    assert [p.name for p in report_folder.parent.iterdir()] == ["out"]
+
+
+def _nested_note(out: Path) -> str:
+    (out / "baseline" / "notes.txt").write_text("mine")
+    return "'baseline/notes.txt'"
+
+
+def _top_note(out: Path) -> str:
+    (out / "notes.txt").write_text("mine")
+    return "'notes.txt'"
+
+
+def _figure_note(out: Path) -> str:
+    (out / "figures" / "mine.png").write_bytes(b"png")
+    return "'figures/mine.png'"
+
+
+@pytest.mark.parametrize("add", [_nested_note, _top_note, _figure_note], ids=["in-run", "top", "in-figures"])
+def test_reproduce_refuses_a_report_folder_with_user_files(add, report_folder, tmp_path, capsys, no_build):
+    """A user's file anywhere in a report folder makes ``fjdsc reproduce`` refuse it before any run."""
+    out = copy_run(report_folder, tmp_path / "out")
+    expected = add(out)
+    before = snapshot(tmp_path)
+    assert main(["reproduce", "--out", str(out), "--duration", "0.05"]) == 2
+    err = one_line(capsys.readouterr().err)
+    assert str(out) in err and expected in err, err
+    assert snapshot(tmp_path) == before
+
+
+@pytest.mark.parametrize("command", [["reproduce", "--duration", "0.05"], ["run", "paper/baseline", *QUICK]],
+                         ids=["reproduce-into-run", "run-into-report"])
+def test_folder_of_the_other_kind_is_refused(command, report_folder, run_folder, tmp_path, capsys, no_build):
+    """A run does not replace a report folder, nor a report a run folder."""
+    source = report_folder if command[0] == "run" else run_folder
+    out = copy_run(source, tmp_path / "out")
+    before = snapshot(tmp_path)
+    assert main([*command, "--out", str(out)]) == 2
+    assert "not a" in one_line(capsys.readouterr().err)
+    assert snapshot(tmp_path) == before
+
+
+def test_reproduce_into_the_working_folder_is_refused(tmp_path, monkeypatch, capsys, no_build):
+    """``fjdsc reproduce --out .`` is refused before any run."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["reproduce", "--out", ".", "--duration", "0.05"]) == 2
+    assert "is the working folder" in one_line(capsys.readouterr().err)
     assert list(tmp_path.iterdir()) == []
 
 

@@ -1,0 +1,99 @@
+"""Names and paths fjdsc may write a folder at: checked before anything is built, simulated or written.
+
+An experiment's name becomes a folder name, so it must be a plain one (it must not lead out of
+``--out``); an output folder must not lie under a file, be a file or a symbolic link, lie in a folder
+that is not writable, or be a folder fjdsc must never replace as a whole (``/``, the home folder, the
+working folder or one above it).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from .errors import ConfigError, RunFolderError, quoted
+
+#: Longest experiment name (it becomes a folder name).
+MAX_NAME_LENGTH = 100
+
+
+def check_run_name(name: object, *, source: str | None = None) -> str:
+    """Refuse an experiment name that is not a plain folder name (it must not lead out of --out).
+
+    Args:
+        name: the experiment's ``name``.
+        source: the config file it came from, for the message.
+
+    Returns:
+        name, unchanged.
+
+    Raises:
+        ConfigError: (key ``name``) not a string, empty, ``.``/``..``, starting with ``.``, holding ``/``,
+            ``\\`` or a control character, or longer than ``MAX_NAME_LENGTH``.
+    """
+    expected = f"a plain folder name (letters, digits, '-', '_'; at most {MAX_NAME_LENGTH} characters)"
+    problem = None
+    if not isinstance(name, str):
+        problem = f"expected {expected}, got {type(name).__name__} {quoted(name)}"
+    elif not name.strip():
+        problem = "the name is empty"
+    elif "/" in name or "\\" in name:
+        problem = "the name holds a path separator"
+    elif name.startswith("."):
+        problem = "the name starts with '.'"
+    elif len(name) > MAX_NAME_LENGTH:
+        problem = f"the name has {len(name)} characters"
+    elif any(ord(c) < 32 or ord(c) == 127 for c in name):
+        problem = "the name holds a control character"
+    if problem is not None:
+        raise ConfigError(f"{problem}; expected {expected}" if isinstance(name, str) else problem,
+                          source=source, key="name", expected=expected, got=quoted(name))
+    return name
+
+
+def _forbidden(target: Path) -> str | None:
+    """Why a folder must never be replaced (it is /, the home folder, or the working folder or above)."""
+    real = target.resolve()
+    cwd = Path.cwd().resolve()
+    if real == Path(real.anchor):
+        return "is the root folder"
+    if real == Path.home().resolve():
+        return "is the home folder"
+    if real == cwd or real in cwd.parents:
+        return "is the working folder or holds it"
+    return None
+
+
+def check_path(target: Path, label: str = "output folder") -> None:
+    """Refuse a path fjdsc cannot write a folder at, before anything is written.
+
+    Raises:
+        RunFolderError: a component of the path is a file, the target is a file or a symbolic link, or the
+            nearest existing folder is not writable.
+    """
+    absolute = Path(os.path.abspath(target))
+    for part in reversed(absolute.parents):
+        if part.exists() and not part.is_dir():
+            raise RunFolderError(f"{label} {target}: {part} is a file, not a folder; choose another --out",
+                                 path=str(target))
+    if target.is_symlink():
+        raise RunFolderError(f"{label} {target} is a symbolic link; give the folder it points to", path=str(target))
+    if target.exists() and not target.is_dir():
+        raise RunFolderError(f"{label} {target} is a file; choose another --out", path=str(target))
+    existing = next(p for p in (absolute, *absolute.parents) if p.exists())
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise RunFolderError(f"{label} {target}: {existing} is not writable; choose another --out", path=str(target))
+
+
+def check_folder(target: Path) -> None:
+    """Refuse a folder fjdsc must never write as a whole (``/``, home, the working folder or above it)
+    or cannot write at all (see ``check_path``); writes nothing.
+
+    Raises:
+        RunFolderError: naming the folder and why.
+    """
+    check_path(target)
+    why = _forbidden(target)
+    if why is not None:
+        raise RunFolderError(f"output folder {target} {why}; give a folder of its own, e.g. --out runs/NAME",
+                             path=str(target))

@@ -20,6 +20,7 @@ from .errors import RunFolderError, quoted
 from .resources import urdf_dir
 from .result import Result
 from .run_folder import OutputFolder, prepare_output
+from .run_paths import shown
 
 JOINT_SERIES = ("q_d", "q", "dq", "q_m", "dq_m", "u", "e", "spring_torque", "tau_ext")
 
@@ -105,7 +106,7 @@ def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict
             plot_run(result, tmp, title=setup.experiment.name)
         return folder.commit()
     except OSError as e:
-        raise RunFolderError(f"cannot write run folder {folder.target}: {e.strerror or e}",
+        raise RunFolderError(f"cannot write run folder {shown(folder.target)}: {e.strerror or e}",
                              path=str(folder.target)) from e
     finally:
         folder.discard()
@@ -158,11 +159,11 @@ def read_run(path: str | Path) -> RunData:
     """
     path = Path(path)
     if not path.is_dir():
-        raise RunFolderError(f"run folder not found: {path}", path=str(path))
+        raise RunFolderError(f"run folder not found: {shown(path)}", path=str(path))
     files = {name: path / name for name in ("timeseries.csv", "metrics.json", "config.yaml")}
     for name, f in files.items():
         if not f.is_file():
-            raise RunFolderError(f"{path} has no {name}: not a run folder written by 'fjdsc run'", path=str(f))
+            raise RunFolderError(f"{shown(path)} has no {name}: not a run folder written by 'fjdsc run'", path=str(f))
     metrics = _read_metrics(files["metrics.json"])
     config = _read_mapping(files["config.yaml"])
     header, table = read_table(files["timeseries.csv"])
@@ -173,10 +174,10 @@ def _text(file: Path) -> str:
     try:
         return file.read_text(encoding="utf-8")
     except UnicodeDecodeError as e:
-        raise RunFolderError(f"{file}: not UTF-8 text (byte {e.start}); not a file fjdsc wrote",
+        raise RunFolderError(f"{shown(file)}: not UTF-8 text (byte {e.start}); not a file fjdsc wrote",
                              path=str(file)) from e
     except OSError as e:
-        raise RunFolderError(f"{file}: cannot be read: {e.strerror or e}", path=str(file)) from e
+        raise RunFolderError(f"{shown(file)}: cannot be read: {e.strerror or e}", path=str(file)) from e
 
 
 def _read_mapping(file: Path) -> dict:
@@ -186,9 +187,9 @@ def _read_mapping(file: Path) -> dict:
         data = json.loads(_text(file)) if is_json else yaml.safe_load(_text(file))
     except (json.JSONDecodeError, yaml.YAMLError) as e:
         detail = f"{e.msg} at line {e.lineno}" if is_json else str(e).splitlines()[0]
-        raise RunFolderError(f"{file}: not {'JSON' if is_json else 'YAML'} ({detail})", path=str(file)) from e
+        raise RunFolderError(f"{shown(file)}: not {'JSON' if is_json else 'YAML'} ({detail})", path=str(file)) from e
     if not isinstance(data, dict):
-        raise RunFolderError(f"{file}: expected a {'JSON object' if is_json else 'mapping of config sections'}, "
+        raise RunFolderError(f"{shown(file)}: expected a {'JSON object' if is_json else 'mapping of config sections'}, "
                              f"got {type(data).__name__}", path=str(file))
     return data
 
@@ -197,7 +198,7 @@ def _read_metrics(file: Path) -> dict:
     metrics = _read_mapping(file)
     names = metrics.get("joint_names")
     if not (isinstance(names, list) and names and all(isinstance(n, str) for n in names)):
-        raise RunFolderError(f"{file}: key joint_names: expected a list of joint names, got {quoted(names)}",
+        raise RunFolderError(f"{shown(file)}: key joint_names: expected a list of joint names, got {quoted(names)}",
                              path=str(file))
     return metrics
 
@@ -212,12 +213,12 @@ def read_table(file: Path) -> tuple[list[str], np.ndarray]:
     lines = text.splitlines()
     header = lines[0].strip().split(",") if lines else []
     if not header or header[0] != "t" or len(set(header)) != len(header):
-        raise RunFolderError(f"{file}: line 1: expected a header of unique column names starting with t",
+        raise RunFolderError(f"{shown(file)}: line 1: expected a header of unique column names starting with t",
                              path=str(file))
     if len(lines) < 2:
-        raise RunFolderError(f"{file}: no rows after the header (truncated?)", path=str(file))
+        raise RunFolderError(f"{shown(file)}: no rows after the header (truncated?)", path=str(file))
     if not text.endswith("\n"):
-        raise RunFolderError(f"{file}: line {len(lines)}: cut short (no end of line): the file is truncated",
+        raise RunFolderError(f"{shown(file)}: line {len(lines)}: cut short (no end of line): the file is truncated",
                              path=str(file))
     try:
         table = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
@@ -227,13 +228,13 @@ def read_table(file: Path) -> tuple[list[str], np.ndarray]:
         for number, line in enumerate(lines[1:], start=2):  # find the first bad row to name it
             cells = line.split(",")
             if len(cells) != len(header):
-                raise RunFolderError(f"{file}: line {number}: {len(cells)} cells for {len(header)} columns",
+                raise RunFolderError(f"{shown(file)}: line {number}: {len(cells)} cells for {len(header)} columns",
                                      path=str(file))
             for name, cell in zip(header, cells):
                 try:
                     float(cell)
                 except ValueError:
-                    raise RunFolderError(f"{file}: line {number}, column {name}: not a number: {quoted(cell)}",
+                    raise RunFolderError(f"{shown(file)}: line {number}, column {name}: not a number: {quoted(cell)}",
                                          path=str(file)) from None
-        raise RunFolderError(f"{file}: unreadable table", path=str(file))
+        raise RunFolderError(f"{shown(file)}: unreadable table", path=str(file))
     return header, table

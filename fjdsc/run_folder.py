@@ -39,7 +39,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import RunFolderError, quoted
-from .run_paths import MAX_NAME_LENGTH, check_folder, check_path, check_run_name
+from .run_paths import MAX_NAME_LENGTH, check_folder, check_path, check_run_name, shown
 
 __all__ = ["MARKER", "MAX_NAME_LENGTH", "OutputFolder", "check_folder", "check_path", "check_run_name",
            "prepare_output", "read_marker", "record_files", "write_file_atomic", "write_marker"]
@@ -144,9 +144,10 @@ def _signals_held() -> Iterator[None]:
 
 def _pause(variable: str) -> None:
     """Sleep for ``$variable`` seconds (a test hook to interrupt the swap at a known point)."""
-    seconds = os.environ.get(variable)
-    if seconds:
-        time.sleep(float(seconds))
+    try:
+        time.sleep(float(os.environ.get(variable) or 0))
+    except ValueError:
+        pass
 
 
 class OutputFolder:
@@ -175,20 +176,23 @@ class OutputFolder:
         """Check the path, create its parent, take the lock, clean stale siblings and check the folder.
 
         Raises:
-            RunFolderError: as ``check_path`` and ``check_replaceable``, or another run holds the lock.
+            RunFolderError: as ``check_folder`` and ``check_replaceable``, or another run holds the lock.
         """
-        check_folder(self.target)
-        if self.target.is_dir():
-            self.check_replaceable()  # before anything is written, even the lock file
         try:
+            check_folder(self.target)
+            if self.target.is_dir():
+                self.check_replaceable()  # before anything is written, even the lock file
             self._make_parent()
             self._lock()
             self._clean_stale()
             if self.target.is_dir():
                 self.check_replaceable()  # again under the lock
                 self.existed = read_marker(self.target) is not None
-        except BaseException:
+        except BaseException as e:
             self.release()
+            if isinstance(e, (OSError, ValueError)):  # a name too long, a NUL byte, a folder not readable
+                raise RunFolderError(f"output folder {shown(self.target)}: {getattr(e, 'strerror', None) or e}",
+                                     path=str(self.target)) from e
             raise
         return self
 
@@ -201,16 +205,16 @@ class OutputFolder:
         try:
             foreign = foreign_entries(self.target)
         except OSError as e:
-            raise RunFolderError(f"output folder {self.target} cannot be read: {e.strerror or e}",
+            raise RunFolderError(f"output folder {shown(self.target)} cannot be read: {e.strerror or e}",
                                  path=str(self.target)) from e
         marker = read_marker(self.target)
         if marker is not None and marker.get("kind", "run") != self.kind:
-            raise RunFolderError(f"output folder {self.target} holds an fjdsc {marker.get('kind')} folder, not a "
-                                 f"{self.kind} folder; choose another --out", path=str(self.target))
+            raise RunFolderError(f"output folder {shown(self.target)} holds an fjdsc {marker.get('kind')} folder, "
+                                 f"not a {self.kind} folder; choose another --out", path=str(self.target))
         if foreign:
             has_marker = read_marker(self.target) is not None
             raise RunFolderError(
-                f"output folder {self.target} holds {_describe(foreign)}"
+                f"output folder {shown(self.target)} holds {_describe(foreign)}"
                 f"{'' if has_marker else ' (it has no ' + MARKER + ' marker)'}; "
                 f"move them or choose another --out", path=str(self.target))
 
@@ -221,7 +225,7 @@ class OutputFolder:
                 p.mkdir()
                 self._created.append(p)
         except OSError as e:
-            raise RunFolderError(f"cannot create {p} for output folder {self.target}: {e.strerror or e}",
+            raise RunFolderError(f"cannot create {shown(p)} for output folder {shown(self.target)}: {e.strerror or e}",
                                  path=str(self.target)) from e
 
     def _lock(self) -> None:
@@ -229,14 +233,14 @@ class OutputFolder:
             try:
                 fd = os.open(self._lock_path, os.O_RDWR | os.O_CREAT, 0o644)
             except OSError as e:
-                raise RunFolderError(f"cannot write in {self.target.parent} for output folder {self.target}: "
-                                     f"{e.strerror or e}", path=str(self.target)) from e
+                raise RunFolderError(f"cannot write in {shown(self.target.parent)} for output folder "
+                                     f"{shown(self.target)}: {e.strerror or e}", path=str(self.target)) from e
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError:
                 os.close(fd)
-                raise RunFolderError(f"output folder {self.target} is being written by another fjdsc run "
-                                     f"(lock {self._lock_path}); wait for it or choose another --out",
+                raise RunFolderError(f"output folder {shown(self.target)} is being written by another fjdsc run "
+                                     f"(lock {shown(self._lock_path)}); wait for it or choose another --out",
                                      path=str(self.target)) from None
             try:
                 same = os.fstat(fd).st_ino == os.stat(self._lock_path).st_ino
@@ -246,7 +250,7 @@ class OutputFolder:
                 self._lock_fd = fd
                 return
             os.close(fd)
-        raise RunFolderError(f"cannot take the lock {self._lock_path}", path=str(self.target))
+        raise RunFolderError(f"cannot take the lock {shown(self._lock_path)}", path=str(self.target))
 
     def _siblings(self) -> list[Path]:
         name = self.target.name
@@ -267,7 +271,7 @@ class OutputFolder:
     def new_dir(self) -> Path:
         """A fresh temporary sibling to write the new folder into (it carries a marker from the start)."""
         if self._lock_fd is None:
-            raise RunFolderError(f"output folder {self.target} was not prepared", path=str(self.target))
+            raise RunFolderError(f"output folder {shown(self.target)} was not prepared", path=str(self.target))
         self.discard()
         self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.new-", dir=self.target.parent))
         os.chmod(self._tmp, 0o755)  # mkdtemp makes it private; a run folder is meant to be shared
@@ -282,7 +286,7 @@ class OutputFolder:
         """
         tmp = self._tmp
         if tmp is None:
-            raise RunFolderError(f"nothing written for {self.target}", path=str(self.target))
+            raise RunFolderError(f"nothing written for {shown(self.target)}", path=str(self.target))
         write_marker(tmp, (p.name for p in tmp.iterdir()), self.kind)
         _pause("FJDSC_TEST_PAUSE_BEFORE_SWAP")
         with _signals_held():  # the renames and the removal of the old run happen together

@@ -17,6 +17,12 @@ from .errors import ConfigError, RunFolderError, quoted
 MAX_NAME_LENGTH = 100
 
 
+def shown(path: object) -> str:
+    """A path for a one-line message: as it is, or quoted when it holds a line break or another control."""
+    text = str(path)
+    return text if text.isprintable() else repr(text)
+
+
 def check_run_name(name: object, *, source: str | None = None) -> str:
     """Refuse an experiment name that is not a plain folder name (it must not lead out of --out).
 
@@ -74,15 +80,17 @@ def check_path(target: Path, label: str = "output folder") -> None:
     absolute = Path(os.path.abspath(target))
     for part in reversed(absolute.parents):
         if part.exists() and not part.is_dir():
-            raise RunFolderError(f"{label} {target}: {part} is a file, not a folder; choose another --out",
-                                 path=str(target))
+            raise RunFolderError(f"{label} {shown(target)}: {shown(part)} is a file, not a folder; "
+                                 f"choose another --out", path=str(target))
     if target.is_symlink():
-        raise RunFolderError(f"{label} {target} is a symbolic link; give the folder it points to", path=str(target))
+        raise RunFolderError(f"{label} {shown(target)} is a symbolic link; give the folder it points to",
+                             path=str(target))
     if target.exists() and not target.is_dir():
-        raise RunFolderError(f"{label} {target} is a file; choose another --out", path=str(target))
+        raise RunFolderError(f"{label} {shown(target)} is a file; choose another --out", path=str(target))
     existing = next(p for p in (absolute, *absolute.parents) if p.exists())
     if not os.access(existing, os.W_OK | os.X_OK):
-        raise RunFolderError(f"{label} {target}: {existing} is not writable; choose another --out", path=str(target))
+        raise RunFolderError(f"{label} {shown(target)}: {shown(existing)} is not writable; choose another --out",
+                             path=str(target))
 
 
 def check_folder(target: Path) -> None:
@@ -95,5 +103,5 @@ def check_folder(target: Path) -> None:
     check_path(target)
     why = _forbidden(target)
     if why is not None:
-        raise RunFolderError(f"output folder {target} {why}; give a folder of its own, e.g. --out runs/NAME",
+        raise RunFolderError(f"output folder {shown(target)} {why}; give a folder of its own, e.g. --out runs/NAME",
                              path=str(target))

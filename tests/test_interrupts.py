@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 
+from fjdsc.cli import main
 from fjdsc.run_files import read_run
 from fjdsc.run_folder import MARKER, read_marker
 
@@ -129,17 +130,17 @@ def test_interrupt_of_a_first_run_leaves_nothing(sig, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_second_run_into_a_busy_folder_is_refused(earlier):
-    """A second run into a folder another run is writing exits 2 at once; the first completes."""
+def test_second_run_into_a_busy_folder_is_refused(earlier, capsys):
+    """A second run into a folder another process is writing exits 2 at once; the first completes."""
     out, before = earlier
-    first = start(out, NEW_S, before_swap=5)
+    first = start(out, NEW_S, before_swap=8)
     wait_for(lambda: siblings(out, "lock"), first)
     t0 = time.monotonic()
-    second = start(out, EARLIER_S)
-    _, err = second.communicate(timeout=120)
-    assert second.returncode == 2 and err.count("\n") == 1 and "being written by another fjdsc run" in err, err
-    assert first.poll() is None, "the first run should still be running when the second is refused"
-    assert time.monotonic() - t0 < 60
+    assert main(["run", "paper/baseline", "--out", str(out), "--duration", str(EARLIER_S), "--no-plots"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "being written by another fjdsc run" in err, err
+    assert time.monotonic() - t0 < 5 and first.poll() is None, "the refusal should come at once"
+    assert files(out) == before
     out_text, err_first = first.communicate(timeout=120)
     assert first.returncode == 0, err_first
     assert f"replaced the earlier run in {out}" in out_text

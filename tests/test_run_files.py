@@ -217,6 +217,29 @@ def test_read_only_parent_is_refused(tmp_path, capsys, no_build):
         ro.chmod(0o755)
 
 
+@pytest.mark.parametrize("out", ["a\x00b", "n" * 300, "n" * 300 + "/out", "line\nbreak/x\x00"],
+                         ids=["nul", "long-name", "long-parent", "newline-and-nul"])
+def test_impossible_path_is_one_line(out, tmp_path, capsys, no_build):
+    """An --out with a NUL byte or a name longer than the file system allows is one line, nothing written."""
+    before = snapshot(tmp_path)
+    assert main(["run", "paper/baseline", "--out", str(tmp_path / out), *QUICK]) == 2
+    assert "output folder" in one_line(capsys.readouterr().err)
+    assert snapshot(tmp_path) == before
+
+
+def test_failure_after_the_check_leaves_nothing(tmp_path, monkeypatch, capsys):
+    """A config error found while building, after the folder was prepared, leaves no folder and no lock."""
+    import fjdsc.experiment
+
+    def bad_build(exp):
+        raise ConfigError("found while building", key="joints")
+
+    monkeypatch.setattr(fjdsc.experiment, "build", bad_build)
+    assert main(["run", "paper/baseline", "--out", str(tmp_path / "runs" / "deep" / "out"), *QUICK]) == 2
+    assert "found while building" in one_line(capsys.readouterr().err)
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_held_lock_refuses_a_second_run(tmp_path, capsys, no_build):
     """A folder whose lock another run holds is refused at once, and the holder's lock file stays."""
     lock = tmp_path / ".out.lock"
@@ -360,7 +383,8 @@ def test_report_folder_and_its_parts_carry_markers(report_folder):
         marker = read_marker(folder)
         assert marker is not None, folder
         assert set(marker["files"]) == {p.name for p in folder.iterdir()} - {MARKER}, folder
-    assert read_marker(report_folder)["kind"] == "reproduce" and read_marker(report_folder / "baseline")["kind"] == "run"
+    assert read_marker(report_folder)["kind"] == "reproduce"
+    assert read_marker(report_folder / "baseline")["kind"] == "run"
     assert [p.name for p in report_folder.parent.iterdir()] == ["out"]
 
 

@@ -318,6 +318,29 @@ def test_marked_folder_is_replaced_and_says_so(run_folder, tmp_path, capsys):
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 
+@pytest.mark.parametrize("error", [OSError(28, "No space left on device"), RuntimeError("plotting failed")],
+                         ids=["disk-full", "other-failure"])
+def test_failed_write_keeps_the_earlier_run(error, run_folder, tmp_path, monkeypatch, capsys):
+    """A write that fails half way (disk full, a plotting error) leaves the earlier run as it was, no temp."""
+    import fjdsc.run_files
+
+    out = copy_run(run_folder, tmp_path / "out")
+    before = snapshot(tmp_path)
+
+    def failing_savetxt(path, *args, **kwargs):
+        Path(path).write_text("t,q_1\n0,")  # half a file, then the failure
+        raise error
+
+    monkeypatch.setattr(fjdsc.run_files.np, "savetxt", failing_savetxt)
+    if isinstance(error, OSError):
+        assert main(["run", "paper/baseline", "--out", str(out), *QUICK]) == 2
+        assert f"cannot write run folder {out}: No space left" in one_line(capsys.readouterr().err)
+    else:
+        with pytest.raises(RuntimeError):
+            main(["run", "paper/baseline", "--out", str(out), *QUICK])
+    assert snapshot(tmp_path) == before
+
+
 def test_default_folder_replacement_is_announced(tmp_path, monkeypatch, capsys):
     """``fjdsc run X`` into an existing runs/<name> replaces it and prints one line naming it."""
     monkeypatch.chdir(tmp_path)

@@ -109,7 +109,7 @@ def test_interrupt_while_writing_keeps_the_earlier_run(sig, earlier):
 def test_interrupt_inside_the_swap_completes_the_new_run(sig, earlier):
     """An interrupt between the two renames is held back until the new run is in place."""
     out, before = earlier
-    proc = start(out, NEW_S, in_swap=2)
+    proc = start(out, NEW_S, in_swap=5)
     wait_for(lambda: siblings(out, "old"), proc)
     assert not out.exists()  # the old run is aside, the new not yet in: the window
     finish(proc, sig)

@@ -116,8 +116,8 @@ def foreign_entries(folder: Path, prefix: str = "") -> list[str]:
 
 
 def _describe(names: list[str], limit: int = 5) -> str:
-    shown = ", ".join(quoted(n, 40) for n in names[:limit]) + (", ..." if len(names) > limit else "")
-    return f"{len(names)} file{'s' if len(names) != 1 else ''} fjdsc did not write: {shown}"
+    listed = ", ".join(quoted(n, 40) for n in names[:limit]) + (", ..." if len(names) > limit else "")
+    return f"{len(names)} file{'s' if len(names) != 1 else ''} fjdsc did not write: {listed}"
 
 
 @contextmanager
@@ -212,10 +212,9 @@ class OutputFolder:
             raise RunFolderError(f"output folder {shown(self.target)} holds an fjdsc {marker.get('kind')} folder, "
                                  f"not a {self.kind} folder; choose another --out", path=str(self.target))
         if foreign:
-            has_marker = read_marker(self.target) is not None
             raise RunFolderError(
                 f"output folder {shown(self.target)} holds {_describe(foreign)}"
-                f"{'' if has_marker else ' (it has no ' + MARKER + ' marker)'}; "
+                f"{'' if marker is not None else ' (it has no ' + MARKER + ' marker)'}; "
                 f"move them or choose another --out", path=str(self.target))
 
     def _make_parent(self) -> None:
@@ -225,8 +224,8 @@ class OutputFolder:
                 p.mkdir()
                 self._created.append(p)
         except OSError as e:
-            raise RunFolderError(f"cannot create {shown(p)} for output folder {shown(self.target)}: {e.strerror or e}",
-                                 path=str(self.target)) from e
+            raise RunFolderError(f"cannot create {shown(p)} for output folder {shown(self.target)}: "
+                                 f"{e.strerror or e}", path=str(self.target)) from e
 
     def _lock(self) -> None:
         for _ in range(10):  # retry when the lock file was removed by its holder in between
@@ -260,9 +259,10 @@ class OutputFolder:
     def _clean_stale(self) -> None:
         """Under the lock: remove what a killed fjdsc left beside the folder, restoring a run set aside."""
         for p in self._siblings():
-            if read_marker(p) is None and any(p.iterdir()):
+            marked = read_marker(p) is not None
+            if not marked and any(p.iterdir()):
                 continue  # not fjdsc's: leave it
-            if p.name.startswith(f".{self.target.name}.old-") and not self.target.exists():
+            if marked and p.name.startswith(f".{self.target.name}.old-") and not self.target.exists():
                 os.rename(p, self.target)  # killed between the two renames: the old run goes back
                 continue
             shutil.rmtree(p, ignore_errors=True)

@@ -49,8 +49,8 @@ def check_run_name(name: object, *, source: str | None = None) -> str:
         problem = "the name starts with '.'"
     elif len(name) > MAX_NAME_LENGTH:
         problem = f"the name has {len(name)} characters"
-    elif any(ord(c) < 32 or ord(c) == 127 for c in name):
-        problem = "the name holds a control character"
+    elif not name.isprintable():
+        problem = "the name holds a control character (a line break, a tab, NUL, ...)"
     if problem is not None:
         raise ConfigError(f"{problem}; expected {expected}" if isinstance(name, str) else problem,
                           source=source, key="name", expected=expected, got=quoted(name))

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fjdsc.cli import main
 from fjdsc.errors import ConfigError, RunFolderError
@@ -268,6 +270,7 @@ BAD_NAMES = {
     "dotdot-slash": "../x", "absolute": "/abs/path", "nul": "a\x00b", "dot": ".", "dotdot": "..",
     "hidden": ".hidden", "backslash": "a\\b", "slash-inside": "a/b", "too-long": "n" * (MAX_NAME_LENGTH + 1),
     "newline": "a\nb", "tab": "a\tb", "escape": "a\x1bb", "delete": "a\x7fb", "blank": "   ",
+    "line-separator": "a\u2028b", "next-line": "a\x85b",
 }
 
 
@@ -296,6 +299,20 @@ def test_check_run_name_raises_config_error_on_name(name):
 def test_check_run_name_accepts_plain_names(name):
     """Plain folder names pass unchanged."""
     assert check_run_name(name) == name
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.text(max_size=120))
+def test_accepted_names_never_leave_the_output_folder(name):
+    """Every name check_run_name accepts is one printable folder name that stays inside --out."""
+    try:
+        check_run_name(name)
+    except ConfigError as e:
+        assert e.key == "name" and str(e).isprintable()
+        return
+    out = Path("/base/out")
+    target = Path(os.path.normpath(out / name))
+    assert target.parent == out and target.name == name and name.isprintable()
 
 
 # ------------------------------------------------------------------------------------------------------------

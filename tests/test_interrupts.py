@@ -59,10 +59,9 @@ def files(folder: Path) -> dict[str, bytes]:
 
 @pytest.fixture
 def earlier(tmp_path) -> tuple[Path, dict[str, bytes]]:
-    """An earlier complete run in tmp/out (written by a process of its own) and its bytes."""
+    """An earlier complete run in tmp/out and its bytes."""
     out = tmp_path / "out"
-    proc = start(out, EARLIER_S)
-    assert proc.wait(timeout=120) == 0, proc.communicate()
+    assert main(["run", "paper/baseline", "--out", str(out), "--duration", str(EARLIER_S), "--no-plots"]) == 0
     return out, files(out)
 
 

@@ -215,7 +215,7 @@ class OutputFolder:
             raise RunFolderError(
                 f"output folder {shown(self.target)} holds {_describe(foreign)}"
                 f"{'' if marker is not None else ' (it has no ' + MARKER + ' marker)'}; "
-                f"move them or choose another --out", path=str(self.target))
+                f"move {'it' if len(foreign) == 1 else 'them'} or choose another --out", path=str(self.target))
 
     def _make_parent(self) -> None:
         missing = [p for p in (self.target.parent, *self.target.parent.parents) if not p.exists()]

@@ -47,11 +47,14 @@ def _say(args: argparse.Namespace, message: str) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from contextlib import ExitStack
+
     from .config import load_experiment, merge_overrides, parse_assignment
     from .errors import ConfigError
     from .experiment import build, run
     from .progress import terminal_progress
-    from .run_files import check_replaceable, write_run
+    from .run_files import write_run
+    from .run_folder import check_folder, prepare_output
 
     overrides: dict = {}
     for assignment in args.set or ():
@@ -65,33 +68,35 @@ def cmd_run(args: argparse.Namespace) -> int:
         repeated = sorted({n for n in names if names.count(n) > 1})
         raise ConfigError(f"experiment names must differ to share an output folder; named twice: {', '.join(repeated)}",
                           key="name")
-    setups = [build(exp) for exp in experiments]
-    outs = [_run_folder(args.out, exp.name, len(setups)) for exp in experiments]
-    for out in outs:
-        check_replaceable(out)
+    if args.out is not None and len(experiments) > 1:
+        check_folder(Path(args.out))  # the folder that holds the run folders: never ., ~ or /
     status = 0
-    for setup, out in zip(setups, outs):
-        exp = setup.experiment
-        opts = exp.options
-        how = f"{opts.mode}, {opts.method}" if opts.mode == "continuous" else f"sampled at {opts.sample_rate:g} Hz"
-        _say(args, f"{exp.name}: simulating {opts.duration:g} s ({how}) ...")
-        result, metrics = run(setup, None if args.quiet else terminal_progress(exp.name))
-        existed = out.exists()
-        write_run(out, setup, result, metrics, plots=not args.no_plots)
-        print(run_summary(exp.name, metrics, _joint_units(setup.rigid), out))
-        if existed:
-            _say(args, f"{exp.name}: replaced the earlier run in {out}")
-        if args.html:
-            from .viewer.html import export_html
+    with ExitStack() as folders_held:
+        # Every output folder checked and locked before any building or simulating (fjdsc.run_folder).
+        folders = [folders_held.enter_context(prepare_output(_run_folder(args.out, exp.name, len(experiments))))
+                   for exp in experiments]
+        setups = [build(exp) for exp in experiments]
+        for setup, folder in zip(setups, folders):
+            exp = setup.experiment
+            opts = exp.options
+            how = f"{opts.mode}, {opts.method}" if opts.mode == "continuous" else f"sampled at {opts.sample_rate:g} Hz"
+            _say(args, f"{exp.name}: simulating {opts.duration:g} s ({how}) ...")
+            result, metrics = run(setup, None if args.quiet else terminal_progress(exp.name))
+            out = write_run(folder, setup, result, metrics, plots=not args.no_plots)
+            if folder.existed:
+                _say(args, f"{exp.name}: replaced the earlier run in {out}")
+            print(run_summary(exp.name, metrics, _joint_units(setup.rigid), out))
+            if args.html:
+                from .viewer.html import export_html
 
-            print(f"animation: {export_html(out)}")
-        if result.diverged:
-            print(f"fjdsc: {exp.name} diverged: {result.message}; partial results kept in {out}", file=sys.stderr)
-            status = EXIT_DIVERGED
-        if args.view:
-            from .viewer.live import view_run
+                print(f"animation: {export_html(out)}")
+            if result.diverged:
+                print(f"fjdsc: {exp.name} diverged: {result.message}; partial results kept in {out}", file=sys.stderr)
+                status = EXIT_DIVERGED
+    for folder in folders if args.view else ():
+        from .viewer.live import view_run
 
-            view_run(out)
+        view_run(folder.target)
     return status
 
 
@@ -224,7 +229,8 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
     print(f"fjdsc: warning: {_one_line(message)}", file=sys.stderr, flush=True)
 
 
-def _terminate(signum, frame):
+def _terminate(signum, frame) -> None:
+    """SIGTERM is handled as Ctrl-C: the same clean-up runs (run folders stay whole)."""
     raise KeyboardInterrupt
 
 

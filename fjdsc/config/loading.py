@@ -18,6 +18,7 @@ from pydantic import ValidationError
 from ..errors import ConfigError, FjdscError, GainError, quoted
 from ..model.rigid import RobotSpec
 from ..resources import configs_dir
+from ..run_paths import check_run_name
 from ..simulation import SimulationOptions
 from .schema import GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
 from .yaml_file import parse_yaml, read_yaml
@@ -202,7 +203,7 @@ def parse_experiment(data: dict, source: Path | None = None, set_keys: tuple[str
         key = "robot.urdf"
         raise ConfigError(f"URDF file not found: {spec.urdf}", source=_source(key, src, set_keys), key=key)
     options = SimulationOptions(**config.simulation.model_dump())
-    name = config.name or (source.stem if source else "experiment")
+    name = config.name or check_run_name(source.stem if source else "experiment", source=src)
     return Experiment(name=name, description=config.description, source=source, config=config, raw=data,
                       robot=spec, options=options, set_keys=set_keys)
 

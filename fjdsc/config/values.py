@@ -16,7 +16,7 @@ from typing import Annotated, Any
 from pydantic import BeforeValidator
 from pydantic_core import PydanticCustomError
 
-from ..errors import quoted
+from ..errors import ConfigError, quoted
 
 #: A decimal number as YAML 1.1 may leave it a string (``1e-3``, ``2.0e4``); nothing else.
 _NUMBER_TEXT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
@@ -113,18 +113,15 @@ def name_list(value: Any) -> tuple[str, ...]:
     return tuple(names)
 
 
-#: Longest experiment name (it names a folder).
-MAX_RUN_NAME = 100
-_RUN_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.+=-]*")
-
-
 def run_name(value: Any) -> str:
-    """An experiment name that is a plain folder name: it becomes ``--out/<name>``, so it may not
-    contain a path separator, start with a dot, or be longer than ``MAX_RUN_NAME`` characters."""
-    if not isinstance(value, str) or len(value) > MAX_RUN_NAME or not _RUN_NAME.fullmatch(value):
-        raise _fail(f"a plain folder name (letters, digits, _ . + = -, not starting with a dot, "
-                    f"at most {MAX_RUN_NAME} characters)", value)
-    return value
+    """An experiment name that is a plain folder name (``fjdsc.run_paths.check_run_name``): it becomes
+    ``--out/<name>``, so it may not lead out of ``--out``."""
+    from ..run_paths import check_run_name
+
+    try:
+        return check_run_name(value)
+    except ConfigError as e:
+        raise PydanticCustomError("fjdsc", "{message}", {"message": str(e).split(": ", 1)[-1]}) from None
 
 
 Number = Annotated[float, BeforeValidator(number)]

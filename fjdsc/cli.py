@@ -83,8 +83,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             _say(args, f"{exp.name}: simulating {opts.duration:g} s ({how}) ...")
             result, metrics = run(setup, None if args.quiet else terminal_progress(exp.name))
             out = write_run(folder, setup, result, metrics, plots=not args.no_plots)
-            if folder.existed:
-                _say(args, f"{exp.name}: replaced the earlier run in {out}")
+            if folder.existed:  # said with the results: an earlier run is gone
+                print(f"{exp.name}: replaced the earlier run in {out}")
             print(run_summary(exp.name, metrics, _joint_units(setup.rigid), out))
             if args.html:
                 from .viewer.html import export_html

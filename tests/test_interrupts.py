@@ -32,7 +32,7 @@ def start(out: Path, duration: float, **pauses: float) -> subprocess.Popen:
     env = dict(os.environ, PYTHONPATH=str(ROOT), **{f"FJDSC_TEST_PAUSE_{k.upper()}": str(v) for k, v in pauses.items()})
     return subprocess.Popen(
         [sys.executable, "-m", "fjdsc.cli", "run", "paper/baseline", "--out", str(out),
-         "--duration", str(duration), "--no-plots"],
+         "--duration", str(duration), "--no-plots", "-q"],  # -q: stderr holds only what goes wrong
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=out.parent,
     )
 
@@ -61,7 +61,7 @@ def files(folder: Path) -> dict[str, bytes]:
 def earlier(tmp_path) -> tuple[Path, dict[str, bytes]]:
     """An earlier complete run in tmp/out and its bytes."""
     out = tmp_path / "out"
-    assert main(["run", "paper/baseline", "--out", str(out), "--duration", str(EARLIER_S), "--no-plots"]) == 0
+    assert main(["run", "paper/baseline", "--out", str(out), "--duration", str(EARLIER_S), "--no-plots", "-q"]) == 0
     return out, files(out)
 
 

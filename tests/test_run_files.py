@@ -24,7 +24,7 @@ from fjdsc.run_files import read_run
 from fjdsc.run_folder import MARKER, MAX_NAME_LENGTH, check_run_name, prepare_output, read_marker
 
 RUN_FILES = {"metrics.json", "timeseries.csv", "config.yaml"}
-QUICK = ["--duration", "0.05", "--no-plots"]
+QUICK = ["--duration", "0.05", "--no-plots", "-q"]  # -q: stderr holds only what goes wrong
 
 
 def snapshot(root: Path) -> dict[str, bytes | None]:
@@ -352,9 +352,9 @@ def test_failed_write_keeps_the_earlier_run(error, run_folder, tmp_path, monkeyp
     if isinstance(error, OSError):
         assert main(["run", "paper/baseline", "--out", str(out), *QUICK]) == 2
         assert f"cannot write run folder {out}: No space left" in one_line(capsys.readouterr().err)
-    else:
-        with pytest.raises(RuntimeError):
-            main(["run", "paper/baseline", "--out", str(out), *QUICK])
+    else:  # a failure that is not fjdsc's own: one line too, and nothing lost
+        assert main(["run", "paper/baseline", "--out", str(out), *QUICK]) == 2
+        assert "unexpected RuntimeError: plotting failed" in one_line(capsys.readouterr().err)
     assert snapshot(tmp_path) == before
 
 

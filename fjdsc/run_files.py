@@ -10,6 +10,7 @@ j = 1..n a column ``<quantity>_<j>``: ``q_d``, ``q``, ``dq``, ``q_m``, ``dq_m``
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -97,7 +98,8 @@ def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict
         tmp = folder.new_dir()
         names, table = timeseries_columns(result, setup.base.count)
         np.savetxt(tmp / "timeseries.csv", table, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-        (tmp / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n", encoding="utf-8")
+        (tmp / "metrics.json").write_text(json.dumps(_plain(metrics, finite=True), indent=2, allow_nan=False) + "\n",
+                                          encoding="utf-8")
         (tmp / "config.yaml").write_text(yaml.safe_dump(_plain(resolved_config(setup)), sort_keys=False),
                                          encoding="utf-8")
         if plots:
@@ -112,15 +114,18 @@ def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict
         folder.discard()
 
 
-def _plain(value):
+def _plain(value, finite: bool = False):
+    """Plain Python data for JSON/YAML; with ``finite``, NaN and infinities become None (JSON has neither)."""
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): _plain(v, finite) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [_plain(v, finite) for v in value]
     if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
+        return _plain(value.tolist(), finite)
     if isinstance(value, np.generic):
-        return value.item()
+        value = value.item()
+    if finite and isinstance(value, float) and not math.isfinite(value):
+        return None
     return value
 
 

@@ -172,3 +172,17 @@ def test_set_without_equals_is_one_line(capsys):
     """A --set without KEY=VALUE exits 2 with one line."""
     assert main(["run", "paper/baseline", "--set", "controller.theta_hat0.fraction"]) == 2
     assert "expected KEY=VALUE" in capsys.readouterr().err
+
+
+def test_metrics_are_strict_json_for_a_joint_held_still(tmp_path):
+    """A reference of amplitude 0 (a joint held still) gives null error ratios, never NaN or Infinity."""
+    out = tmp_path / "still"
+    assert main(["run", "paper/baseline", "--out", str(out), "--duration", "0.05", "--no-plots", "-q",
+                 "--set", "reference.amplitude=0"]) == 0
+    text = (out / "metrics.json").read_text()
+
+    def refuse(token):
+        raise AssertionError(f"metrics.json holds {token}, which is not JSON")
+
+    metrics = json.loads(text, parse_constant=refuse)
+    assert metrics["max_abs_error_ratio"] == [None, None]

@@ -11,7 +11,7 @@ import importlib.metadata
 from functools import lru_cache
 from pathlib import Path
 
-from .errors import RobotModelError
+from .errors import ConfigError, FjdscError, RobotModelError
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -30,21 +30,38 @@ EXAMPLE_ROBOT_ARMS: dict[str, str] = {
 }
 
 
-def _bundled_dir(name: str) -> Path:
+def _bundled_dir(name: str, error: type[FjdscError]) -> Path:
     for candidate in (_PACKAGE_DIR.parent / name, _PACKAGE_DIR / "bundled" / name):
         if candidate.is_dir():
             return candidate
-    raise FileNotFoundError(f"fjdsc's bundled '{name}/' folder is missing from {_PACKAGE_DIR}")
+    raise error(f"fjdsc's bundled '{name}/' folder is missing from {_PACKAGE_DIR}: reinstall fjdsc")
 
 
 def urdf_dir() -> Path:
-    """The folder of the bundled URDFs (the paper's two-link arm)."""
-    return _bundled_dir("urdf")
+    """The folder of the bundled URDFs (the paper's two-link arm).
+
+    Raises:
+        RobotModelError: the folder is missing (a broken install).
+    """
+    return _bundled_dir("urdf", RobotModelError)
 
 
 def configs_dir() -> Path:
-    """The folder of the bundled experiment configs (``paper/*.yaml``, arm configs)."""
-    return _bundled_dir("configs")
+    """The folder of the bundled experiment configs (``paper/*.yaml``, arm configs).
+
+    Raises:
+        ConfigError: the folder is missing (a broken install).
+    """
+    return _bundled_dir("configs", ConfigError)
+
+
+def bundled_urdf(stem: str) -> Path | None:
+    """The bundled URDF ``<stem>.urdf``, or None when fjdsc bundles no such file (or no URDF folder)."""
+    try:
+        candidate = urdf_dir() / f"{stem}.urdf"
+    except RobotModelError:
+        return None
+    return candidate if candidate.is_file() else None
 
 
 @lru_cache(maxsize=1)

@@ -93,7 +93,7 @@ def test_mimic_joint_must_be_locked(tmp_path):
     body = (LINK.format(name="base", extra="") + LINK.format(name="l1", extra="") + LINK.format(name="l2", extra="")
             + _joint("j1", "revolute", "base", "l1") + _joint("j2", "revolute", "l1", "l2", '<mimic joint="j1"/>'))
     path = _write(tmp_path, body)
-    with pytest.raises(RobotModelError, match="joint 'j2' mimics 'j1'"):
+    with pytest.raises(RobotModelError, match="lock it .*: 'j2' mimics 'j1'$"):
         check_urdf(path)
     assert load_robot(RobotSpec(urdf=str(path), locked_joints=("j2",))).joint_names == ("j1",)
 
@@ -106,7 +106,7 @@ def test_continuous_joint_becomes_one_angle(tmp_path):
 
 def test_unknown_locked_joint(tmp_path):
     """Locking a joint that does not exist names it and lists the movable ones."""
-    with pytest.raises(RobotModelError, match="locked joint 'gripper' does not exist; movable joints: j1"):
+    with pytest.raises(RobotModelError, match="locked joint.* 'gripper' not movable joints of .*arm.urdf; movable joints: 'j1'"):
         load_robot(RobotSpec(urdf=str(_write(tmp_path, _arm())), locked_joints=("gripper",)))
 
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from ..errors import RobotModelError
 from .rigid import RigidModel
 
 #: Entries of K_d smaller than this are numerical noise and are dropped.
@@ -72,9 +73,9 @@ class BaseParameters:
 
 
 def _stacked_regressor(model: RigidModel, samples: int, rng: np.random.Generator) -> np.ndarray:
-    lower, upper = model.position_limits()
-    lower = np.where(np.isfinite(lower) & (lower > -10), lower, -np.pi)
-    upper = np.where(np.isfinite(upper) & (upper < 10), upper, np.pi)
+    # The URDF's joint limits are ignored: a joint without <limit> (range [0, 0]) or with a
+    # narrow range would hide parameters that act elsewhere (RigidModel.excitation_ranges).
+    lower, upper = model.excitation_ranges()
     rows = []
     for _ in range(samples):
         q = rng.uniform(lower, upper)
@@ -111,7 +112,9 @@ def compute_base_parameters(model: RigidModel, samples: int | None = None, seed:
     active_idx = np.flatnonzero(active)
     columns = active_idx[keep_active]
     if len(columns) != rank:  # pragma: no cover - ill-conditioned sampling
-        raise RuntimeError(f"base-parameter selection found {len(columns)} columns for rank {rank}")
+        raise RobotModelError(
+            f"{model.urdf.path}: the base-parameter identification is ill-conditioned ({len(columns)} "
+            f"independent columns for rank {rank}); try another seed or more samples", path=str(model.urdf.path))
     dependent = np.setdiff1d(np.arange(W.shape[1]), columns)
     K_d, *_ = np.linalg.lstsq(W[:, columns], W[:, dependent], rcond=None)
     K_d = np.where(np.abs(K_d) < _COEFFICIENT_TOL, 0.0, K_d)

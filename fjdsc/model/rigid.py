@@ -9,86 +9,31 @@ with θ the standard inertial parameters of every body,
 
 from __future__ import annotations
 
+import ctypes
+import os
+import sys
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import cached_property
-from pathlib import Path
+from typing import Iterator
 
 import numpy as np
 import pinocchio as pin
 
 from ..errors import RobotModelError
-from ..resources import example_robot_data_share, example_robot_urdf, urdf_dir
+from .spec import RobotSpec
 from .urdf_check import CheckedURDF, check_urdf
+
+__all__ = ["BODY_PARAMETER_NAMES", "RigidModel", "RobotSpec", "load_robot"]
 
 #: Names of the ten standard parameters of one body, in Pinocchio's order.
 BODY_PARAMETER_NAMES = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 
+#: Units of a joint's coordinate and of its effort, by joint kind.
+JOINT_UNITS = {"revolute": ("rad", "N.m"), "prismatic": ("m", "N")}
 
-@dataclass(frozen=True)
-class RobotSpec:
-    """Which arm to load.
-
-    Attributes:
-        urdf: a URDF path, or None when ``name`` is given.
-        name: an example-robot-data robot name (``ur5``, ``panda``) or a bundled URDF stem
-            (``two_link_fj``), or None when ``urdf`` is given.
-        locked_joints: joints held fixed (grippers), removed from the model.
-        locked_positions: position [rad or m] at which each locked joint is held (default 0).
-        gravity: gravity vector in the base frame [m/s^2].
-    """
-
-    urdf: str | None = None
-    name: str | None = None
-    locked_joints: tuple[str, ...] = ()
-    locked_positions: tuple[float, ...] = ()
-    gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)
-
-    def __post_init__(self) -> None:
-        if (self.urdf is None) == (self.name is None):
-            raise RobotModelError("a robot needs exactly one of 'urdf' (a path) or 'name' (a robot name)")
-        if len(self.gravity) != 3:
-            raise RobotModelError(f"gravity must have 3 entries [m/s^2], got {len(self.gravity)}")
-        if self.locked_positions and len(self.locked_positions) != len(self.locked_joints):
-            raise RobotModelError(
-                f"locked_positions has {len(self.locked_positions)} entries, "
-                f"expected one per locked joint ({len(self.locked_joints)})"
-            )
-
-    @classmethod
-    def from_argument(
-        cls, target: str, locked_joints=None, gravity=None
-    ) -> "RobotSpec":
-        """A spec from a command-line argument: a URDF path (``*.urdf`` or an existing file) or a robot name.
-
-        Args:
-            target: the path or name.
-            locked_joints: joints to lock, or None.
-            gravity: gravity [m/s^2], or None for (0, 0, −9.81).
-        """
-        is_path = target.endswith(".urdf") or Path(target).is_file()
-        return cls(
-            urdf=target if is_path else None,
-            name=None if is_path else target,
-            locked_joints=tuple(locked_joints or ()),
-            gravity=tuple(float(g) for g in gravity) if gravity else (0.0, 0.0, -9.81),
-        )
-
-    def urdf_path(self) -> Path:
-        """The URDF file this spec names."""
-        if self.urdf is not None:
-            return Path(self.urdf)
-        bundled = urdf_dir() / f"{self.name}.urdf"
-        if bundled.is_file():
-            return bundled
-        return example_robot_urdf(self.name)
-
-    def package_dirs(self) -> tuple[Path, ...]:
-        """Folders searched for ``package://`` mesh URIs: the URDF's own ancestors and example-robot-data."""
-        path = self.urdf_path().resolve()
-        dirs = [p for p in path.parents][:4]
-        dirs.append(example_robot_data_share())
-        dirs.append(example_robot_data_share() / "example-robot-data" / "robots")
-        return tuple(dirs)
+#: Smallest eigenvalue of D(q), relative to its largest, of an arm whose joints all move inertia.
+_SINGULAR_RTOL = 1e-12
 
 
 @dataclass
@@ -144,15 +89,41 @@ class RigidModel:
         """Lower and upper position limits per joint [rad or m]."""
         return np.array(self.model.lowerPositionLimit), np.array(self.model.upperPositionLimit)
 
+    def joint_kinds(self) -> tuple[str, ...]:
+        """``'revolute'`` or ``'prismatic'`` per joint, in coordinate order."""
+        return tuple("prismatic" if "Prismatic" in j.shortname() or j.shortname().startswith("JointModelP")
+                     else "revolute" for j in self.model.joints[1:])
+
+    def joint_units(self) -> tuple[tuple[str, str], ...]:
+        """(coordinate unit, effort unit) per joint: ``('rad', 'N.m')`` or ``('m', 'N')``."""
+        return tuple(JOINT_UNITS[kind] for kind in self.joint_kinds())
+
+    def excitation_ranges(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ranges [rad or m] sampled to identify the model, whatever the URDF's limits say.
+
+        Revolute joints: the whole circle [−π, π], so that a joint without limits
+        (Pinocchio's [0, 0]) or with narrow ones is excited like any other. Prismatic
+        joints: the stated range widened to at least ±L, L the arm's size (the sum of
+        its joint offsets, at least 0.1 m), so that the regressor's columns are of
+        comparable size; the rank (a property of an open set of states) does not
+        depend on the width.
+        """
+        lower, upper = self.position_limits()
+        size = max(0.1, float(sum(np.linalg.norm(p.translation) for p in self.model.jointPlacements[1:])))
+        prismatic = np.array([k == "prismatic" for k in self.joint_kinds()])
+        lo = np.where(prismatic, np.minimum(np.where(np.abs(lower) < 1e3, lower, 0.0), -size), -np.pi)
+        hi = np.where(prismatic, np.maximum(np.where(np.abs(upper) < 1e3, upper, 0.0), size), np.pi)
+        return lo, hi
+
     # -- dynamics ------------------------------------------------------------
     def inertia(self, q: np.ndarray) -> np.ndarray:
         """D(q), the joint-space inertia matrix [kg.m^2], symmetric."""
-        D = pin.crba(self.model, self.data, q)
+        D = np.reshape(pin.crba(self.model, self.data, q), (self.n, self.n))
         return np.triu(D) + np.triu(D, 1).T
 
     def coriolis(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         """C(q, q̇), the Christoffel-consistent Coriolis matrix (D' − 2C skew-symmetric)."""
-        return pin.computeCoriolisMatrix(self.model, self.data, q, dq).copy()
+        return np.reshape(pin.computeCoriolisMatrix(self.model, self.data, q, dq), (self.n, self.n)).copy()
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """G(q), the generalised gravity torque [N.m]."""
@@ -188,7 +159,7 @@ class RigidModel:
         without = pin.computeJointTorqueRegressor(
             self._model_no_gravity, self._data_no_gravity, q, x_minus, self._regressor_zero
         )
-        return with_gravity - without
+        return np.reshape(with_gravity - without, (self.n, 10 * self.n))  # Pinocchio gives 1-D for n = 1
 
     @cached_property
     def _regressor_zero(self) -> np.ndarray:
@@ -206,43 +177,120 @@ class RigidModel:
     def visual_model(self) -> pin.GeometryModel:
         """The visual geometry of the URDF, reduced like the model (meshes resolved)."""
         dirs = [str(p) for p in self.urdf.package_dirs]
-        geom = pin.buildGeomFromUrdfString(self._full_model, self.urdf.xml, pin.GeometryType.VISUAL, package_dirs=dirs)
+        with native_output_silenced():
+            geom = pin.buildGeomFromUrdfString(self._full_model, self.urdf.xml, pin.GeometryType.VISUAL,
+                                               package_dirs=dirs)
         if self._locked_ids:
             _, geom = pin.buildReducedModel(self._full_model, geom, self._locked_ids, self._q_lock)
         return geom
 
 
+@contextmanager
+def native_output_silenced() -> Iterator[None]:
+    """Send file descriptors 1 and 2 to /dev/null while Pinocchio's C++ parser runs.
+
+    Pinocchio prints its own lines (at C++ level, below Python's ``sys.stdout``)
+    before raising; fjdsc's one-line error says what they would. The descriptors
+    are restored in every case, and both C and Python buffers are flushed first so
+    that nothing written before or during the call comes out after it.
+    """
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (AttributeError, OSError, ValueError):
+            pass
+    try:
+        saved = (os.dup(1), os.dup(2))
+    except OSError:  # no descriptors 1 and 2 to silence
+        yield
+        return
+    libc_flush = getattr(ctypes.CDLL(None), "fflush", None)
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(null, 1)
+            os.dup2(null, 2)
+        finally:
+            os.close(null)
+        yield
+    finally:
+        if libc_flush is not None:
+            libc_flush(None)
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        os.close(saved[0])
+        os.close(saved[1])
+
+
+def _check_moves_inertia(rigid: RigidModel, samples: int = 4, seed: int = 0) -> None:
+    """Refuse an arm whose D(q) is singular: a joint that moves no mass or inertia.
+
+    Raises:
+        RobotModelError: naming the joint whose subtree has no mass or inertia acting
+            through it (or the joints that move the same inertia).
+    """
+    rng = np.random.default_rng(seed)
+    lower, upper = rigid.excitation_ranges()
+    path = rigid.urdf.path
+    for _ in range(samples):
+        q = rng.uniform(lower, upper)
+        D = rigid.inertia(q)
+        if not np.all(np.isfinite(D)):
+            raise RobotModelError(f"{path}: D(q) is not finite at q = {np.round(q, 3).tolist()}", path=str(path))
+        scale = max(float(np.max(np.abs(np.diag(D)))), 1e-300)
+        for i in np.flatnonzero(np.diag(D) <= _SINGULAR_RTOL * scale):
+            name = rigid.joint_names[i]
+            raise RobotModelError(
+                f"{path}: joint '{name}' moves no mass or inertia (its child link and everything beyond it "
+                "have none about its axis), so D(q) is singular: give that link an <inertial> or make the "
+                "joint fixed", path=str(path), joint=name)
+        eigenvalues, vectors = np.linalg.eigh(D)
+        if eigenvalues[0] <= _SINGULAR_RTOL * eigenvalues[-1]:
+            involved = [rigid.joint_names[i] for i in np.flatnonzero(np.abs(vectors[:, 0]) > 0.1)]
+            raise RobotModelError(
+                f"{path}: joints {', '.join(repr(j) for j in involved)} move the same inertia, so D(q) is "
+                "singular: give the links between them an <inertial> or make one of them fixed",
+                path=str(path), joint=involved[0])
+
+
 def load_robot(spec: RobotSpec) -> RigidModel:
     """Build the rigid model of an arm from a URDF path or a robot name.
 
+    Pinocchio's own printing is silenced (:func:`native_output_silenced`); the model
+    is refused when D(q) is singular at random postures (:func:`_check_moves_inertia`).
+
     Raises:
-        RobotModelError: the URDF fails its checks, a locked joint does not exist, or the
-            model has a joint with more than one coordinate.
+        RobotModelError: the URDF fails its checks, a locked joint does not exist, a joint
+            moves no inertia, or the model has a joint with more than one coordinate.
     """
     path = spec.urdf_path()
     checked = check_urdf(path, spec.package_dirs(), spec.locked_joints)
     try:
-        full = pin.buildModelFromXML(checked.xml)
-    except (RuntimeError, ValueError) as e:
-        raise RobotModelError(f"{path}: Pinocchio could not build the model: {e}") from e
+        with native_output_silenced():
+            full = pin.buildModelFromXML(checked.xml)
+    except Exception as e:  # Pinocchio's C++ exceptions arrive as several Python types
+        raise RobotModelError(f"{path}: Pinocchio could not build the model: {' '.join(str(e).split())}",
+                              path=str(path)) from e
 
-    locked_ids = []
-    for name in spec.locked_joints:
-        if not full.existJointName(name):
-            movable = ", ".join(full.names[1:])
-            raise RobotModelError(f"{path}: locked joint '{name}' does not exist; movable joints: {movable}")
-        locked_ids.append(full.getJointId(name))
+    unknown = [name for name in spec.locked_joints if not full.existJointName(name)]
+    if unknown:
+        raise RobotModelError(f"locked joint(s) {', '.join(map(repr, unknown))} not movable joints of {path}; "
+                              f"movable joints: {', '.join(full.names[1:])}",
+                              path=str(path), joint=unknown[0], key="locked_joints")
+    locked_ids = [full.getJointId(name) for name in spec.locked_joints]
     q_lock = pin.neutral(full)
     for name, value in zip(spec.locked_joints, spec.locked_positions):
         q_lock[full.joints[full.getJointId(name)].idx_q] = value
     model = pin.buildReducedModel(full, locked_ids, q_lock) if locked_ids else full.copy()
     if model.nv == 0:
-        raise RobotModelError(f"{path}: no actuated joint is left after locking {list(spec.locked_joints)}")
+        raise RobotModelError(f"{path}: no actuated joint is left after locking {list(spec.locked_joints)}",
+                              path=str(path), key="locked_joints")
     if model.nq != model.nv or model.njoints - 1 != model.nv:
-        raise RobotModelError(f"{path}: every joint must have one coordinate (nq={model.nq}, nv={model.nv})")
+        raise RobotModelError(f"{path}: every joint must have one coordinate (nq={model.nq}, nv={model.nv})",
+                              path=str(path))
     model.armature[:] = 0.0  # motor inertia is J of the flexible-joint plant, never armature
     model.gravity.linear = np.asarray(spec.gravity, dtype=float)
-    return RigidModel(
+    rigid = RigidModel(
         spec=spec,
         urdf=checked,
         model=model,
@@ -251,3 +299,5 @@ def load_robot(spec: RobotSpec) -> RigidModel:
         _locked_ids=locked_ids,
         _q_lock=q_lock,
     )
+    _check_moves_inertia(rigid)
+    return rigid

@@ -1,25 +1,34 @@
 """Checks a URDF before Pinocchio sees it, so that a bad file fails with one clear message.
 
-yourdfpy parses the file and validates its structure; fjdsc then checks what
-a fixed-base arm for this package needs: every mesh on disk, no floating or
-planar joint, at least one actuated joint. Continuous joints are rewritten as
+The file is read as bytes and parsed by lxml without entities or network;
+then its structure is checked (named, unique links and joints; every joint's
+parent and child exist; one root; no cycle), its numbers
+(:mod:`fjdsc.model.urdf_values`), and what a fixed-base arm of this package
+needs: every mesh on disk, no floating or planar joint, every mimic joint
+locked, at least one actuated joint. Continuous joints are rewritten as
 unbounded revolute joints so that every joint has one coordinate (an angle in
 [rad]); Pinocchio would otherwise give them two (cos, sin).
 """
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import urlparse
 
 from lxml import etree
 
-from ..errors import RobotModelError
+from ..errors import RobotModelError, quoted
+from .urdf_values import MOVABLE_TYPES, check_values
 
 #: URDF joint types an arm of this package may have.
 SUPPORTED_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
+
+#: Largest URDF read [bytes]: the biggest of example-robot-data is under 1 MB.
+MAX_URDF_BYTES = 64 * 2**20
+
+#: Most names listed in one message.
+_MAX_LISTED = 12
 
 
 @dataclass(frozen=True)
@@ -78,6 +87,173 @@ def _rename_links_named_like_joints(root) -> None:
                     ref.set("link", new)
 
 
+def _listed(names) -> str:
+    names = [quoted(n) for n in names]
+    more = len(names) - _MAX_LISTED
+    return ", ".join(names[:_MAX_LISTED]) + (f" and {more} more" if more > 0 else "")
+
+
+def _one_line(text: str, limit: int = 200) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def read_urdf_root(path: Path):
+    """The ``<robot>`` element of a URDF file, parsed safely (no entities, no network).
+
+    Raises:
+        RobotModelError: the file is missing, not a regular file, unreadable, empty, too
+            large, not XML (binary, wrong encoding, nested too deep) or not a ``<robot>``.
+    """
+    where = dict(path=str(path))
+    try:
+        if not path.exists():
+            raise RobotModelError(f"URDF file not found: {path}", **where)
+        if path.is_dir():
+            raise RobotModelError(f"{path}: is a folder, expected a URDF file", **where)
+        if not path.is_file():
+            raise RobotModelError(f"{path}: is not a regular file, expected a URDF file", **where)
+        if path.stat().st_size > MAX_URDF_BYTES:
+            raise RobotModelError(f"{path}: is {path.stat().st_size} bytes, expected a URDF under "
+                                  f"{MAX_URDF_BYTES // 2**20} MiB", **where)
+        data = path.read_bytes()
+    except (OSError, ValueError) as e:
+        raise RobotModelError(f"{path}: cannot be read: {_one_line(e)}", **where) from e
+    if not data.strip():
+        raise RobotModelError(f"{path}: is empty, expected a URDF (<robot> XML)", **where)
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False, load_dtd=False)
+    try:
+        root = etree.fromstring(data, parser)
+    except (etree.LxmlError, ValueError, TypeError, UnicodeError, RecursionError, MemoryError) as e:
+        raise RobotModelError(f"{path}: malformed XML: {_one_line(e)}", **where) from e
+    if root is None or not isinstance(root.tag, str):
+        raise RobotModelError(f"{path}: malformed XML: no root element, expected <robot>", **where)
+    if root.tag != "robot":
+        raise RobotModelError(f"{path}: the root element is <{_one_line(root.tag, 40)}>, expected <robot>", **where)
+    return root
+
+
+def _unique_names(path: Path, elements) -> set[str]:
+    """The names of links (or joints), each present and given once."""
+    names: set[str] = set()
+    for element in elements:
+        name, tag = element.get("name"), element.tag
+        if not name:
+            raise RobotModelError(f"{path}: a <{tag}> has no name, expected <{tag} name=...>", path=str(path))
+        if name in names:
+            raise RobotModelError(f"{path}: {tag} {quoted(name)} is defined twice, expected unique {tag} names",
+                                  path=str(path), joint=name)
+        names.add(name)
+    return names
+
+
+def _check_structure(path: Path, root) -> None:
+    """Named, unique links and joints; known joint types; parents and children that exist; one tree."""
+    where = dict(path=str(path))
+    links = root.findall("link")
+    if not links:
+        raise RobotModelError(f"{path}: the URDF has no <link>, expected a tree of links and joints", **where)
+    link_names = _unique_names(path, links)
+    _unique_names(path, root.findall("joint"))
+    parent_of: dict[str, str] = {}
+    children: dict[str, list[str]] = {}
+    for joint in root.findall("joint"):
+        name, jtype = joint.get("name"), joint.get("type")
+        if jtype in ("floating", "planar"):
+            raise RobotModelError(
+                f"{path}: joint {quoted(name)} is {jtype}: fjdsc controls fixed-base arms "
+                "(every joint revolute, continuous or prismatic; fixed joints are kept rigid)", joint=name, **where)
+        if jtype not in SUPPORTED_JOINT_TYPES:
+            raise RobotModelError(f"{path}: joint {quoted(name)} has type {quoted(jtype)}, "
+                                  f"expected one of {', '.join(SUPPORTED_JOINT_TYPES)}", joint=name, **where)
+        ends = {}
+        for tag in ("parent", "child"):
+            element = joint.find(tag)
+            ends[tag] = element.get("link") if element is not None else None
+            if not ends[tag]:
+                raise RobotModelError(f"{path}: joint {quoted(name)} has no <{tag} link=...>, "
+                                      f"expected one naming a link", joint=name, **where)
+            if ends[tag] not in link_names:
+                raise RobotModelError(f"{path}: joint {quoted(name)} {tag} link {quoted(ends[tag])} is not "
+                                      "a <link> of the file", joint=name, **where)
+        parent, child = ends["parent"], ends["child"]
+        if child in parent_of:
+            raise RobotModelError(f"{path}: link {quoted(child)} is the child of joints {quoted(parent_of[child])} "
+                                  f"and {quoted(name)}, expected one parent joint per link (a tree)",
+                                  joint=name, **where)
+        parent_of[child] = name
+        children.setdefault(parent, []).append(child)
+    roots = [link.get("name") for link in links if link.get("name") not in parent_of]
+    if len(roots) > 1:
+        raise RobotModelError(f"{path}: the links form {len(roots)} separate trees (roots {_listed(roots)}), "
+                              "expected one tree: join them with fixed joints", **where)
+    reached, stack = set(roots), list(roots)
+    while stack:
+        for child in children.get(stack.pop(), ()):
+            if child not in reached:
+                reached.add(child)
+                stack.append(child)
+    cycle = [link.get("name") for link in links if link.get("name") not in reached]
+    if cycle:
+        raise RobotModelError(f"{path}: the joints form a cycle through links {_listed(cycle)}, "
+                              "expected a tree (closed chains are not supported)", **where)
+
+
+def _check_locks_and_mimics(path: Path, root, locked_joints: tuple[str, ...]) -> list[str]:
+    """The actuated joints, after checking the locked joints and that every mimic joint is locked."""
+    joints = root.findall("joint")
+    movable = [j.get("name") for j in joints if j.get("type") in MOVABLE_TYPES]
+    fixed = {j.get("name") for j in joints if j.get("type") == "fixed"}
+    if not movable:
+        raise RobotModelError(f"{path}: the URDF has no actuated joint (all joints are fixed)", path=str(path))
+    seen, twice = set(), []
+    for name in locked_joints:
+        if name in seen and name not in twice:
+            twice.append(name)
+        seen.add(name)
+    if twice:
+        raise RobotModelError(f"locked joint(s) {_listed(twice)} listed twice, expected each joint once",
+                              path=str(path), joint=twice[0], key="locked_joints")
+    unknown = [n for n in locked_joints if n not in movable]
+    if unknown:
+        fixed_note = [n for n in unknown if n in fixed]
+        note = f" ({_listed(fixed_note)} fixed, already rigid)" if fixed_note else ""
+        raise RobotModelError(
+            f"locked joint(s) {_listed(unknown)} not movable joints of {path}{note}; "
+            f"movable joints: {_listed(movable) or 'none'}",
+            path=str(path), joint=unknown[0], key="locked_joints")
+    mimics = [(j.get("name"), j.find("mimic").get("joint")) for j in joints
+              if j.find("mimic") is not None and j.get("type") in MOVABLE_TYPES and j.get("name") not in locked_joints]
+    if mimics:
+        shown = [f"{quoted(n)} mimics {quoted(m)}" for n, m in mimics[:_MAX_LISTED]]
+        listed = ", ".join(shown) + (f" and {len(mimics) - _MAX_LISTED} more" if len(mimics) > _MAX_LISTED else "")
+        which = "it" if len(mimics) == 1 else f"all {len(mimics)}"
+        raise RobotModelError(
+            f"{path}: mimic joints are not supported, lock {which} (robot.locked_joints in a config, "
+            f"--lock for fjdsc params): {listed}",
+            path=str(path), joint=mimics[0][0], key="locked_joints")
+    return [n for n in movable if n not in locked_joints]
+
+
+def _check_meshes(path: Path, root, package_dirs: tuple[Path, ...]) -> None:
+    for link in root.findall("link"):
+        for kind in ("visual", "collision"):
+            for mesh in link.findall(f"{kind}/geometry/mesh"):
+                filename = mesh.get("filename")
+                if not filename:
+                    raise RobotModelError(f"{path}: link {quoted(link.get('name'))} {kind} <mesh> has no "
+                                          "filename", path=str(path), joint=link.get("name"))
+                try:
+                    found = resolve_mesh(filename, path.parent, package_dirs)
+                except (OSError, ValueError):
+                    found = None
+                if found is None:
+                    searched = ", ".join(str(p) for p in package_dirs) or "no package folder"
+                    raise RobotModelError(
+                        f"{path}: link {quoted(link.get('name'))} {kind} mesh {quoted(filename)} not found "
+                        f"(searched {path.parent} and {searched})", path=str(path), joint=link.get("name"))
+
+
 def check_urdf(
     path: str | Path, package_dirs: tuple[Path, ...] = (), locked_joints: tuple[str, ...] = ()
 ) -> CheckedURDF:
@@ -92,74 +268,17 @@ def check_urdf(
         The checked file, ready for Pinocchio.
 
     Raises:
-        RobotModelError: missing file, malformed XML, invalid URDF structure, a mesh that is
-            not on disk, a floating or planar joint, an unsupported joint type, or no actuated joint.
+        RobotModelError: missing or unreadable file, malformed XML, a broken tree, a number
+            that is not finite or not physical, a mesh that is not on disk, a floating or
+            planar joint, an unsupported joint type, an unlocked mimic joint, a locked joint
+            that is not a movable joint, or no actuated joint.
     """
-    import yourdfpy  # imported here: parsing is needed only when a model is built
-
     path = Path(path)
-    if not path.is_file():
-        raise RobotModelError(f"URDF file not found: {path}")
-    try:
-        tree = etree.parse(str(path))
-    except etree.XMLSyntaxError as e:
-        raise RobotModelError(f"{path}: malformed XML: {e}") from e
-    root = tree.getroot()
-    if root.tag != "robot":
-        raise RobotModelError(f"{path}: the root element is <{root.tag}>, expected <robot>")
-
-    for element in root.findall("joint"):  # named here: yourdfpy's message does not name the joint
-        jtype = element.get("type")
-        if jtype not in SUPPORTED_JOINT_TYPES + ("floating", "planar"):
-            raise RobotModelError(
-                f"{path}: joint '{element.get('name')}' has type '{jtype}', "
-                f"expected one of {', '.join(SUPPORTED_JOINT_TYPES)}"
-            )
-
-    logging.getLogger("yourdfpy").setLevel(logging.CRITICAL)
-    try:
-        robot = yourdfpy.URDF(
-            robot=yourdfpy.URDF._parse_robot(xml_element=root),
-            build_scene_graph=False,
-            load_meshes=False,
-        )
-    except Exception as e:  # yourdfpy raises plain exceptions for broken structure
-        raise RobotModelError(f"{path}: not a valid URDF: {e}") from e
-    if not robot.validate():
-        raise RobotModelError(f"{path}: not a valid URDF: {'; '.join(str(e) for e in robot._errors) or 'yourdfpy rejected it'}")
-
-    actuated = []
-    for joint in robot.robot.joints:
-        if joint.type in ("floating", "planar"):
-            raise RobotModelError(
-                f"{path}: joint '{joint.name}' is {joint.type}: fjdsc controls fixed-base arms "
-                "(every joint revolute, continuous or prismatic; fixed joints are kept rigid)"
-            )
-        if joint.type not in SUPPORTED_JOINT_TYPES:
-            raise RobotModelError(
-                f"{path}: joint '{joint.name}' has type '{joint.type}', "
-                f"expected one of {', '.join(SUPPORTED_JOINT_TYPES)}"
-            )
-        if joint.mimic is not None and joint.name not in locked_joints:
-            raise RobotModelError(
-                f"{path}: joint '{joint.name}' mimics '{joint.mimic.joint}'; mimic joints are not "
-                "supported: lock it (robot.locked_joints in a config, --lock for fjdsc params)"
-            )
-        if joint.type != "fixed":
-            actuated.append(joint.name)
-    if not actuated:
-        raise RobotModelError(f"{path}: the URDF has no actuated joint (all joints are fixed)")
-
-    for link in robot.robot.links:
-        for kind, items in (("visual", link.visuals), ("collision", link.collisions)):
-            for item in items:
-                mesh = item.geometry.mesh if item.geometry is not None else None
-                if mesh is not None and resolve_mesh(mesh.filename, path.parent, package_dirs) is None:
-                    searched = ", ".join(str(p) for p in package_dirs) or "no package folder"
-                    raise RobotModelError(
-                        f"{path}: link '{link.name}' {kind} mesh '{mesh.filename}' not found "
-                        f"(searched {path.parent} and {searched})"
-                    )
+    root = read_urdf_root(path)
+    _check_structure(path, root)
+    check_values(path, root)
+    actuated = _check_locks_and_mimics(path, root, tuple(locked_joints))
+    _check_meshes(path, root, tuple(package_dirs))
 
     _rename_links_named_like_joints(root)
     for element in root.findall("joint"):

@@ -15,16 +15,31 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import FjdscError
+from .errors import ConfigError, quoted
 from .model.rigid import RigidModel
 
 
 def _positive_vector(name: str, value, n: int, unit: str) -> np.ndarray:
-    arr = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy() if np.ndim(value) == 0 else np.asarray(value, dtype=float)
+    """A (n,) vector of positive finite values from a scalar or a list of n.
+
+    Raises:
+        ConfigError: not numbers, the wrong length, or a value that is not positive and finite.
+    """
+    expected = f"a positive number or {n} (one per joint) [{unit}]"
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ConfigError(f"{name} must be {expected}, got {quoted(value)}", expected=expected,
+                          got=quoted(value)) from None
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
     if arr.shape != (n,):
-        raise FjdscError(f"{name} must be a scalar or have {n} entries (one per joint) [{unit}], got {arr.shape[0]}")
+        got = f"{arr.shape[0]} entries" if arr.ndim == 1 else f"an array of shape {arr.shape}"
+        raise ConfigError(f"{name} must be a scalar or have {n} entries (one per joint) [{unit}], got {got}",
+                          expected=expected, got=got)
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-        raise FjdscError(f"{name} must be positive and finite [{unit}], got {arr.tolist()}")
+        raise ConfigError(f"{name} must be positive and finite [{unit}], got {quoted(arr.tolist())}",
+                          expected=expected, got=quoted(arr.tolist()))
     return arr
 
 

@@ -51,7 +51,7 @@ class CheckedURDF:
 def resolve_mesh(filename: str, urdf_dir: Path, package_dirs: tuple[Path, ...]) -> Path | None:
     """The file a URDF mesh URI names, or None when it is on no search path."""
     if filename.startswith("package://"):
-        rest = filename[len("package://"):]
+        rest = filename[len("package://"):].lstrip("/")  # talos writes package:///
         for base in package_dirs:
             candidate = base / rest
             if candidate.is_file():

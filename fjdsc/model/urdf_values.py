@@ -27,6 +27,10 @@ from ..errors import FjdscWarning, RobotModelError, quoted
 #: CAD exporters round to about six digits.
 INERTIA_RTOL = 1e-6
 
+#: Absolute tolerance [kg.m^2] on the same checks: a thousand times below the inertia of a
+#: 1 g, 1 mm body, so that round-off about a zero inertia (iCub's 1e-35) passes.
+INERTIA_ATOL = 1e-12
+
 #: Joint types that have an axis and one coordinate.
 MOVABLE_TYPES = ("revolute", "continuous", "prismatic")
 
@@ -88,7 +92,7 @@ def check_inertial(path: Path, link) -> None:
     if empty:
         return
     moments = np.linalg.eigvalsh(inertia)  # principal moments [kg.m^2], ascending
-    tol = INERTIA_RTOL * float(np.sum(np.abs(moments)))
+    tol = INERTIA_RTOL * float(np.sum(np.abs(moments))) + INERTIA_ATOL
     shown = ", ".join(f"{m:.4g}" for m in moments)
     if moments[0] < -tol:
         raise RobotModelError(

@@ -181,6 +181,20 @@ CASES = [
     ("nan-mimic-multiplier", _arm(j2={"extra": _MIMIC.format("nan")}), "joint 'j2': <mimic multiplier='nan'>"),
     ("mimic-unlocked", _arm(j2={"extra": _MIMIC.format(1)}), "lock it .*: 'j2' mimics 'j1'"),
     ("two-mimics-unlocked", _three_links_mimic(), "lock all 2 .*'j2' mimics 'j1', 'j3' mimics 'j1'"),
+    ("text-damping", _arm(j1={"extra": '<dynamics damping="x"/>'}), "joint 'j1': <dynamics damping='x'>"),
+    ("nan-soft-limit", _arm(j2={"extra": '<safety_controller soft_lower_limit="nan" k_velocity="1"/>'}),
+     "joint 'j2': <safety_controller soft_lower_limit='nan'>"),
+    ("text-calibration", _arm(j2={"extra": '<calibration rising="up"/>'}), "joint 'j2': <calibration rising='up'>"),
+    ("box-without-size", _arm(l1=INERTIAL + '<visual><geometry><box/></geometry></visual>'),
+     "link 'l1' visual: <box> has no 'size'"),
+    ("box-two-sizes", _arm(l2=INERTIAL + '<collision><geometry><box size="1 2"/></geometry></collision>'),
+     "link 'l2' collision: <box size='1 2'>"),
+    ("negative-radius", _arm(l1=INERTIAL + '<visual><geometry><sphere radius="-0.1"/></geometry></visual>'),
+     "link 'l1' visual: <sphere radius='-0.1'>, expected sizes >= 0"),
+    ("cylinder-without-length", _arm(l1=INERTIAL + '<visual><geometry><cylinder radius="1"/></geometry></visual>'),
+     "link 'l1' visual: <cylinder> has no 'length'"),
+    ("bad-mesh-scale", _arm(l1=INERTIAL + '<visual><geometry><mesh filename="l1.stl" scale="1 1"/></geometry>'
+                                          '</visual>'), "link 'l1' visual: <mesh scale='1 1'>"),
     # -- joints that move no inertia: D(q) singular
     ("leaf-without-inertial", _arm(l2=""), "joint 'j2' moves no mass or inertia"),
     ("leaf-empty-inertial", _arm(l2=_inertial(mass="0", inertia=_inertia("0", "0", "0"))),
@@ -310,6 +324,21 @@ def test_mimic_error_names_every_unlocked_mimic_joint(tmp_path):
     assert error.key == "locked_joints" and error.joint == "m1"
     arm = load_robot(RobotSpec(urdf=str(path), locked_joints=tuple(f"m{i}" for i in range(1, 11))))
     assert arm.joint_names == ("j0",)
+
+
+def test_limit_without_effort_or_velocity_loads(tmp_path):
+    """A <limit> without effort and velocity (URDF requires them; Pinocchio fails) loads, with no effort limit."""
+    arm = load_robot(RobotSpec(urdf=str(_write(tmp_path, _arm(j2={"limit": '<limit lower="-1" upper="1"/>'})))))
+    assert np.isnan(arm.effort_limits()[1]) and arm.position_limits()[1][1] == 1.0
+
+
+def test_pinocchio_parser_lines_are_silenced(tmp_path, capfd):
+    """A <visual> without geometry makes Pinocchio's parser print lines; none reach stdout or stderr."""
+    path = _write(tmp_path, _arm(l1=INERTIAL + "<visual></visual>"))
+    arm = load_robot(RobotSpec(urdf=str(path)))
+    arm.visual_model()
+    out, err = capfd.readouterr()
+    assert out == "" and err == "", (out, err)
 
 
 def test_massless_intermediate_links_work(tmp_path):

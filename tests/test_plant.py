@@ -67,3 +67,13 @@ def test_bad_stiffness_or_inertia(paper_arm, K, J, match):
     """Non-positive, non-finite or wrongly sized K or J is rejected by name."""
     with pytest.raises(FjdscError, match=match):
         FlexibleJointPlant(paper_arm, K, J)
+
+
+@pytest.mark.parametrize("K", ["stiff", [[100.0, 100.0]], [100.0, "x"], {"a": 1}, [[1.0], [2.0]]])
+def test_stiffness_of_the_wrong_kind(paper_arm, K):
+    """A stiffness that is not numbers, or nested, is a ConfigError carrying what was expected, not a ValueError."""
+    from fjdsc.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="stiffness K must be") as info:
+        FlexibleJointPlant(paper_arm, K, 0.02)
+    assert "one per joint" in info.value.expected and "\n" not in str(info.value)

@@ -99,3 +99,97 @@ def test_paper_arm_dynamics_match_closed_form(paper_arm, rng):
                           m2 * r2 * np.cos(q[0] + q[1])])
         np.testing.assert_allclose(paper_arm.inertia(q), D, rtol=1e-12)
         np.testing.assert_allclose(paper_arm.gravity(q), G, rtol=1e-12, atol=1e-12)
+
+
+ONE_LINK = """<?xml version="1.0"?><robot name="one"><link name="base"/>
+<link name="l1"><inertial><origin xyz="0.2 0.05 0"/><mass value="1.5"/>
+<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+<joint name="j1" type="{jtype}"><parent link="base"/><child link="l1"/><axis xyz="{axis}"/>
+<limit lower="-1" upper="1" effort="20" velocity="2"/></joint></robot>"""
+
+
+@pytest.fixture(params=[("revolute", "0 0 1"), ("prismatic", "1 0 0"), ("continuous", "0 1 0")], ids=str)
+def one_link(request, tmp_path):
+    """A 1-DoF arm (revolute, prismatic or continuous joint) under gravity along -y."""
+    from fjdsc.model.rigid import RobotSpec, load_robot
+
+    path = tmp_path / "one.urdf"
+    path.write_text(ONE_LINK.format(jtype=request.param[0], axis=request.param[1]))
+    return load_robot(RobotSpec(urdf=str(path), gravity=(0.0, -9.81, 0.0)))
+
+
+def test_one_dof_shapes(one_link, rng):
+    """For n = 1 every method returns (n,) vectors and (n, m) matrices, and the regressor identity holds."""
+    arm = one_link
+    q, dq, v, a = (rng.uniform(-1, 1, 1) for _ in range(4))
+    assert arm.inertia(q).shape == (1, 1) and arm.coriolis(q, dq).shape == (1, 1)
+    for vector in (arm.gravity(q), arm.forward_dynamics(q, dq, a), arm.inverse_dynamics(q, dq, a),
+                   arm.effort_limits(), *arm.position_limits(), *arm.excitation_ranges()):
+        assert vector.shape == (1,)
+    Y = arm.regressor(q, dq, v, a)
+    assert Y.shape == (1, 10) and arm.regressor_halves(q, dq, v, a).shape == (1, 10)
+    expected = arm.inertia(q) @ a + arm.coriolis(q, dq) @ v + arm.gravity(q)
+    np.testing.assert_allclose(Y @ arm.standard_parameters(), expected, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(arm.forward_dynamics(q, dq, arm.inverse_dynamics(q, dq, a)), a, atol=1e-12)
+
+
+def test_joint_kinds_and_units(one_link, arms):
+    """Revolute (and continuous) joints are in rad and N.m, prismatic joints in m and N."""
+    kind = "prismatic" if one_link.model.joints[1].shortname().startswith("JointModelP") else "revolute"
+    assert one_link.joint_kinds() == (kind,)
+    assert one_link.joint_units() == ((("m", "N"),) if kind == "prismatic" else (("rad", "N.m"),))
+    assert arms["ur5"].joint_units() == (("rad", "N.m"),) * 6
+
+
+def test_prismatic_excitation_covers_limits_and_arm_size(tmp_path):
+    """A prismatic joint is sampled over at least ±(the arm's size) and over its stated range, widened."""
+    from fjdsc.model.rigid import RobotSpec, load_robot
+
+    path = tmp_path / "slide.urdf"
+    path.write_text(ONE_LINK.format(jtype="prismatic", axis="1 0 0").replace('lower="-1" upper="1"',
+                                                                             'lower="0" upper="3"'))
+    lower, upper = load_robot(RobotSpec(urdf=str(path))).excitation_ranges()
+    assert lower[0] <= -0.1 and upper[0] >= 3.0
+
+
+def test_native_output_silenced_restores_descriptors(capfd):
+    """C-level writes to fds 1 and 2 vanish inside the silencer; the fds work again after, even after an error."""
+    import ctypes
+
+    from fjdsc.model.rigid import native_output_silenced
+
+    libc = ctypes.CDLL(None)
+    with native_output_silenced():
+        os.write(1, b"hidden-out\n")
+        os.write(2, b"hidden-err\n")
+        libc.printf(b"hidden-printf\n")  # C stdio, buffered: flushed before the fds come back
+    with pytest.raises(ZeroDivisionError):
+        with native_output_silenced():
+            os.write(2, b"hidden-too\n")
+            1 / 0
+    os.write(1, b"shown-out\n")
+    os.write(2, b"shown-err\n")
+    out, err = capfd.readouterr()
+    assert "hidden" not in out + err
+    assert "shown-out" in out and "shown-err" in err
+
+
+def test_pinocchio_failure_prints_nothing(tmp_path, capfd, monkeypatch):
+    """When Pinocchio's parser fails, only fjdsc's one-line error is left: nothing on stdout or stderr."""
+    import pinocchio
+
+    from fjdsc.errors import RobotModelError
+    from fjdsc.model import rigid
+
+    def noisy_failure(xml):
+        os.write(1, b"pinocchio noise\n")
+        os.write(2, b"pinocchio error noise\n")
+        raise ValueError("parse\nfailed")
+
+    monkeypatch.setattr(pinocchio, "buildModelFromXML", noisy_failure)
+    path = tmp_path / "one.urdf"
+    path.write_text(ONE_LINK.format(jtype="revolute", axis="0 0 1"))
+    with pytest.raises(RobotModelError, match="Pinocchio could not build the model: parse failed$"):
+        rigid.load_robot(rigid.RobotSpec(urdf=str(path)))
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""

@@ -123,3 +123,16 @@ def test_joint_named_like_a_link_can_be_locked(tmp_path):
     path = _write(tmp_path, body)
     assert 'name="grip_link"' in check_urdf(path).xml
     assert load_robot(RobotSpec(urdf=str(path), locked_joints=("grip",))).joint_names == ("j1",)
+
+
+def test_missing_bundled_folder_is_a_fjdsc_error(tmp_path, monkeypatch):
+    """A broken install without the bundled urdf/ or configs/ folder raises fjdsc's own errors, naming the folder."""
+    from fjdsc import resources
+    from fjdsc.errors import ConfigError
+
+    monkeypatch.setattr(resources, "_PACKAGE_DIR", tmp_path / "fjdsc")
+    with pytest.raises(RobotModelError, match="bundled 'urdf/' folder is missing"):
+        resources.urdf_dir()
+    with pytest.raises(ConfigError, match="bundled 'configs/' folder is missing"):
+        resources.configs_dir()
+    assert resources.bundled_urdf("two_link_fj") is None

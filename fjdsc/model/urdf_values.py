@@ -36,6 +36,16 @@ MOVABLE_TYPES = ("revolute", "continuous", "prismatic")
 
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
+#: Numbers a joint may carry beyond its origin, axis and limit (checked finite where present).
+_OPTIONAL_JOINT_NUMBERS = {
+    "dynamics": ("damping", "friction"),
+    "safety_controller": ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"),
+    "calibration": ("rising", "falling"),
+}
+
+#: Required numbers of each URDF shape: (attribute, count); a mesh's scale is optional.
+_SHAPE_NUMBERS = {"box": (("size", 3),), "cylinder": (("radius", 1), ("length", 1)), "sphere": (("radius", 1),)}
+
 
 def _numbers(path: Path, where: str, element, attribute: str, count: int, default: str | None) -> list[float]:
     """The ``count`` finite numbers of an attribute, or a one-line error naming the element."""
@@ -117,6 +127,11 @@ def check_joint(path: Path, joint) -> None:
     name, jtype = joint.get("name"), joint.get("type")
     where = f"joint '{name}'"
     _check_origin(path, where, joint)
+    for tag, keys in _OPTIONAL_JOINT_NUMBERS.items():
+        for element in joint.findall(tag):
+            for key in keys:
+                if key in element.attrib:
+                    _numbers(path, where, element, key, 1, None)
     if jtype not in MOVABLE_TYPES:
         return
     axis_el = joint.find("axis")
@@ -136,13 +151,16 @@ def check_joint(path: Path, joint) -> None:
         if jtype != "continuous":
             warnings.warn(f"{path}: {where} ({jtype}) has no <limit>: taken as unbounded, "
                           "with no effort or velocity limit", FjdscWarning, stacklevel=3)
-            limit = joint.makeelement("limit", {"lower": str(-1e10), "upper": str(1e10)})
+            limit = joint.makeelement("limit", {"lower": str(-1e10), "upper": str(1e10), "effort": "0",
+                                                "velocity": "0"})
             joint.append(limit)
         return
     bounds = {}
     for key in ("lower", "upper", "effort", "velocity"):
         if key in limit.attrib:
             (bounds[key],) = _numbers(path, where, limit, key, 1, None)
+        elif key in ("effort", "velocity"):
+            limit.set(key, "0")  # URDF requires both; 0 is fjdsc's "not stated" (Pinocchio refuses a gap)
     for key in ("effort", "velocity"):
         if bounds.get(key, 0.0) < 0:
             raise RobotModelError(f"{path}: {where}: limit {key} {bounds[key]:g}, expected >= 0",
@@ -160,12 +178,26 @@ def check_joint(path: Path, joint) -> None:
         limit.set("upper", str(1e10))
 
 
+def _check_geometry(path: Path, where: str, item) -> None:
+    """A visual or collision's placement and shape numbers (finite; sizes positive)."""
+    _check_origin(path, where, item)
+    for shape, attributes in _SHAPE_NUMBERS.items():
+        for element in item.findall(f"geometry/{shape}"):
+            for key, count in attributes:
+                if any(v < 0 for v in _numbers(path, where, element, key, count, None)):
+                    raise RobotModelError(f"{path}: {where}: <{shape} {key}={quoted(element.get(key))}>, "
+                                          "expected sizes >= 0 [m]", path=str(path))
+    for mesh in item.findall("geometry/mesh"):
+        if "scale" in mesh.attrib:
+            _numbers(path, where, mesh, "scale", 3, None)
+
+
 def check_values(path: Path, root) -> None:
     """Check every link's inertial and every joint's numbers (see the module docstring)."""
     for link in root.findall("link"):
         check_inertial(path, link)
         for kind in ("visual", "collision"):
             for item in link.findall(kind):
-                _check_origin(path, f"link '{link.get('name')}' {kind}", item)
+                _check_geometry(path, f"link '{link.get('name')}' {kind}", item)
     for joint in root.findall("joint"):
         check_joint(path, joint)

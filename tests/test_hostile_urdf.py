@@ -101,6 +101,11 @@ CASES = [
      '<robot name="a"><link name="&x;"/></robot>', "malformed XML"),
     ("root-sdf", "<sdf version='1.6'><model name='m'/></sdf>", "root element is <sdf>, expected <robot>"),
     ("root-namespaced", '<r:robot xmlns:r="urn:x" name="a"/>', "expected <robot>"),
+    ("newline-in-names", _arm(l2=_inertial(mass="-1")).replace('"l2"', '"l&#10;2"'), r"link 'l\\n2': mass -1"),
+    ("huge-name", _arm(j2={"axis": _AXIS.format("0 0 0")}).replace('"j2"', '"' + "j" * 10_000 + '"'),
+     r"joint 'jjjj+\.\.\.: axis '0 0 0' is zero"),
+    ("huge-number", _arm(l1=_inertial(mass="1e400")), "link 'l1': <mass value='1e400'>"),
+    ("hex-number", _arm(l1=_inertial(mass="0x10")), "link 'l1': <mass value='0x10'>"),
     # -- the tree
     ("no-links", _robot(), "no <link>"),
     ("link-without-name", _robot('<link/>', _link("l1")), "a <link> has no name"),

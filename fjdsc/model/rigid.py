@@ -20,7 +20,7 @@ from typing import Iterator
 import numpy as np
 import pinocchio as pin
 
-from ..errors import RobotModelError
+from ..errors import RobotModelError, quoted
 from .spec import RobotSpec
 from .urdf_check import CheckedURDF, check_urdf
 
@@ -241,14 +241,14 @@ def _check_moves_inertia(rigid: RigidModel, samples: int = 4, seed: int = 0) -> 
         for i in np.flatnonzero(np.diag(D) <= _SINGULAR_RTOL * scale):
             name = rigid.joint_names[i]
             raise RobotModelError(
-                f"{path}: joint '{name}' moves no mass or inertia (its child link and everything beyond it "
+                f"{path}: joint {quoted(name)} moves no mass or inertia (its child link and everything beyond it "
                 "have none about its axis), so D(q) is singular: give that link an <inertial> or make the "
                 "joint fixed", path=str(path), joint=name)
         eigenvalues, vectors = np.linalg.eigh(D)
         if eigenvalues[0] <= _SINGULAR_RTOL * eigenvalues[-1]:
             involved = [rigid.joint_names[i] for i in np.flatnonzero(np.abs(vectors[:, 0]) > 0.1)]
             raise RobotModelError(
-                f"{path}: joints {', '.join(repr(j) for j in involved)} move the same inertia, so D(q) is "
+                f"{path}: joints {', '.join(quoted(j) for j in involved)} move the same inertia, so D(q) is "
                 "singular: give the links between them an <inertial> or make one of them fixed",
                 path=str(path), joint=involved[0])
 

@@ -125,7 +125,8 @@ def read_urdf_root(path: Path):
     try:
         root = etree.fromstring(data, parser)
     except (etree.LxmlError, ValueError, TypeError, UnicodeError, RecursionError, MemoryError) as e:
-        raise RobotModelError(f"{path}: malformed XML: {_one_line(e)}", **where) from e
+        hint = " (a YAML file: a URDF is <robot> XML)" if path.suffix.lower() in (".yaml", ".yml") else ""
+        raise RobotModelError(f"{path}: malformed XML{hint}: {_one_line(e)}", **where) from e
     if root is None or not isinstance(root.tag, str):
         raise RobotModelError(f"{path}: malformed XML: no root element, expected <robot>", **where)
     if root.tag != "robot":

@@ -82,7 +82,7 @@ def check_inertial(path: Path, link) -> None:
     inertial = link.find("inertial")
     if inertial is None:
         return
-    where = f"link '{name}'"
+    where = f"link {quoted(name)}"
     _check_origin(path, where, inertial)
     mass_el, inertia_el = inertial.find("mass"), inertial.find("inertia")
     if mass_el is None or inertia_el is None:
@@ -125,7 +125,7 @@ def check_joint(path: Path, joint) -> None:
         RobotModelError: naming the joint and what was expected.
     """
     name, jtype = joint.get("name"), joint.get("type")
-    where = f"joint '{name}'"
+    where = f"joint {quoted(name)}"
     _check_origin(path, where, joint)
     for tag, keys in _OPTIONAL_JOINT_NUMBERS.items():
         for element in joint.findall(tag):
@@ -198,6 +198,6 @@ def check_values(path: Path, root) -> None:
         check_inertial(path, link)
         for kind in ("visual", "collision"):
             for item in link.findall(kind):
-                _check_geometry(path, f"link '{link.get('name')}' {kind}", item)
+                _check_geometry(path, f"link {quoted(link.get('name'))} {kind}", item)
     for joint in root.findall("joint"):
         check_joint(path, joint)

@@ -11,12 +11,13 @@ import os
 import re
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from fjdsc.errors import RobotModelError
+from fjdsc.errors import FjdscWarning, RobotModelError
 from fjdsc.model.rigid import RobotSpec, load_robot
 
 INERTIA = '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>'
@@ -396,3 +397,59 @@ def test_cli_params_refuses_in_one_line(tmp_path, case):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and f"{case}.urdf" in lines[0], proc.stderr
     assert proc.stdout == ""
+
+
+# -- property-based: random hostile values anywhere in the arm --------------------------------------------
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+from lxml import etree  # noqa: E402
+
+from fjdsc.model.base_parameters import compute_base_parameters  # noqa: E402
+
+#: (XPath of an element of the template arm, attribute) that a hostile value may replace.
+_TARGETS = [
+    ("link[@name='l1']/inertial/mass", "value"), ("link[@name='l2']/inertial/mass", "value"),
+    ("link[@name='l1']/inertial/origin", "xyz"), ("link[@name='l2']/inertial/origin", "rpy"),
+    *[(f"link[@name='{l}']/inertial/inertia", k) for l in ("l1", "l2") for k in ("ixx", "iyy", "izz", "ixy", "iyz")],
+    ("joint[@name='j1']/origin", "xyz"), ("joint[@name='j2']/origin", "rpy"),
+    ("joint[@name='j1']/axis", "xyz"), ("joint[@name='j2']/axis", "xyz"),
+    ("joint[@name='j1']/limit", "lower"), ("joint[@name='j2']/limit", "upper"),
+    ("joint[@name='j1']/limit", "effort"), ("joint[@name='j2']/limit", "velocity"),
+    ("joint[@name='j1']", "type"), ("joint[@name='j2']", "type"),
+    ("joint[@name='j2']/parent", "link"), ("joint[@name='j1']/child", "link"),
+]
+_WORDS = ["nan", "inf", "-inf", "", "abc", "0", "-0", "-1", "1e400", "1e-300", "1e300", "1 2", "0 0 0",
+          "0 0 1", "1 0 0", "0 2 0", "3 4 0", "revolute", "prismatic", "continuous", "fixed", "floating",
+          "l1", "l2", "base", "ghost"]
+_VALUES = st.one_of(st.sampled_from(_WORDS), st.floats(allow_nan=True, allow_infinity=True).map(repr),
+                    st.lists(st.floats(-10, 10), min_size=1, max_size=4).map(lambda v: " ".join(map(repr, v))))
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(changes=st.lists(st.tuples(st.sampled_from(_TARGETS), _VALUES), min_size=1, max_size=4))
+def test_random_hostile_values_give_a_right_model_or_one_line(tmp_path, changes):
+    """Any values anywhere: load_robot either raises one RobotModelError line or gives a model whose D(q) is
+    positive definite, whose numbers are finite, and whose base parameters reproduce inverse dynamics."""
+    root = etree.fromstring(_arm().encode())
+    for (xpath, attribute), value in changes:
+        root.find(xpath).set(attribute, value)
+    path = tmp_path / "fuzz.urdf"
+    path.write_bytes(etree.tostring(root))
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FjdscWarning)
+            arm = load_robot(RobotSpec(urdf=str(path)))
+    except RobotModelError as e:
+        assert "\n" not in str(e) and len(str(e)) < 600
+        return
+    rng = np.random.default_rng(0)
+    base = compute_base_parameters(arm)
+    for _ in range(3):
+        q, dq, ddq = rng.uniform(-1, 1, arm.n), rng.uniform(-1, 1, arm.n), rng.uniform(-1, 1, arm.n)
+        D = arm.inertia(q)
+        assert np.all(np.isfinite(D)) and np.all(np.linalg.eigvalsh(D) > 0)
+        tau = arm.inverse_dynamics(q, dq, ddq)
+        assert np.all(np.isfinite(tau)) and np.all(np.isfinite(arm.gravity(q)))
+        tau_b = base.base_regressor(arm.regressor(q, dq, dq, ddq)) @ base.nominal
+        np.testing.assert_allclose(tau_b, tau, rtol=1e-7, atol=1e-9 * max(1.0, float(np.abs(tau).max())))

@@ -233,7 +233,7 @@ def _refused(spec: RobotSpec) -> RobotModelError:
 
 
 def test_template_arm_loads(tmp_path):
-    """The arm every case changes is valid: base -j1- l1 -j2- l2 loads with two joints (so cases fail for their fault)."""
+    """The arm every case changes is valid (base -j1- l1 -j2- l2), so that each case fails for its own fault."""
     arm = load_robot(RobotSpec(urdf=str(_write(tmp_path, _arm()))))
     assert arm.joint_names == ("j1", "j2")
     assert np.all(np.linalg.eigvalsh(arm.inertia(np.array([0.3, -0.4]))) > 0)

@@ -204,7 +204,10 @@ def native_output_silenced() -> Iterator[None]:
     except OSError:  # no descriptors 1 and 2 to silence
         yield
         return
-    libc_flush = getattr(ctypes.CDLL(None), "fflush", None)
+    try:
+        libc_flush = ctypes.CDLL(None).fflush
+    except (OSError, AttributeError, TypeError):  # no C library to flush (not a POSIX system)
+        libc_flush = None
     try:
         null = os.open(os.devnull, os.O_WRONLY)
         try:

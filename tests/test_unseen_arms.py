@@ -146,3 +146,37 @@ def test_refused_files_say_why(relative):
     with pytest.raises(RobotModelError) as info:
         _load(relative)
     assert REFUSED[relative] in str(info.value) and "\n" not in str(info.value)
+
+
+SCARA = """<?xml version="1.0"?><robot name="scara"><link name="base"/>
+<link name="a"><inertial><origin xyz="0.2 0.01 0.03"/><mass value="3"/>
+<inertia ixx="0.01" ixy="0.001" ixz="0" iyy="0.05" iyz="0" izz="0.05"/></inertial></link>
+<link name="b"><inertial><origin xyz="0.15 0 -0.02"/><mass value="2"/>
+<inertia ixx="0.008" ixy="0" ixz="0.001" iyy="0.03" iyz="0" izz="0.03"/></inertial></link>
+<link name="c"><inertial><origin xyz="0 0.02 -0.1"/><mass value="0.7"/>
+<inertia ixx="0.004" ixy="0" ixz="0" iyy="0.004" iyz="0" izz="0.0005"/></inertial></link>
+<link name="d"><inertial><origin xyz="0.01 0 0"/><mass value="0.2"/>
+<inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.0002" iyz="0" izz="0.0003"/></inertial></link>
+<joint name="shoulder" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+<limit lower="-0.1" upper="0.1" effort="50" velocity="3"/></joint>
+<joint name="elbow" type="continuous"><parent link="a"/><child link="b"/><origin xyz="0.4 0 0"/>
+<axis xyz="0 0 1"/></joint>
+<joint name="quill" type="prismatic"><parent link="b"/><child link="c"/><origin xyz="0.3 0 0"/>
+<axis xyz="0 0 -1"/><limit lower="0" upper="0.02" effort="100" velocity="0.5"/></joint>
+<joint name="tilt" type="revolute"><parent link="c"/><child link="d"/><origin xyz="0 0 -0.2"/>
+<axis xyz="0 1 0"/><limit lower="-0.2" upper="0.2" effort="5" velocity="3"/></joint></robot>"""
+
+
+@pytest.mark.parametrize("gravity", [(0.0, 0.0, -9.81), (0.0, -9.81, 0.0), (0.0, 0.0, 0.0)])
+def test_mixed_revolute_prismatic_arm_base_count_is_its_rank(tmp_path, gravity):
+    """An arm with narrow limits, a continuous and a prismatic joint: count = independent rank, Y_b β = rnea."""
+    path = tmp_path / "scara.urdf"
+    path.write_text(SCARA)
+    arm = load_robot(RobotSpec(urdf=str(path), gravity=gravity))
+    assert arm.joint_kinds() == ("revolute", "revolute", "prismatic", "revolute")
+    base = compute_base_parameters(arm)
+    rng = np.random.default_rng(11)
+    assert base.count == independent_rank(arm, rng)
+    for q, dq, ddq in _states(arm, 5, rng):
+        np.testing.assert_allclose(base.base_regressor(arm.regressor(q, dq, dq, ddq)) @ base.nominal,
+                                   arm.inverse_dynamics(q, dq, ddq), rtol=1e-8, atol=1e-10)

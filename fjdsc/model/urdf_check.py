@@ -12,6 +12,7 @@ unbounded revolute joints so that every joint has one coordinate (an angle in
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import urlparse
@@ -126,7 +127,8 @@ def read_urdf_root(path: Path):
         root = etree.fromstring(data, parser)
     except (etree.LxmlError, ValueError, TypeError, UnicodeError, RecursionError, MemoryError) as e:
         hint = " (a YAML file: a URDF is <robot> XML)" if path.suffix.lower() in (".yaml", ".yml") else ""
-        raise RobotModelError(f"{path}: malformed XML{hint}: {_one_line(e)}", **where) from e
+        reason = re.sub(r" \(<string>, line \d+\)", "", str(e))  # lxml names the in-memory string
+        raise RobotModelError(f"{path}: malformed XML{hint}: {_one_line(reason)}", **where) from e
     if root is None or not isinstance(root.tag, str):
         raise RobotModelError(f"{path}: malformed XML: no root element, expected <robot>", **where)
     if root.tag != "robot":

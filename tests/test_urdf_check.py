@@ -136,3 +136,17 @@ def test_missing_bundled_folder_is_a_fjdsc_error(tmp_path, monkeypatch):
     with pytest.raises(ConfigError, match="bundled 'configs/' folder is missing"):
         resources.configs_dir()
     assert resources.bundled_urdf("two_link_fj") is None
+
+
+def test_package_mesh_found_in_a_workspace_above_the_urdf(tmp_path):
+    """package://NAME/... resolves to a folder NAME anywhere above the URDF (a ROS workspace), for the viewer too."""
+    package = tmp_path / "ws" / "src" / "my_arm_description"
+    (package / "meshes" / "deep").mkdir(parents=True)
+    (package / "meshes" / "deep" / "l1.stl").write_text("solid x\nendsolid x\n")
+    folder = package / "urdf" / "robots" / "v2"
+    folder.mkdir(parents=True)
+    visual = '<visual><geometry><mesh filename="package://my_arm_description/meshes/deep/l1.stl"/></geometry></visual>'
+    path = _write(folder, _arm(link_extra=visual))
+    spec = RobotSpec(urdf=str(path))
+    assert check_urdf(path, spec.package_dirs()).actuated_joints == ("j1",)
+    assert package.parent in spec.package_dirs()

@@ -132,12 +132,18 @@ class RobotSpec:
         return bundled_urdf(self.name) or example_robot_urdf(self.name)
 
     def package_dirs(self) -> tuple[Path, ...]:
-        """Folders searched for ``package://`` mesh URIs: the URDF's own ancestors and example-robot-data."""
+        """Folders searched for ``package://NAME/...`` mesh URIs.
+
+        Every ancestor of the URDF's folder (so a package folder anywhere above the file is
+        found, as in a ROS workspace ``src/NAME/urdf/arm.urdf``), then the folders of
+        ``ROS_PACKAGE_PATH``, then example-robot-data's.
+        """
         try:
             path = self.urdf_path().resolve()
         except (OSError, RuntimeError, ValueError):
             path = self.urdf_path().absolute()
-        dirs = [p for p in path.parents][:4]
+        dirs = list(path.parents)
+        dirs += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
         dirs.append(example_robot_data_share())
         dirs.append(example_robot_data_share() / "example-robot-data" / "robots")
-        return tuple(dirs)
+        return tuple(dict.fromkeys(dirs))

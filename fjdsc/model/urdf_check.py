@@ -251,7 +251,9 @@ def _check_meshes(path: Path, root, package_dirs: tuple[Path, ...]) -> None:
                 except (OSError, ValueError):
                     found = None
                 if found is None:
-                    searched = ", ".join(str(p) for p in package_dirs) or "no package folder"
+                    searched = ", ".join(str(p) for p in package_dirs[:3]) or "no package folder"
+                    if len(package_dirs) > 3:
+                        searched += f" and {len(package_dirs) - 3} more package folders"
                     raise RobotModelError(
                         f"{path}: link {quoted(link.get('name'))} {kind} mesh {quoted(filename)} not found "
                         f"(searched {path.parent} and {searched})", path=str(path), joint=link.get("name"))

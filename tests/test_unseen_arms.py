@@ -180,3 +180,25 @@ def test_mixed_revolute_prismatic_arm_base_count_is_its_rank(tmp_path, gravity):
     for q, dq, ddq in _states(arm, 5, rng):
         np.testing.assert_allclose(base.base_regressor(arm.regressor(q, dq, dq, ddq)) @ base.nominal,
                                    arm.inverse_dynamics(q, dq, ddq), rtol=1e-8, atol=1e-10)
+
+
+def test_kinova_extra_directions_are_rounding_of_pi(tmp_path):
+    """kinova writes π as 3.14159265359: at machine precision its rank is 38, two directions of ~1e-9 relative
+    size; with π exact they vanish and the rank is 36, the count fjdsc gives (its tolerance, 1e-8, sees the
+    arm its authors meant)."""
+    relative = "kinova_description/robots/kinova.urdf"
+    text = (ROBOTS / relative).read_text()
+    exact = text.replace("3.14159265359", repr(np.pi)).replace("1.57079632679", repr(np.pi / 2))
+    assert exact != text
+    path = tmp_path / "kinova_exact.urdf"
+    path.write_text(exact)
+    rounded, fixed = _load(relative), load_robot(RobotSpec(urdf=str(path)))
+    assert compute_base_parameters(rounded).count == compute_base_parameters(fixed).count == 36
+
+    def machine_rank(arm) -> int:
+        rng = np.random.default_rng(5)
+        W = np.vstack([arm.regressor(q, dq, dq, ddq) for q, dq, ddq in _states(arm, 40, rng)])
+        return int(np.linalg.matrix_rank(W))  # numpy's default: round-off tolerance
+
+    assert machine_rank(fixed) == 36
+    assert machine_rank(rounded) == 38

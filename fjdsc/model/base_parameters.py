@@ -23,6 +23,12 @@ from .rigid import RigidModel
 #: Entries of K_d smaller than this are numerical noise and are dropped.
 _COEFFICIENT_TOL = 1e-9
 
+#: Relative size [-] under which a direction of the (column-scaled) stacked regressor counts as
+#: zero. Kept directions of example-robot-data's arms are above 0.4, dropped ones below 1e-9:
+#: the largest dropped (kinova, 9e-10) come from π written with 12 digits, and vanish when π
+#: is exact. A URDF's numbers carry about that precision, so directions below it are not the arm.
+RANK_RTOL = 1e-8
+
 
 @dataclass(frozen=True)
 class BaseParameters:
@@ -104,11 +110,11 @@ def compute_base_parameters(model: RigidModel, samples: int | None = None, seed:
     Wn = W[:, active] / norms[active]
     _, R, _ = scipy.linalg.qr(Wn, mode="economic", pivoting=True)
     diag = np.abs(np.diag(R))
-    rank = int(np.sum(diag > 1e-8 * diag[0]))
+    rank = int(np.sum(diag > RANK_RTOL * diag[0]))
     # Independent columns in standard order: a column is kept when the unpivoted
     # QR finds a new direction in it.
     _, R0 = np.linalg.qr(Wn, mode="reduced")
-    keep_active = np.abs(np.diag(R0)) > 1e-8 * diag[0]
+    keep_active = np.abs(np.diag(R0)) > RANK_RTOL * diag[0]
     active_idx = np.flatnonzero(active)
     columns = active_idx[keep_active]
     if len(columns) != rank:  # pragma: no cover - ill-conditioned sampling

@@ -17,7 +17,7 @@ import pinocchio as pin
 import pytest
 
 from fjdsc.errors import FjdscWarning, RobotModelError
-from fjdsc.model.base_parameters import compute_base_parameters
+from fjdsc.model.base_parameters import RANK_RTOL, compute_base_parameters
 from fjdsc.model.rigid import RobotSpec, load_robot
 from fjdsc.resources import example_robot_data_share
 
@@ -114,7 +114,7 @@ def independent_rank(arm, rng: np.random.Generator) -> int:
     norms = np.linalg.norm(M, axis=0)
     active = norms > 1e-9 * norms.max()
     singular = np.linalg.svd(M[:, active] / norms[active], compute_uv=False)
-    return int(np.sum(singular > 1e-9 * singular[0]))
+    return int(np.sum(singular > RANK_RTOL * singular[0]))  # the same definition of 'zero', another method
 
 
 def test_every_file_is_classified():

@@ -72,6 +72,12 @@ def _deep(depth: int) -> str:
     return _arm(more="<a>" * depth + "</a>" * depth)
 
 
+def _chain(count: int, jtype: str = "revolute") -> str:
+    links = [_link("base", "")] + [_link(f"c{i}") for i in range(count)]
+    joints = [_joint(f"q{i}", "base" if i == 0 else f"c{i - 1}", f"c{i}", jtype=jtype) for i in range(count)]
+    return _robot(*links, *joints)
+
+
 def _three_links_mimic() -> str:
     return _robot(_link("base", ""), _link("l1"), _link("l2"), _link("l3"), _joint("j1", "base", "l1"),
                   _joint("j2", "l1", "l2", extra=_MIMIC.format(1)), _joint("j3", "l2", "l3", extra=_MIMIC.format(1)))
@@ -133,6 +139,10 @@ CASES = [
      "joint 'j2' has type None"),
     ("floating", _arm(j1={"jtype": "floating"}), "joint 'j1' is floating: fjdsc controls fixed-base arms"),
     ("planar", _arm(j2={"jtype": "planar"}), "joint 'j2' is planar"),
+    ("too-many-joints", _chain(150), "150 actuated joints, expected at most 100"),
+    ("too-many-links", _robot(_link("base", ""), *[_link(f"x{i}") for i in range(5001)],
+                              *[_joint(f"f{i}", "base", f"x{i}", jtype="fixed") for i in range(5001)]),
+     "5002 links, expected at most 5000"),
     ("all-fixed", _arm(j1={"jtype": "fixed"}, j2={"jtype": "fixed"}), "no actuated joint"),
     ("missing-package-mesh", _arm(l2=INERTIAL + _MESH.format("package://ghost/l2.stl")),
      "link 'l2' visual mesh 'package://ghost/l2.stl' not found"),
@@ -345,6 +355,18 @@ def test_pinocchio_parser_lines_are_silenced(tmp_path, capfd):
     arm.visual_model()
     out, err = capfd.readouterr()
     assert out == "" and err == "", (out, err)
+
+
+def test_long_chain_refused_before_pinocchio_crashes(tmp_path):
+    """A 4,000-link chain of fixed joints (Pinocchio's parser overflows its C++ stack near 6,000) is refused first."""
+    body = _chain(4_000, "fixed").replace("</robot>", _link("tip") + _joint("last", "c3999", "tip") + "</robot>")
+    assert "a chain of over 200 links from the root" in str(_refused(RobotSpec(urdf=str(_write(tmp_path, body)))))
+
+
+def test_chain_of_150_fixed_links_loads(tmp_path):
+    """A chain of 150 fixed joints then one joint loads: Pinocchio merges the fixed links."""
+    body = _chain(150, "fixed").replace("</robot>", _link("tip") + _joint("last", "c149", "tip") + "</robot>")
+    assert load_robot(RobotSpec(urdf=str(_write(tmp_path, body)))).joint_names == ("last",)
 
 
 def test_massless_intermediate_links_work(tmp_path):

@@ -28,6 +28,16 @@ SUPPORTED_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
 #: Largest URDF read [bytes]: the biggest of example-robot-data is under 1 MB.
 MAX_URDF_BYTES = 64 * 2**20
 
+#: Most actuated joints of an arm: the largest robot of example-robot-data has 43; a bigger model
+#: would only cost minutes and gigabytes in the base-parameter identification.
+MAX_ACTUATED = 100
+
+#: Most links of a URDF, and the longest chain from the root: Pinocchio's parser recurses along
+#: the chain and crashes the process (a C++ stack overflow) at a few thousand levels. The largest
+#: robot of example-robot-data has about 100 links, chains under 40 deep.
+MAX_LINKS = 5000
+MAX_DEPTH = 200
+
 #: Most names listed in one message.
 _MAX_LISTED = 12
 
@@ -156,6 +166,8 @@ def _check_structure(path: Path, root) -> None:
     links = root.findall("link")
     if not links:
         raise RobotModelError(f"{path}: the URDF has no <link>, expected a tree of links and joints", **where)
+    if len(links) > MAX_LINKS:
+        raise RobotModelError(f"{path}: {len(links)} links, expected at most {MAX_LINKS}", **where)
     link_names = _unique_names(path, links)
     _unique_names(path, root.findall("joint"))
     parent_of: dict[str, str] = {}
@@ -190,12 +202,16 @@ def _check_structure(path: Path, root) -> None:
     if len(roots) > 1:
         raise RobotModelError(f"{path}: the links form {len(roots)} separate trees (roots {_listed(roots)}), "
                               "expected one tree: join them with fixed joints", **where)
-    reached, stack = set(roots), list(roots)
+    reached, stack = set(roots), [(r, 0) for r in roots]
     while stack:
-        for child in children.get(stack.pop(), ()):
+        link, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            raise RobotModelError(f"{path}: a chain of over {MAX_DEPTH} links from the root (to {quoted(link)}), "
+                                  f"expected at most {MAX_DEPTH}", joint=link, **where)
+        for child in children.get(link, ()):
             if child not in reached:
                 reached.add(child)
-                stack.append(child)
+                stack.append((child, depth + 1))
     cycle = [link.get("name") for link in links if link.get("name") not in reached]
     if cycle:
         raise RobotModelError(f"{path}: the joints form a cycle through links {_listed(cycle)}, "
@@ -283,6 +299,9 @@ def check_urdf(
     _check_structure(path, root)
     check_values(path, root)
     actuated = _check_locks_and_mimics(path, root, tuple(locked_joints))
+    if len(actuated) > MAX_ACTUATED:
+        raise RobotModelError(f"{path}: {len(actuated)} actuated joints, expected at most {MAX_ACTUATED} "
+                              "(lock the others)", path=str(path), key="locked_joints")
     _check_meshes(path, root, tuple(package_dirs))
 
     _rename_links_named_like_joints(root)

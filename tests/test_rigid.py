@@ -193,3 +193,20 @@ def test_pinocchio_failure_prints_nothing(tmp_path, capfd, monkeypatch):
         rigid.load_robot(rigid.RobotSpec(urdf=str(path)))
     out, err = capfd.readouterr()
     assert out == "" and err == ""
+
+
+@pytest.mark.parametrize("content", [b"", b"solid x\n", bytes(range(256)) * 8], ids=["empty", "truncated", "garbage"])
+def test_corrupt_mesh_is_one_viewer_error(tmp_path, content, capfd):
+    """A corrupt mesh file loads the dynamics (meshes are only drawn) but the visual model is one ViewerError line."""
+    from fjdsc.errors import ViewerError
+    from fjdsc.model.rigid import RobotSpec, load_robot
+
+    (tmp_path / "l1.stl").write_bytes(content)
+    path = tmp_path / "one.urdf"
+    path.write_text(ONE_LINK.format(jtype="revolute", axis="0 0 1").replace(
+        "</inertial>", '</inertial><visual><geometry><mesh filename="l1.stl"/></geometry></visual>'))
+    arm = load_robot(RobotSpec(urdf=str(path)))
+    with pytest.raises(ViewerError, match="one.urdf: a visual mesh cannot be loaded") as info:
+        arm.visual_model()
+    assert "\n" not in str(info.value)
+    assert capfd.readouterr() == ("", "")

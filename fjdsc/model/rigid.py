@@ -20,7 +20,7 @@ from typing import Iterator
 import numpy as np
 import pinocchio as pin
 
-from ..errors import RobotModelError, quoted
+from ..errors import RobotModelError, ViewerError, quoted
 from .spec import RobotSpec
 from .urdf_check import CheckedURDF, check_urdf
 
@@ -175,11 +175,20 @@ class RigidModel:
 
     # -- geometry for viewers --------------------------------------------------
     def visual_model(self) -> pin.GeometryModel:
-        """The visual geometry of the URDF, reduced like the model (meshes resolved)."""
+        """The visual geometry of the URDF, reduced like the model (meshes resolved).
+
+        Raises:
+            ViewerError: a mesh file that cannot be loaded (corrupt, empty, unknown format).
+        """
         dirs = [str(p) for p in self.urdf.package_dirs]
-        with native_output_silenced():
-            geom = pin.buildGeomFromUrdfString(self._full_model, self.urdf.xml, pin.GeometryType.VISUAL,
-                                               package_dirs=dirs)
+        try:
+            with native_output_silenced():
+                geom = pin.buildGeomFromUrdfString(self._full_model, self.urdf.xml, pin.GeometryType.VISUAL,
+                                                   package_dirs=dirs)
+        except Exception as e:  # coal's mesh loader: a corrupt or empty mesh file
+            reason = str(e).split("message:", 1)[-1]
+            raise ViewerError(f"{self.urdf.path}: a visual mesh cannot be loaded: "
+                              f"{' '.join(reason.split())[:200]}") from e
         if self._locked_ids:
             _, geom = pin.buildReducedModel(self._full_model, geom, self._locked_ids, self._q_lock)
         return geom

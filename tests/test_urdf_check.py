@@ -93,7 +93,7 @@ def test_mimic_joint_must_be_locked(tmp_path):
     body = (LINK.format(name="base", extra="") + LINK.format(name="l1", extra="") + LINK.format(name="l2", extra="")
             + _joint("j1", "revolute", "base", "l1") + _joint("j2", "revolute", "l1", "l2", '<mimic joint="j1"/>'))
     path = _write(tmp_path, body)
-    with pytest.raises(RobotModelError, match="joint 'j2' mimics 'j1'"):
+    with pytest.raises(RobotModelError, match="lock it .*: 'j2' mimics 'j1'$"):
         check_urdf(path)
     assert load_robot(RobotSpec(urdf=str(path), locked_joints=("j2",))).joint_names == ("j1",)
 
@@ -106,7 +106,7 @@ def test_continuous_joint_becomes_one_angle(tmp_path):
 
 def test_unknown_locked_joint(tmp_path):
     """Locking a joint that does not exist names it and lists the movable ones."""
-    with pytest.raises(RobotModelError, match="locked joint 'gripper' does not exist; movable joints: j1"):
+    with pytest.raises(RobotModelError, match="locked joint.* 'gripper' not movable joints of .*arm.urdf; movable joints: 'j1'"):
         load_robot(RobotSpec(urdf=str(_write(tmp_path, _arm())), locked_joints=("gripper",)))
 
 
@@ -123,3 +123,30 @@ def test_joint_named_like_a_link_can_be_locked(tmp_path):
     path = _write(tmp_path, body)
     assert 'name="grip_link"' in check_urdf(path).xml
     assert load_robot(RobotSpec(urdf=str(path), locked_joints=("grip",))).joint_names == ("j1",)
+
+
+def test_missing_bundled_folder_is_a_fjdsc_error(tmp_path, monkeypatch):
+    """A broken install without the bundled urdf/ or configs/ folder raises fjdsc's own errors, naming the folder."""
+    from fjdsc import resources
+    from fjdsc.errors import ConfigError
+
+    monkeypatch.setattr(resources, "_PACKAGE_DIR", tmp_path / "fjdsc")
+    with pytest.raises(RobotModelError, match="bundled 'urdf/' folder is missing"):
+        resources.urdf_dir()
+    with pytest.raises(ConfigError, match="bundled 'configs/' folder is missing"):
+        resources.configs_dir()
+    assert resources.bundled_urdf("two_link_fj") is None
+
+
+def test_package_mesh_found_in_a_workspace_above_the_urdf(tmp_path):
+    """package://NAME/... resolves to a folder NAME anywhere above the URDF (a ROS workspace), for the viewer too."""
+    package = tmp_path / "ws" / "src" / "my_arm_description"
+    (package / "meshes" / "deep").mkdir(parents=True)
+    (package / "meshes" / "deep" / "l1.stl").write_text("solid x\nendsolid x\n")
+    folder = package / "urdf" / "robots" / "v2"
+    folder.mkdir(parents=True)
+    visual = '<visual><geometry><mesh filename="package://my_arm_description/meshes/deep/l1.stl"/></geometry></visual>'
+    path = _write(folder, _arm(link_extra=visual))
+    spec = RobotSpec(urdf=str(path))
+    assert check_urdf(path, spec.package_dirs()).actuated_joints == ("j1",)
+    assert package.parent in spec.package_dirs()

@@ -17,10 +17,17 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from ..errors import RobotModelError
 from .rigid import RigidModel
 
 #: Entries of K_d smaller than this are numerical noise and are dropped.
 _COEFFICIENT_TOL = 1e-9
+
+#: Relative size [-] under which a direction of the (column-scaled) stacked regressor counts as
+#: zero. Kept directions of example-robot-data's arms are above 0.4, dropped ones below 1e-9:
+#: the largest dropped (kinova, 9e-10) come from π written with 12 digits, and vanish when π
+#: is exact. A URDF's numbers carry about that precision, so directions below it are not the arm.
+RANK_RTOL = 1e-8
 
 
 @dataclass(frozen=True)
@@ -72,9 +79,9 @@ class BaseParameters:
 
 
 def _stacked_regressor(model: RigidModel, samples: int, rng: np.random.Generator) -> np.ndarray:
-    lower, upper = model.position_limits()
-    lower = np.where(np.isfinite(lower) & (lower > -10), lower, -np.pi)
-    upper = np.where(np.isfinite(upper) & (upper < 10), upper, np.pi)
+    # The URDF's joint limits are ignored: a joint without <limit> (range [0, 0]) or with a
+    # narrow range would hide parameters that act elsewhere (RigidModel.excitation_ranges).
+    lower, upper = model.excitation_ranges()
     rows = []
     for _ in range(samples):
         q = rng.uniform(lower, upper)
@@ -103,15 +110,17 @@ def compute_base_parameters(model: RigidModel, samples: int | None = None, seed:
     Wn = W[:, active] / norms[active]
     _, R, _ = scipy.linalg.qr(Wn, mode="economic", pivoting=True)
     diag = np.abs(np.diag(R))
-    rank = int(np.sum(diag > 1e-8 * diag[0]))
+    rank = int(np.sum(diag > RANK_RTOL * diag[0]))
     # Independent columns in standard order: a column is kept when the unpivoted
     # QR finds a new direction in it.
     _, R0 = np.linalg.qr(Wn, mode="reduced")
-    keep_active = np.abs(np.diag(R0)) > 1e-8 * diag[0]
+    keep_active = np.abs(np.diag(R0)) > RANK_RTOL * diag[0]
     active_idx = np.flatnonzero(active)
     columns = active_idx[keep_active]
     if len(columns) != rank:  # pragma: no cover - ill-conditioned sampling
-        raise RuntimeError(f"base-parameter selection found {len(columns)} columns for rank {rank}")
+        raise RobotModelError(
+            f"{model.urdf.path}: the base-parameter identification is ill-conditioned ({len(columns)} "
+            f"independent columns for rank {rank}); try another seed or more samples", path=str(model.urdf.path))
     dependent = np.setdiff1d(np.arange(W.shape[1]), columns)
     K_d, *_ = np.linalg.lstsq(W[:, columns], W[:, dependent], rcond=None)
     K_d = np.where(np.abs(K_d) < _COEFFICIENT_TOL, 0.0, K_d)

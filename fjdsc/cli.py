@@ -85,7 +85,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             out = write_run(folder, setup, result, metrics, plots=not args.no_plots)
             if folder.existed:  # said with the results: an earlier run is gone
                 print(f"{exp.name}: replaced the earlier run in {out}")
-            print(run_summary(exp.name, metrics, _joint_units(setup.rigid), out))
+            print(run_summary(exp.name, metrics, setup.rigid.joint_units(), out))
             if args.html:
                 from .viewer.html import export_html
 
@@ -100,7 +100,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     return status
 
 
-def run_summary(name: str, metrics: dict, units: list[tuple[str, str]], out: Path) -> str:
+def run_summary(name: str, metrics: dict, units, out: Path) -> str:
     """One line: the errors, the peak torque (and its share of the URDF effort limit) and the cost.
 
     Args:
@@ -122,11 +122,6 @@ def run_summary(name: str, metrics: dict, units: list[tuple[str, str]], out: Pat
         parts.append(f"{max(ratios):.2g} x effort limit at most" + (" (OVER)" if max(ratios) > 1 else ""))
     parts.append(f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated")
     return f"{name}: " + ", ".join(parts) + f" -> {out}"
-
-
-def _joint_units(rigid) -> list[tuple[str, str]]:
-    kinds = getattr(rigid, "joint_kinds", None)
-    return list(kinds()) if callable(kinds) else [("rad", "N.m")] * rigid.n
 
 
 def _run_folder(out: str | None, name: str, count: int) -> Path:

@@ -105,7 +105,7 @@ def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict
         if plots:
             from .plots import plot_run  # matplotlib only when plots are wanted
 
-            plot_run(result, tmp, title=setup.experiment.name)
+            plot_run(result, tmp, title=setup.experiment.name, units=setup.rigid.joint_units())
         return folder.commit()
     except OSError as e:
         raise RunFolderError(f"cannot write run folder {shown(folder.target)}: {e.strerror or e}",

@@ -45,7 +45,7 @@ class Section(BaseModel):
                 hint = f" (did you mean '{close[0]}'?)" if close else ""
                 raise PydanticCustomError(
                     "unknown_key", "unknown key{hint}; expected one of {keys}",
-                    {"key": quoted(key) if not isinstance(key, str) else key[:80], "hint": hint,
+                    {"key": key[:80] if isinstance(key, str) and key.isprintable() else quoted(key), "hint": hint,
                      "keys": ", ".join(cls.model_fields)},
                 )
         return data

@@ -25,21 +25,26 @@ def per_joint(value: Any, n: int, name: str, unit: str = "", *, positive: bool =
         positive: every entry must be > 0.
 
     Raises:
-        ConfigError: not numbers, a wrong length, a non-finite or (when ``positive``) non-positive entry.
+        ConfigError: not numbers, a wrong length, a non-finite or (when ``positive``) non-positive
+            entry; ``expected`` and ``got`` say what was expected and what came.
     """
-    unit_text = f" [{unit}]" if unit else ""
+    units = f" [{unit}]" if unit else ""
+    kind = "positive and finite" if positive else "finite"
+    expected = f"a {'positive ' if positive else ''}number or {n} (one per joint){units}"
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as e:
-        raise ConfigError(f"expected a number or {n} numbers{unit_text}, got {quoted(value)}", key=name) from e
+    except (TypeError, ValueError, OverflowError):
+        raise ConfigError(f"{name} must be {expected}, got {quoted(value)}", expected=expected,
+                          got=quoted(value)) from None
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
-        raise ConfigError(f"expected a scalar or {n} entries (one per joint){unit_text}, got shape {arr.shape}",
-                          key=name, expected=f"{n} entries", got=str(arr.size))
+        got = f"{arr.shape[0]} entries" if arr.ndim == 1 else f"an array of shape {arr.shape}"
+        raise ConfigError(f"{name} must be a scalar or have {n} entries (one per joint){units}, got {got}",
+                          expected=expected, got=got)
     if not np.all(np.isfinite(arr)) or (positive and np.any(arr <= 0)):
-        what = "positive, finite" if positive else "finite"
-        raise ConfigError(f"expected {what} values{unit_text}, got {quoted(arr.tolist())}", key=name)
+        raise ConfigError(f"{name} must be {kind}{units}, got {quoted(arr.tolist())}", expected=expected,
+                          got=quoted(arr.tolist()))
     return arr.copy()
 
 
@@ -51,8 +56,9 @@ def positive_number(value: Any, name: str) -> float:
     """
     try:
         x = float(value)
-    except (TypeError, ValueError) as e:
-        raise ConfigError(f"expected a positive number, got {quoted(value)}", key=name) from e
+    except (TypeError, ValueError, OverflowError):
+        x = float("nan")
     if not (np.isfinite(x) and x > 0):
-        raise ConfigError(f"expected a positive number, got {quoted(value)}", key=name)
+        raise ConfigError(f"{name} must be a positive number, got {quoted(value)}", expected="a positive number",
+                          got=quoted(value))
     return x

@@ -15,32 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ConfigError, quoted
+from .checks import per_joint
 from .model.rigid import RigidModel
-
-
-def _positive_vector(name: str, value, n: int, unit: str) -> np.ndarray:
-    """A (n,) vector of positive finite values from a scalar or a list of n.
-
-    Raises:
-        ConfigError: not numbers, the wrong length, or a value that is not positive and finite.
-    """
-    expected = f"a positive number or {n} (one per joint) [{unit}]"
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        raise ConfigError(f"{name} must be {expected}, got {quoted(value)}", expected=expected,
-                          got=quoted(value)) from None
-    if arr.ndim == 0:
-        arr = np.full(n, float(arr))
-    if arr.shape != (n,):
-        got = f"{arr.shape[0]} entries" if arr.ndim == 1 else f"an array of shape {arr.shape}"
-        raise ConfigError(f"{name} must be a scalar or have {n} entries (one per joint) [{unit}], got {got}",
-                          expected=expected, got=got)
-    if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-        raise ConfigError(f"{name} must be positive and finite [{unit}], got {quoted(arr.tolist())}",
-                          expected=expected, got=quoted(arr.tolist()))
-    return arr
 
 
 @dataclass
@@ -59,8 +35,8 @@ class FlexibleJointPlant:
 
     def __post_init__(self) -> None:
         n = self.rigid.n
-        self.stiffness = _positive_vector("stiffness K", self.stiffness, n, "N.m/rad")
-        self.motor_inertia = _positive_vector("motor inertia J", self.motor_inertia, n, "kg.m^2")
+        self.stiffness = per_joint(self.stiffness, n, "stiffness K", "N.m/rad", positive=True)
+        self.motor_inertia = per_joint(self.motor_inertia, n, "motor inertia J", "kg.m^2", positive=True)
 
     @property
     def n(self) -> int:

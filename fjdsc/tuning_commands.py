@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from .errors import FjdscError
+from .errors import ConfigError
 
 def register(subparsers) -> None:
     """Add ``fjdsc gains ROBOT ...``: print a ``controller:`` section with suggested gains."""
@@ -64,7 +64,7 @@ def _cmd_gains(args) -> int:
         rigid = load_robot(RobotSpec.from_argument(target, args.lock, args.gravity))
         n = rigid.n
         if args.stiffness is None or args.motor_inertia is None:
-            raise FjdscError("give --stiffness K and --motor-inertia J (one value, or one per joint), "
+            raise ConfigError("give --stiffness K and --motor-inertia J (one value, or one per joint), "
                              "or an experiment YAML that has them")
         K, J = (_cli_vector(name, v, n) for name, v in (("--stiffness", args.stiffness), ("--motor-inertia", args.motor_inertia)))
         reference = SinusoidReference(*(_cli_vector(f"--{k}", getattr(args, k), n) for k in ("amplitude", "frequency", "phase", "offset")))
@@ -81,5 +81,5 @@ def _cli_vector(name: str, values: list[float], n: int):
     if len(values) == 1:
         return np.full(n, float(values[0]))
     if len(values) != n:
-        raise FjdscError(f"{name} takes one value or {n} (one per joint), got {len(values)}")
+        raise ConfigError(f"takes one value or {n} (one per joint), got {len(values)}", key=name)
     return np.asarray(values, dtype=float)

@@ -33,7 +33,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     Returns:
         0, or 3 when a run diverged (the report is written either way).
     """
-    from ..cli import EXIT_DIVERGED
+    from ..cli import EXIT_DIVERGED, run_summary
     from ..progress import terminal_progress
     from .reproduce import reproduce, verdict_counts
 
@@ -43,16 +43,9 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
         status(f"[{index + 1}/{count}] {name}: simulating")
         return None if getattr(args, "quiet", False) else terminal_progress(f"[{index + 1}/{count}] {name}")
 
-    def on_run(record) -> None:
-        m = record.metrics
-        err = ", ".join(f"{v:.4g}" for v in m["max_abs_error"])
-        steady = ", ".join(f"{v:.4g}" for v in m["steady_max_abs_error"])
-        state = " DIVERGED" if record.result.diverged else ""
-        print(
-            f"{record.name}: max |e| = [{err}] rad, last-second max |e| = [{steady}] rad, "
-            f"wall {m['wall_time_s']:.2f} s for {m['sim_time_s']:.3g} s simulated{state} -> {record.run_dir}",
-            flush=True,
-        )
+    def on_run(record) -> None:  # the line `fjdsc run` prints, DIVERGED added where it did
+        line = run_summary(record.name, record.metrics, record.setup.rigid.joint_units(), record.run_dir)
+        print(line.replace(" -> ", " DIVERGED -> ") if record.result.diverged else line, flush=True)
 
     def status(message: str) -> None:  # what is being done now, so a 20 s command is never silent
         if not getattr(args, "quiet", False):

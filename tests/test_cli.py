@@ -186,3 +186,52 @@ def test_metrics_are_strict_json_for_a_joint_held_still(tmp_path):
 
     metrics = json.loads(text, parse_constant=refuse)
     assert metrics["max_abs_error_ratio"] == [None, None]
+
+
+def test_gains_of_a_config_use_its_suggest_options(capsys):
+    """``fjdsc gains CONFIG.yaml`` sizes the gains with the config's own ``suggest`` options, as ``run`` does."""
+    from fjdsc.experiment import build
+    from fjdsc.config import load_experiment
+
+    config = str(configs_dir() / "arms" / "ur5_fj.yaml")  # gains: {suggest: {bandwidth: 20}}
+    assert main(["gains", config, "-q"]) == 0
+    printed = yaml.safe_load(capsys.readouterr().out)["controller"]["gains"]
+    used = build(load_experiment(config)).gains_section
+    np.testing.assert_allclose(printed["Lambda1"], used["Lambda1"], rtol=1e-3)
+    assert min(printed["Lambda1"]) >= 20.0 - 1e-9
+    assert main(["gains", config, "-q", "--bandwidth", "40"]) == 0  # a flag given wins
+    assert min(yaml.safe_load(capsys.readouterr().out)["controller"]["gains"]["Lambda1"]) >= 40.0 - 1e-9
+
+
+def test_gain_notes_and_limits_are_one_line_warnings(tmp_path, capsys):
+    """The gain procedure's notes reach ``fjdsc run`` as one ``fjdsc: warning:`` line each; -q hides them."""
+    args = ["run", "sampled/ur5_1khz", "--out", str(tmp_path / "r"), "--duration", "0.01", "--no-plots"]
+    assert main(args) == 0
+    warned = [line for line in capsys.readouterr().err.splitlines() if line.startswith("fjdsc: warning:")]
+    assert any("error budget" in line for line in warned) and all("suggested gains" in line for line in warned)
+    assert main(args + ["-q"]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test_reference_outside_joint_limits_is_warned():
+    """A reference that leaves a joint's URDF range is named in a warning (joint, range, limits)."""
+    from fjdsc.config import load_experiment, parse_assignment
+    from fjdsc.errors import FjdscWarning
+    from fjdsc.experiment import build
+
+    with pytest.warns(FjdscWarning, match=r"joint 'shoulder_pan_joint' moves over \[5.6, 6.4\], outside its URDF limits \[-6.283, 6.283\]"):
+        build(load_experiment("ur5_fj", parse_assignment("reference.offset=6.0")))
+
+
+def test_run_summary_gives_peak_torque(short_run, capsys):
+    """The run's one-line summary gives the peak torque and its share of the effort limit."""
+    assert main(["run", "paper/baseline", "--out", str(short_run.parent / "again2"), "--duration", "0.05",
+                 "--no-plots", "-q"]) == 0
+    out = capsys.readouterr().out
+    assert "peak |u| = [" in out and "N.m" in out and "x effort limit" in out
+
+
+def test_params_of_a_config_loads_its_arm(capsys):
+    """``fjdsc params CONFIG.yaml`` uses the config's robot section (locked joints, gravity)."""
+    assert main(["params", str(configs_dir() / "panda_fj.yaml")]) == 0
+    assert "43 base parameters" in capsys.readouterr().out

@@ -16,14 +16,17 @@ from __future__ import annotations
 
 import argparse
 import gc
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
 from fjdsc.config import load_experiment
-from fjdsc.controllers.dsc_plain import PlainDSC
 from fjdsc.experiment import build, run
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from plain_dsc import PlainDSC  # noqa: E402  (the plain twin of the tests)
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 ARMS = {"paper (2 DoF)": CONFIGS / "paper" / "baseline.yaml",

@@ -1,4 +1,4 @@
-"""``Controller.step`` in a user's loop: the fast law equals the plain one, bad inputs leave the state alone."""
+"""``Controller.step`` in a user's loop: the package's law equals its plain twin, bad inputs leave the state alone."""
 
 from __future__ import annotations
 
@@ -8,10 +8,10 @@ import pytest
 from fjdsc.controllers.base import Measurement, ReferenceSample
 from fjdsc.controllers.dsc import AdaptiveDSC
 from fjdsc.controllers.dsc_gains import DSCGains, ThetaHat
-from fjdsc.controllers.dsc_plain import PlainDSC
 from fjdsc.errors import MeasurementError
 from fjdsc.reference import SinusoidReference
 from fjdsc.schedule import Constant, Sinusoidal
+from plain_dsc import PlainDSC
 
 
 def _gains(n, p, rng, scheduled=False):
@@ -40,8 +40,8 @@ def _samples(n, rng, count=40, rate=1000.0):
 
 @pytest.mark.parametrize("name", ["paper", "ur5", "panda"])
 @pytest.mark.parametrize("scheduled", [False, True])
-def test_fast_law_equals_plain_law(arms, base_sets, rng, name, scheduled):
-    """AdaptiveDSC's law and signals give the plain implementation's u and ẋ_c (constant or scheduled gains)."""
+def test_package_law_equals_plain_twin(arms, base_sets, rng, name, scheduled):
+    """AdaptiveDSC's law and signals give the plain twin's u and ẋ_c at random states (constant or scheduled gains)."""
     fast, plain = _pair(arms[name], base_sets[name], rng, scheduled)
     n = fast.n
     for t in (0.0, 0.7, 2.9):

@@ -193,7 +193,10 @@ class Controller(ABC):
             if (len(q) != n or len(dq) != n or len(q_m) != n or len(dq_m) != n
                     or len(q_d) != n or len(dq_d) != n or len(ddq_d) != n):
                 return self._checked_slowly(values)
-            s = np.concatenate(values, out=self._stack_buffer)
+            if self._stack_buffer is None:
+                s = np.concatenate(values, dtype=float, casting="same_kind")
+            else:
+                s = np.concatenate(values, out=self._stack_buffer)
         except (TypeError, ValueError):
             return self._checked_slowly(values)
         if not _all_finite(s):

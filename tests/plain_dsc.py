@@ -1,12 +1,12 @@
-"""The adaptive DSC written plainly: the yardstick for ``AdaptiveDSC``'s speed and correctness.
+"""The adaptive DSC written plainly, independently of the package: the twin the tests compare ``AdaptiveDSC`` with.
 
 Eqs. (9)-(38) as the paper writes them, with diagonal matrices (``np.diag``),
 divisions by τ, D(q), C(q, q̇) and G(q) from Pinocchio's ``crba``,
 ``computeCoriolisMatrix`` and ``computeGeneralizedGravity`` for the structure
 check, the regressor Y(q, q̇, v1, a1) formed anew each call, and ``step``
 checking every input on its own. No care for speed: it exists so that the
-benchmark (``benchmarks/bench_step.py``) can say what the fast path buys, and
-so that the tests can check that both give the same u and ẋ_c.
+tests (``test_step.py``) can check that the package's one law gives the same u
+and ẋ_c, and the benchmarks can say what the package's evaluation buys.
 """
 
 from __future__ import annotations
@@ -14,12 +14,12 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..errors import MeasurementError
-from ..model.base_parameters import BaseParameters
-from ..model.rigid import RigidModel
-from ..reference import Reference
-from .base import Controller, LawOutput, Measurement, ReferenceSample
-from .dsc_gains import DSCGains, ThetaHat
+from fjdsc.errors import MeasurementError
+from fjdsc.model.base_parameters import BaseParameters
+from fjdsc.model.rigid import RigidModel
+from fjdsc.reference import Reference
+from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample
+from fjdsc.controllers.dsc_gains import DSCGains, ThetaHat
 
 
 class PlainDSC(Controller):

@@ -222,7 +222,7 @@ def parse_experiment(data: dict, source: Path | None = None) -> Experiment:
 
     sim = data.get("simulation") or {}
     _keys(sim, {name: False for name in SimulationOptions.__dataclass_fields__}, src, "simulation")
-    values = {k: (_string(v, src, f"simulation.{k}") if k in ("mode", "method") else _number(v, src, f"simulation.{k}", allow_inf=k in ("max_step", "max_wall_time")))
+    values = {k: (_string(v, src, f"simulation.{k}") if k in ("mode", "method", "engine") else _number(v, src, f"simulation.{k}", allow_inf=k in ("max_step", "max_wall_time")))
               for k, v in sim.items()}
     try:
         options = SimulationOptions(**values)

@@ -20,36 +20,39 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .controllers.base import Measurement, ReferenceSample
-
 if TYPE_CHECKING:
     from .experiment import Setup
     from .result import Result
 
 
 def lyapunov_terms(setup: "Setup", result: "Result") -> np.ndarray:
-    """V1, V2, V3 at every sample of a run, shape (N, 3)."""
-    ctrl, plant = setup.controller, setup.plant
-    K, J = plant.stiffness, plant.motor_inertia
-    theta = setup.nominal.stacked()
+    """V1, V2, V3 at every sample of a run, shape (N, 3).
+
+    Evaluated by the closed loop's compiled graph (``fjdsc.engine.graph``), mapped over the
+    samples: the law's signals at each sample, D(q) of the true model, the true θ.
+    """
+    import casadi as ca
+
+    from .engine.graph import loop_functions, on_grid
+
+    f = loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance)
+    ctrl, s = setup.controller, f.signals
     n, p = ctrl.n, ctrl.p
-    out = np.full((len(result.t), 3), np.nan)
+    K, J = ca.DM(setup.plant.stiffness), ca.DM(setup.plant.motor_inertia)
+    D = f.sym.inertia(f.y[:n])  # the true D(q)
+    g = ctrl.symbolic_gains(f.t)
+    err = ca.DM(setup.nominal.stacked()) - f.y[setup.plant.state_size + 2 * n :]  # θ̃ = θ − θ̂
+    e1, e2, e3, e4 = err[:p], err[p : p + n], err[p + n : p + 2 * n], err[p + 2 * n :]
+
+    V1 = 0.5 * s.r1.T @ D @ s.r1 + 0.5 * s.z1.T @ s.z1 + 0.5 * s.z2.T @ (J * s.z2)  # eq. (35)
+    s1, s2 = s.alpha1 - s.alpha1_bar, s.alpha2 - s.alpha2_bar  # eq. (30)
+    V2 = 0.5 * s1.T @ s1 + 0.5 * s2.T @ s2  # eq. (36)
+    V3 = 0.5 * (e1.T @ (e1 / g.Gamma1) + e2.T @ (K * e2 / g.Gamma2)
+                + e3.T @ (e3 / g.Gamma3) + e4.T @ (e4 / g.Gamma4))  # eq. (37)
+
+    gammas_positive = ca.mmin(ca.vertcat(g.Gamma1, g.Gamma2, g.Gamma3, g.Gamma4)) > 0
+    V3 = ca.if_else(gammas_positive, V3, np.nan)  # V3 is undefined where a scheduled Γ is not positive
+    V = ca.Function("lyapunov", [f.t, f.y], [ca.vertcat(V1, V2, V3)])
+    y = np.hstack([result.q, result.dq, result.q_m, result.dq_m, result.controller_state])
     with np.errstate(all="ignore"):
-        for i, t in enumerate(result.t):
-            y = Measurement(result.q[i], result.dq[i], result.q_m[i], result.dq_m[i])
-            ref = ReferenceSample(result.q_d[i], result.dq_d[i], *setup.reference.sample(t)[2:])
-            s = ctrl.signals(t, result.controller_state[i], y, ref)
-            D = setup.rigid.inertia(result.q[i])
-            v1 = 0.5 * s.r1 @ D @ s.r1 + 0.5 * s.z1 @ s.z1 + 0.5 * s.z2 @ (J * s.z2)
-            s1, s2 = s.alpha1 - s.alpha1_bar, s.alpha2 - s.alpha2_bar
-            v2 = 0.5 * (s1 @ s1 + s2 @ s2)
-            g = ctrl.gains.at(t)
-            err = theta - result.theta_hat[i]
-            e1, e2, e3, e4 = err[:p], err[p : p + n], err[p + n : p + 2 * n], err[p + 2 * n :]
-            gammas = np.concatenate([g["Gamma1"], g["Gamma2"], g["Gamma3"], g["Gamma4"]])
-            if np.all(gammas > 0):
-                v3 = 0.5 * (e1 @ (e1 / g["Gamma1"]) + e2 @ (K * e2 / g["Gamma2"]) + e3 @ (e3 / g["Gamma3"]) + e4 @ (e4 / g["Gamma4"]))
-            else:
-                v3 = np.nan
-            out[i] = (v1, v2, v3)
-    return out
+        return on_grid(V, result.t, y)[0]

@@ -3,10 +3,18 @@
 Two modes share the controller's one law:
 
 - ``continuous``: plant and controller states integrated together by a stiff
-  solver (BDF by default): the paper's continuous-time loop, whose filters
-  (τ = 1 ms) and gains make it stiff.
-- ``sampled``: ``Controller.step`` at a fixed rate, torque held between
-  samples, the plant integrated between samples by fixed-step RK4.
+  solver: the paper's continuous-time loop, whose filters (τ = 1 ms) and gains
+  make it stiff.
+- ``sampled``: the law at a fixed rate, torque held between samples, the
+  plant integrated between samples by fixed-step RK4.
+
+Two engines run them:
+
+- ``cvodes`` (default): the closed loop compiled into one CasADi graph
+  (``fjdsc.engine``); continuous mode on SUNDIALS CVODES with the exact
+  Jacobian, sampled mode as a compiled loop over the samples.
+- ``scipy``: the reference engine in Python: scipy's BDF, Radau or LSODA on
+  the law's numpy evaluation, and sampled mode through ``Controller.step``.
 
 A run that leaves its bounds, or whose integrator fails, stops and returns
 what it computed, marked ``diverged``.
@@ -29,6 +37,7 @@ from .result import Result, SolverStats
 
 _SOLVERS = {"BDF": BDF, "Radau": Radau, "LSODA": LSODA}
 MODES = ("continuous", "sampled")
+ENGINES = ("cvodes", "scipy")
 
 
 @dataclass(frozen=True)
@@ -38,7 +47,8 @@ class SimulationOptions:
     Attributes:
         duration: simulated time [s].
         mode: ``continuous`` (co-simulation) or ``sampled`` (``Controller.step`` at ``sample_rate``).
-        method: stiff integrator for continuous mode: ``BDF``, ``Radau`` or ``LSODA``.
+        engine: ``cvodes`` (the compiled closed loop) or ``scipy`` (the reference engine in Python).
+        method: stiff integrator of the scipy engine in continuous mode: ``BDF``, ``Radau`` or ``LSODA``.
         rtol: relative tolerance of the integrator.
         atol: absolute tolerance of the integrator.
         max_step: largest integrator step [s].
@@ -52,6 +62,7 @@ class SimulationOptions:
 
     duration: float = 5.0
     mode: str = "continuous"
+    engine: str = "cvodes"
     method: str = "BDF"
     rtol: float = 1e-6
     atol: float = 1e-8
@@ -65,6 +76,8 @@ class SimulationOptions:
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise FjdscError(f"simulation mode must be one of {', '.join(MODES)}, got '{self.mode}'")
+        if self.engine not in ENGINES:
+            raise FjdscError(f"simulation engine must be one of {', '.join(ENGINES)}, got '{self.engine}'")
         if self.method not in _SOLVERS:
             raise FjdscError(f"integrator must be one of {', '.join(_SOLVERS)}, got '{self.method}'")
         for name in ("duration", "rtol", "atol", "max_step", "output_rate", "sample_rate", "plant_substep", "divergence_limit", "max_wall_time"):
@@ -83,6 +96,7 @@ class _Loop:
         self.plant, self.controller, self.reference, self.disturbance = plant, controller, reference, disturbance
         self.k = plant.state_size
         self.zero = np.zeros(plant.n)
+        self.evaluations = 0  # right-hand sides, the finite-difference Jacobian's columns included
 
     def inputs(self, t: float, x: np.ndarray) -> tuple[Measurement, ReferenceSample]:
         return Measurement(*self.plant.split(x)), ReferenceSample(*self.reference.sample(t))
@@ -91,6 +105,7 @@ class _Loop:
         return self.zero if self.disturbance is None else np.asarray(self.disturbance(t), dtype=float)
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.evaluations += 1
         x, xc = y[: self.k], y[self.k :]
         out = self.controller.law(t, xc, *self.inputs(t, x))
         return np.concatenate((self.plant.derivative(x, out.u, self.tau_ext(t)), out.dx))
@@ -126,8 +141,15 @@ def simulate(
     if x0.shape != (plant.state_size,):
         raise FjdscError(f"initial state must have {plant.state_size} entries (q, dq, q_m, dq_m), got {x0.shape}")
     loop = _Loop(plant, controller, reference, disturbance)
-    run = _run_sampled if options.mode == "sampled" else _run_continuous
-    return run(loop, x0, options, progress)
+    if options.engine == "scipy":
+        run = _run_sampled if options.mode == "sampled" else _run_continuous
+        return run(loop, x0, options, progress)
+    if options.mode == "sampled":
+        from .engine.sampled import run_sampled_compiled as run_compiled
+    else:
+        from .engine.cvodes import run_cvodes as run_compiled
+    grid, y, u, u_more, stats, diverged, message = run_compiled(loop, x0, options, progress)
+    return _result(loop, grid, y, grid, y, stats, diverged, message, u=u, u_steps=u_more)
 
 
 def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progress: Progress | None) -> Result:
@@ -163,7 +185,7 @@ def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, pro
     stats = SolverStats(
         method=options.method,
         steps=len(ts) - 1,
-        nfev=solver.nfev,
+        nfev=loop.evaluations,
         njev=solver.njev,
         nlu=solver.nlu,
         wall_time_s=wall,
@@ -171,7 +193,7 @@ def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, pro
         message=message or "reached the end of the run",
     )
     t_end = ts[-1]
-    grid = _output_grid(t_end, options.output_rate)
+    grid = output_grid(t_end, options.output_rate)
     if interpolants:
         dense = OdeSolution(np.array(ts), interpolants)
         y_grid = dense(grid).T
@@ -234,7 +256,8 @@ def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progre
     return _result(loop, step_t[keep], step_y[keep], step_t, step_y, stats, diverged, message)
 
 
-def _output_grid(t_end: float, rate: float) -> np.ndarray:
+def output_grid(t_end: float, rate: float) -> np.ndarray:
+    """Times 0, 1/rate, 2/rate, ... up to t_end [s], and t_end itself."""
     n = int(np.floor(t_end * rate + 1e-9))
     grid = np.arange(n + 1) / rate
     if t_end - grid[-1] > 1e-12:
@@ -247,12 +270,14 @@ def _torques(loop: _Loop, t: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.array([loop.controller.law(ti, yi[k:], *loop.inputs(ti, yi[:k])).u for ti, yi in zip(t, y)])
 
 
-def _result(loop, grid, y_grid, step_t, step_y, stats, diverged, message) -> Result:
+def _result(loop, grid, y_grid, step_t, step_y, stats, diverged, message, u=None, u_steps=None) -> Result:
+    """The Result of a run; u [N.m] on the grid and at other instants (solver steps) for the peak torque,
+    from the law at each grid point and solver step when not given."""
     plant, k, n = loop.plant, loop.k, loop.plant.n
     with np.errstate(all="ignore"):
-        u = _torques(loop, grid, y_grid)
-        u_steps = _torques(loop, step_t, step_y)
-    ref = np.array([np.concatenate(loop.reference.sample(ti)) for ti in grid])
+        u_steps = u_steps if u_steps is not None else _torques(loop, step_t, step_y)
+        u = u if u is not None else _torques(loop, grid, y_grid)
+    ref = _sampled(loop.reference.sample, grid, 3 * n)
     q, dq, q_m, dq_m = (y_grid[:, i * n : (i + 1) * n] for i in range(4))
     xc = y_grid[:, k:]
     peak = np.nanmax(np.abs(np.vstack([u, u_steps])), axis=0)
@@ -267,7 +292,7 @@ def _result(loop, grid, y_grid, step_t, step_y, stats, diverged, message) -> Res
         dq_m=dq_m,
         u=u,
         spring_torque=plant.stiffness * (q_m - q),
-        tau_ext=np.array([loop.tau_ext(ti) for ti in grid]),
+        tau_ext=_sampled(lambda t: (loop.tau_ext(t),), grid, n) if loop.disturbance is not None else np.zeros((len(grid), n)),
         controller_state=xc,
         theta_hat=loop.controller.estimates(xc),
         peak_abs_torque=peak,
@@ -275,3 +300,18 @@ def _result(loop, grid, y_grid, step_t, step_y, stats, diverged, message) -> Res
         diverged=diverged,
         message=message,
     )
+
+
+def _sampled(sample, grid: np.ndarray, width: int) -> np.ndarray:
+    """Rows of ``np.concatenate(sample(t))`` for every t of the grid, shape (N, width).
+
+    The sinusoids of fjdsc broadcast over a column of times in one call; anything else is sampled one time at a time.
+    """
+    try:
+        parts = [np.asarray(v, dtype=float) for v in sample(grid[:, None])]
+        out = np.hstack([np.broadcast_to(v, (len(grid), v.shape[-1])) for v in parts])
+        if out.shape == (len(grid), width):
+            return out
+    except (ValueError, TypeError, IndexError):
+        pass
+    return np.array([np.concatenate(sample(t)) for t in grid]).reshape(len(grid), width)

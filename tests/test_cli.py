@@ -43,7 +43,7 @@ def test_metrics_have_per_joint_lists(short_run):
         assert len(metrics[key]) == 2
     assert metrics["diverged"] is False
     assert metrics["sim_time_s"] == pytest.approx(0.3)
-    assert metrics["solver"]["method"] == "BDF" and metrics["solver"]["nfev"] > 0
+    assert metrics["solver"]["method"].startswith("CVODES") and metrics["solver"]["nfev"] > 0
     assert len(metrics["final_theta_hat"]) == 6 + 3 * 2
 
 

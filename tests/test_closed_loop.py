@@ -85,5 +85,7 @@ def test_initial_state_defaults_start_on_the_reference_at_equilibrium(tmp_path):
 
 def test_wall_time_budget_stops_a_run():
     """A run over its wall-time budget stops early, marked diverged, with the reason."""
-    result, metrics = run(build(load_experiment("paper/baseline", {"simulation": {"duration": 5.0, "max_wall_time": 0.05}})))
-    assert metrics["diverged"] and "wall time" in metrics["message"] and result.t[-1] < 5.0
+    for engine in ("cvodes", "scipy"):
+        options = {"duration": 5.0, "max_wall_time": 1e-6, "engine": engine}
+        result, metrics = run(build(load_experiment("paper/baseline", {"simulation": options})))
+        assert metrics["diverged"] and "wall time" in metrics["message"] and result.t[-1] < 5.0, engine

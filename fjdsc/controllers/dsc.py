@@ -20,7 +20,7 @@ from ..model.rigid import RigidModel
 from ..reference import Reference
 from .base import Controller, LawOutput, Measurement, ReferenceSample
 from .dsc_gains import DSCGains, ThetaHat
-from .dsc_law import NUMPY, ArrayOps, DSCSignals, GainValues, dsc_law, schedule_value
+from .dsc_law import NUMPY, ArrayOps, DSCSignals, GainValues, casadi_ops, dsc_law, schedule_value
 
 __all__ = ["AdaptiveDSC", "DSCSignals"]
 
@@ -67,7 +67,6 @@ class AdaptiveDSC(Controller):
         self._tau = np.concatenate([gains.tau1, gains.tau2])
         self._constant_gains = gain_values(gains, 0.0) if gains.is_constant else None
         self._advance_h: float | None = None
-        self._advance_scale = np.empty(self.state_size)
         super().__init__(reference)
 
     # -- the law, numerically ------------------------------------------------------
@@ -88,17 +87,18 @@ class AdaptiveDSC(Controller):
         return LawOutput(s.u, s.dx)
 
     # -- the law, symbolically -------------------------------------------------------
+    def symbolic_gains(self, t) -> GainValues:
+        """The gains at symbolic time t, as CasADi expressions."""
+        return gain_values(self.gains, t, casadi_ops())
+
     def symbolic_signals(self, t, x, y, ref, symbolic_model) -> DSCSignals:
         """The same law on CasADi SX: t, x, y, ref symbolic, Y from ``symbolic_model`` (a ``SymbolicRigidModel``)."""
-        from .dsc_law import casadi_ops
-
-        ops = casadi_ops()
         columns = self._columns
 
-        def regressor(q, dq, v, a):
-            return symbolic_model.base_regressor(q, dq, v, a, columns)
+        def regressor(q, dq, v, a):  # Y as a linear map: Y @ β and Y.T @ r without forming Y
+            return symbolic_model.base_regressor_map(q, dq, v, a, columns)
 
-        return dsc_law(ops, regressor, gain_values(self.gains, t, ops), x, y, ref, self.n, self.p)
+        return dsc_law(casadi_ops(), regressor, self.symbolic_gains(t), x, y, ref, self.n, self.p)
 
     # -- sampled use ------------------------------------------------------------------
     def initial_state(self, t: float, y: Measurement, ref: ReferenceSample) -> np.ndarray:
@@ -109,6 +109,10 @@ class AdaptiveDSC(Controller):
         x[n : 2 * n] = self.signals(t, x, y, ref).alpha2_bar  # with α̇1 = 0 now
         return x
 
+    def advance_factors(self, h: float) -> np.ndarray:
+        """f with ``advance(x) = x + f ẋ_c`` over a period h [s]: τ (1 − e^(−h/τ)) for the filters, h for the estimates."""
+        return np.concatenate([self._tau * (-np.expm1(-h / self._tau)), np.full(self.state_size - 2 * self.n, h)])
+
     def advance(self, x: np.ndarray, out: LawOutput, h: float) -> np.ndarray:
         """Filters exactly (ᾱ held: α ← α + τ α̇ (1 − e^(−h/τ))), estimates by one Euler step.
 
@@ -116,9 +120,7 @@ class AdaptiveDSC(Controller):
         ``t_k − t_(k−1)`` differs from its period only by the round-off of t.
         """
         if self._advance_h is None or abs(h - self._advance_h) > 1e-9 * self._advance_h:
-            k = 2 * self.n
-            self._advance_scale[:k] = self._tau * (-np.expm1(-h / self._tau))
-            self._advance_scale[k:] = h
+            self._advance_scale = self.advance_factors(h)
             self._advance_h = h
         return x + self._advance_scale * out.dx
 

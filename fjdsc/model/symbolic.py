@@ -136,6 +136,17 @@ class SymbolicRigidModel:
         """Y over the base parameters: the columns ``BaseParameters.columns`` of ``regressor``."""
         return self.regressor(q, dq, v, a)[:, [int(c) for c in columns]]
 
+    def base_regressor_map(self, q, dq, v, a, columns) -> "RegressorMap":
+        """The base regressor as a linear map: ``Y @ β`` and ``Y.T @ r`` without forming Y (smaller graphs)."""
+        x_minus = 0.5 * (dq - v)
+        zero = ca.DM.zeros(self.n, 1)
+
+        def tau(theta):  # Y θ = τ_g(q, (q̇+v)/2, a) − τ_0(q, (q̇−v)/2, 0), as in ``regressor``
+            return self.rnea(q, dq - x_minus, a, theta) - self.rnea(q, x_minus, zero, theta, gravity=False)
+
+        return RegressorMap(tau, 10 * self.n, [int(c) for c in columns])
+
+
     def inertia(self, q, theta=None) -> ca.SX:
         """D(q) [kg.m^2]: the Jacobian of RNEA in q̈ (exact, RNEA is linear in q̈)."""
         ddq = ca.SX.sym("ddq", self.n)
@@ -163,3 +174,37 @@ def cholesky_solve(A: ca.SX, b: ca.SX) -> ca.SX:
     for i in reversed(range(n)):  # Lᵀ x = y
         x[i] = (y[i] - sum((L[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))) / L[i][i]
     return ca.vertcat(*x)
+
+
+class RegressorMap:
+    """Y over the base parameters as a linear map of SX: Y @ β by RNEA with θ = β on the base columns
+    (zero elsewhere), Yᵀ @ r by reverse-mode differentiation of rᵀ Y θ in θ.
+
+    Args:
+        tau: θ (length ``size``, standard parameters) -> Y θ.
+        size: number of standard parameters, 10 n.
+        columns: the base columns.
+    """
+
+    def __init__(self, tau, size: int, columns: list[int]) -> None:
+        self._tau, self._size, self._columns = tau, size, columns
+
+    def __matmul__(self, beta):
+        theta = ca.SX.zeros(self._size, 1)
+        theta[self._columns] = beta
+        return self._tau(theta)
+
+    @property
+    def T(self) -> "_TransposedMap":
+        return _TransposedMap(self)
+
+
+class _TransposedMap:
+    """Yᵀ of a ``RegressorMap``: ``Y.T @ r`` = ∂(rᵀ Y θ)/∂θ on the base columns (exact: Y θ is linear in θ)."""
+
+    def __init__(self, Y: RegressorMap) -> None:
+        self._Y = Y
+
+    def __matmul__(self, r):
+        theta = ca.SX.sym("theta", self._Y._size)
+        return ca.gradient(ca.dot(r, self._Y._tau(theta)), theta)[self._Y._columns]

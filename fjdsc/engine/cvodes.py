@@ -1,0 +1,144 @@
+"""Continuous mode on SUNDIALS CVODES: the closed-loop graph integrated by CasADi's built-in CVODES.
+
+CVODES (variable-order BDF, Newton iterations with the graph's exact Jacobian)
+integrates ``fjdsc.engine.graph``'s closed loop onto the output grid. The run
+goes in chunks of the grid so that bounds, failures and the wall-time budget
+are checked as it goes: a run that leaves its bounds or fails stops and keeps
+what it computed, marked diverged. Within a chunk the integrator is not
+restarted; each chunk starts from the state the previous one reached.
+"""
+
+from __future__ import annotations
+
+import time
+
+import casadi as ca
+import numpy as np
+
+from ..result import SolverStats
+from ..simulation import output_grid
+from .graph import loop_functions, on_grid
+
+#: Simulated length of one chunk [s] (fewer restarts of the integrator, against how often bounds are checked).
+CHUNK = 0.5
+_COUNTERS = {"nsteps": "steps", "nfevals": "nfev", "n_call_jacF": "njev", "nlinsetups": "nlu"}
+
+
+def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.ndarray) -> ca.Function:
+    """CVODES over local times ``times`` (after a chunk start p), the state y and the chunk start p."""
+    tau, start = ca.SX.sym("tau"), ca.SX.sym("t_start")
+    dae = {"x": functions.y, "p": start, "t": tau, "ode": functions.rhs(start + tau, functions.y)}
+    opts = {"reltol": rtol, "abstol": atol, "linear_solver": "lapacklu", "max_num_steps": 100000,
+            "error_on_fail": False, "print_stats": False}
+    if np.isfinite(max_step):
+        opts["max_step_size"] = float(max_step)
+    return ca.integrator("closed_loop", "cvodes", dae, 0.0, list(times), opts)
+
+
+def run_cvodes(loop, x0: np.ndarray, options, progress):
+    """The continuous-mode run on CVODES; returns (grid, states on it, u on it, stats, diverged, message)."""
+    functions = loop_functions(loop.plant, loop.controller, loop.reference, loop.disturbance)
+    y0 = np.concatenate([x0, loop.controller.initial_state(0.0, *loop.inputs(0.0, x0))])
+    dt = 1.0 / options.output_rate
+    grid = output_grid(options.duration, options.output_rate)
+    per_chunk = max(1, int(round(CHUNK / dt)))
+    integrators: dict[tuple, ca.Function] = {}
+    counts = dict.fromkeys(_COUNTERS.values(), 0)
+    states = [y0]
+    diverged, message = False, ""
+    start, cpu_start = time.perf_counter(), time.process_time()
+    i = 0  # index of the grid point reached
+    def integrate(y, i, j) -> tuple[np.ndarray, str]:
+        """States at grid points i+1..j from state y at point i, and the failure ('' when none)."""
+        local = tuple(np.round(grid[i + 1 : j + 1] - grid[i], 12))
+        if local not in integrators:
+            integrators[local] = _integrator(functions, options.rtol, options.atol, options.max_step, np.array(local))
+        F = integrators[local]
+        try:
+            with np.errstate(all="ignore"):
+                out = np.array(F(x0=y, p=grid[i])["xf"]).T
+            failure = ""
+        except RuntimeError as e:
+            out, failure = np.zeros((0, len(y))), _cvodes_message(str(e))
+        for key, name in _COUNTERS.items():
+            counts[name] += int(F.stats().get(key, 0))
+        return out, failure
+
+    while i < len(grid) - 1 and not diverged:
+        j = min(i + per_chunk, len(grid) - 1)
+        out, failure = integrate(states[-1], i, j)
+        if failure:  # retrace the chunk point by point to keep what was computed before the failure
+            out, k = [], i
+            while k < j and not failure:
+                step, failure = integrate(states[-1] if not out else out[-1], k, k + 1)
+                out.extend(step)
+                k += len(step)
+            out = np.array(out).reshape(-1, len(y0))
+        plant_part = out[:, : loop.k]
+        bad = ~np.all(np.isfinite(out), axis=1) | (np.max(np.abs(plant_part), axis=1, initial=0.0) > options.divergence_limit)
+        if bad.any():
+            out = out[: int(np.argmax(bad))]
+            diverged = True
+            message = f"state left |x| <= {options.divergence_limit:g} at t={grid[i + 1 + len(out)]:.6g} s"
+        elif failure:
+            diverged = True
+            message = f"integrator failed at t={grid[i + len(out)]:.6g} s: {failure}"
+        states.extend(out)
+        i += len(out)
+        if not diverged and time.perf_counter() - start > options.max_wall_time:
+            diverged = True
+            message = (f"stopped after {options.max_wall_time:g} s of wall time at t={grid[i]:.6g} s: "
+                       "the loop is likely unstable; raise simulation.max_wall_time to go on")
+        if progress is not None:
+            progress(grid[i] / options.duration)
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
+    grid, y = grid[: len(states)], np.array(states)
+    with np.errstate(all="ignore"):
+        (u,) = on_grid(functions.torque, grid, y)
+        u_peaks = _refined_peaks(functions, grid, y, u, options)
+    stats = SolverStats(method="CVODES (BDF, exact Jacobian)", wall_time_s=wall, cpu_time_s=cpu,
+                        message=message or "reached the end of the run", **counts)
+    return grid, y, u, u_peaks, stats, diverged, message
+
+
+#: Local maxima of |u| per joint whose four neighbouring output intervals are re-integrated finely, and how finely.
+PEAK_INTERVALS, PEAK_REFINEMENT = 2, 50
+#: A local maximum is a burst when |u| there exceeds both neighbours by this fraction of the joint's max |u|.
+SHARP = 0.02
+
+
+def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, options) -> np.ndarray:
+    """u [N.m] at ``PEAK_REFINEMENT`` points inside the output intervals next to each joint's largest |u|.
+
+    A torque burst of the paper's loop lasts about a millisecond: the output grid alone
+    under-reports its peak. Smooth torques (no sharp local maximum) are not refined. Each chosen interval is integrated again from its start
+    onto a fine grid (same tolerances), and the law evaluated there.
+    """
+    if len(grid) < 2:
+        return np.zeros((0, u.shape[1]))
+    a = np.nan_to_num(np.abs(u), nan=-1.0)
+    padded = np.vstack([np.full((1, a.shape[1]), -np.inf), a, np.full((1, a.shape[1]), -np.inf)])
+    is_max = (a >= padded[:-2]) & (a >= padded[2:])  # local maxima of |u| on the grid, per joint,
+    is_max &= np.minimum(a - padded[:-2], a - padded[2:]) > SHARP * np.max(a, axis=0)  # sharp ones (bursts)
+    top = [i for j in range(a.shape[1]) for i in sorted(np.flatnonzero(is_max[:, j]), key=lambda i: -a[i, j])[:PEAK_INTERVALS]]
+    starts = sorted({int(i) + d for i in top for d in (-2, -1, 0, 1)} & set(range(len(grid) - 1)))
+    out, integrators = [], {}
+    for i in starts:
+        h = round(grid[i + 1] - grid[i], 12)
+        if h not in integrators:
+            fine_times = h * np.arange(1, PEAK_REFINEMENT + 1) / PEAK_REFINEMENT
+            integrators[h] = _integrator(functions, options.rtol, options.atol, options.max_step, fine_times)
+        F = integrators[h]
+        try:
+            fine = np.array(F(x0=y[i], p=grid[i])["xf"]).T
+        except RuntimeError:
+            continue
+        out.append(on_grid(functions.torque, grid[i] + h * np.arange(1, PEAK_REFINEMENT + 1) / PEAK_REFINEMENT, fine)[0])
+    return np.vstack(out) if out else np.zeros((0, u.shape[1]))
+
+
+def _cvodes_message(error: str) -> str:
+    """The CVODES return flag in a CasADi error, e.g. ``CV_TOO_MUCH_WORK``, or the error's last line."""
+    if 'CVode returned "' in error:
+        return error.split('CVode returned "')[1].split('"')[0]
+    return error.strip().splitlines()[-1]

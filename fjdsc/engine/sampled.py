@@ -1,0 +1,102 @@
+"""Sampled mode compiled: the law at each sample, the torque held, the plant by RK4 substeps, all in one graph.
+
+One sample period is one CasADi function of the carried state
+``z = (x, x_c, ẋ_c, u)`` (plant state, controller state, and the law's last
+output) and the sample time t_k:
+
+1. the plant over [t_k, t_k + h] by ``substeps`` RK4 steps with u held (zero-order hold);
+2. x_c advanced as ``Controller.advance`` does (filters exactly for the held input,
+   estimates by one Euler step);
+3. the law at t_k + h on the new measurement: the new u and ẋ_c.
+
+This is what ``Controller.step`` in a loop does (the scipy engine's sampled
+mode), compiled: ``mapaccum`` runs a chunk of samples in one call; between
+chunks the run checks its bounds, and a non-finite torque stops it, keeping the
+samples before.
+"""
+
+from __future__ import annotations
+
+import time
+
+import casadi as ca
+import numpy as np
+
+from ..result import SolverStats
+from .graph import loop_functions
+
+#: Samples per compiled call (bounds are checked between calls).
+CHUNK = 2000
+
+
+def sample_period_function(functions, controller, n: int, k: int, h: float, substeps: int) -> ca.Function:
+    """z_(k+1) from z_k = (x, x_c, ẋ_c, u) and the sample time t_k [s]."""
+    s = controller.state_size
+    z, t = ca.SX.sym("z", k + 2 * s + n), ca.SX.sym("t")
+    x, xc, dxc, u = z[:k], z[k : k + s], z[k + s : k + 2 * s], z[k + 2 * s :]
+    dt = h / substeps
+    for i in range(substeps):  # RK4 on the plant, u held
+        ti = t + i * dt
+        k1 = functions.plant(ti, x, u)
+        k2 = functions.plant(ti + 0.5 * dt, x + 0.5 * dt * k1, u)
+        k3 = functions.plant(ti + 0.5 * dt, x + 0.5 * dt * k2, u)
+        k4 = functions.plant(ti + dt, x + dt * k3, u)
+        x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    xc = xc + ca.DM(controller.advance_factors(h)) * dxc  # Controller.advance
+    u_next, dxc_next = functions.law(t + h, ca.vertcat(x, xc))
+    return ca.Function("sample_period", [z, t], [ca.vertcat(x, xc, dxc_next, u_next)])
+
+
+def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
+    """The sampled-mode run, compiled; returns (kept times, states, u there, u at every sample, stats, diverged, message)."""
+    controller, plant = loop.controller, loop.plant
+    n, k, s = plant.n, plant.state_size, controller.state_size
+    functions = loop_functions(plant, controller, loop.reference, loop.disturbance)
+    h = 1.0 / options.sample_rate
+    n_samples = int(round(options.duration * options.sample_rate))
+    substeps = max(1, int(np.ceil(h / options.plant_substep - 1e-9)))
+    stride = max(1, int(round(options.sample_rate / options.output_rate)))
+    period = sample_period_function(functions, controller, n, k, h, substeps)
+    chunks: dict[int, ca.Function] = {}
+
+    start, cpu_start = time.perf_counter(), time.process_time()
+    xc0 = controller.initial_state(0.0, *loop.inputs(0.0, x0))
+    u0, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([x0, xc0])))
+    z = [np.concatenate([x0, xc0, dxc0, u0])]
+    diverged, message = False, ""
+    done = 0  # samples computed after the first
+    with np.errstate(all="ignore"):
+        while done < n_samples and not diverged:
+            m = min(CHUNK, n_samples - done)
+            if m not in chunks:
+                chunks[m] = period.mapaccum("samples", m)
+            times = (done + np.arange(m)) * h  # t_k of each period's start
+            out = np.array(chunks[m](z[-1], times[None, :])).T
+            x_part, u_part = out[:, :k], out[:, k + 2 * s :]
+            left = ~np.all(np.isfinite(x_part), axis=1) | (np.max(np.abs(x_part), axis=1) > options.divergence_limit)
+            failed = ~np.all(np.isfinite(out[:, k:]), axis=1) & ~left
+            bad = left | failed
+            if bad.any():
+                first = int(np.argmax(bad))
+                t_bad = (done + first + 1) * h
+                diverged = True
+                if left[first]:
+                    message = f"state left |x| <= {options.divergence_limit:g} at t={t_bad:.6g} s"
+                else:
+                    message = f"controller failed at t={t_bad:.6g} s: the control law gave a non-finite torque"
+                out = out[:first]
+                u_part = u_part[:first]
+            z.extend(out)
+            done += len(out)
+            if progress is not None:
+                progress(done * h / options.duration)
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
+    z = np.array(z)
+    step_t = np.arange(len(z)) * h
+    keep = np.arange(0, len(z), stride)
+    u_all = z[:, k + 2 * s :]
+    stats = SolverStats(method=f"sampled-rk4, compiled ({options.sample_rate:g} Hz, {substeps} substeps)",
+                        steps=len(z), nfev=4 * substeps * (len(z) - 1), wall_time_s=wall, cpu_time_s=cpu,
+                        message=message or "reached the end of the run")
+    y = z[:, : k + s]
+    return step_t[keep], y[keep], u_all[keep], u_all, stats, diverged, message

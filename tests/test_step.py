@@ -152,3 +152,24 @@ def test_advance_follows_the_elapsed_time(paper_arm, base_sets, rng):
     for t in (0.0, 0.0004, 0.0013, 0.0015, 0.004):
         y = [rng.uniform(-1, 1, 2) for _ in range(4)]
         np.testing.assert_allclose(fast.step(t, *y), plain.step(t, *y), rtol=1e-9, atol=1e-9)
+
+
+def test_step_runs_the_compiled_law(paper_arm, base_sets, rng):
+    """With a C compiler here, ``step`` evaluates the C form of the law (and it matched the plain twin above)."""
+    fast, _ = _pair(paper_arm, base_sets["paper"], rng)
+    assert fast.compile_step()
+
+
+@pytest.mark.parametrize("scheduled", [False, True])
+def test_without_a_compiler_step_falls_back_to_numpy(paper_arm, base_sets, rng, monkeypatch, scheduled):
+    """Without a C compiler ``step`` warns once and evaluates the same law with numpy: the plain twin's torques."""
+    import fjdsc.controllers.dsc_compiled as compiled
+    from fjdsc.errors import FjdscWarning
+
+    monkeypatch.setenv("FJDSC_NO_CC", "1")
+    monkeypatch.setattr(compiled, "_NOTICE_GIVEN", False)
+    fast, plain = _pair(paper_arm, base_sets["paper"], rng, scheduled)
+    with pytest.warns(FjdscWarning, match="numpy evaluation of the law: no C compiler"):
+        assert not fast.compile_step()
+    for t, q, dq, q_m, dq_m in _samples(2, rng, count=10):
+        np.testing.assert_allclose(fast.step(t, q, dq, q_m, dq_m), plain.step(t, q, dq, q_m, dq_m), rtol=1e-9, atol=1e-9)

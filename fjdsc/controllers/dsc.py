@@ -67,6 +67,7 @@ class AdaptiveDSC(Controller):
         self._tau = np.concatenate([gains.tau1, gains.tau2])
         self._constant_gains = gain_values(gains, 0.0) if gains.is_constant else None
         self._advance_h: float | None = None
+        self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
         super().__init__(reference)
 
     # -- the law, numerically ------------------------------------------------------
@@ -85,6 +86,43 @@ class AdaptiveDSC(Controller):
     def law(self, t: float, x: np.ndarray, y: Measurement, ref: ReferenceSample) -> LawOutput:
         s = self.signals(t, x, y, ref)
         return LawOutput(s.u, s.dx)
+
+    # -- the law for step: compiled C of the same law ----------------------------------
+    def compile_step(self) -> bool:
+        """Build the C form of the law that ``step`` uses (otherwise built at the first ``step``).
+
+        Returns:
+            True when ``step`` runs the compiled law; False when it falls back to numpy (no C compiler).
+        """
+        if self._compiled is None:
+            from .dsc_compiled import compile_law, stacked_gains
+
+            self._compiled = compile_law(self) or False
+            if self._compiled:
+                s = self.state_size
+                self._compiled_x = self._compiled.inputs[:s]
+                self._stack_buffer = self._compiled.inputs[s : s + 7 * self.n]
+                self._compiled_gains = self._compiled.inputs[s + 7 * self.n :]
+                self._stacked_gains = stacked_gains
+                if self._constant_gains is not None:
+                    self._compiled_gains[:] = stacked_gains(self._constant_gains)
+        return bool(self._compiled)
+
+    def _law_stacked(self, t: float, x: np.ndarray, s: np.ndarray) -> LawOutput:
+        """The law for ``step``'s checked inputs s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d): compiled when it can be."""
+        if self._compiled is None:
+            self.compile_step()
+        law = self._compiled
+        if not law:
+            return super()._law_stacked(t, x, s)
+        self._compiled_x[:] = x
+        if s is not self._stack_buffer:
+            self._stack_buffer[:] = s
+        if self._constant_gains is None:
+            self._compiled_gains[:] = self._stacked_gains(gain_values(self.gains, t))
+        law()
+        out = law.outputs.copy()
+        return LawOutput(out[: self.n], out[self.n :])
 
     # -- the law, symbolically -------------------------------------------------------
     def symbolic_gains(self, t) -> GainValues:

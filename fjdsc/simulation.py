@@ -27,7 +27,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import BDF, LSODA, OdeSolution, Radau
 
 from .controllers.base import Controller, Measurement, ReferenceSample
 from .errors import FjdscError
@@ -35,7 +34,7 @@ from .plant import FlexibleJointPlant
 from .reference import Reference
 from .result import Result, SolverStats
 
-_SOLVERS = {"BDF": BDF, "Radau": Radau, "LSODA": LSODA}
+_SOLVERS = ("BDF", "Radau", "LSODA")  # scipy.integrate's stiff solvers (imported when a scipy run starts)
 MODES = ("continuous", "sampled")
 ENGINES = ("cvodes", "scipy")
 
@@ -153,8 +152,10 @@ def simulate(
 
 
 def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progress: Progress | None) -> Result:
+    import scipy.integrate
+
     y0 = np.concatenate([x0, loop.controller.initial_state(0.0, *loop.inputs(0.0, x0))])
-    solver = _SOLVERS[options.method](
+    solver = getattr(scipy.integrate, options.method)(
         loop.rhs, 0.0, y0, options.duration, rtol=options.rtol, atol=options.atol, max_step=options.max_step
     )
     ts, ys, interpolants = [0.0], [y0], []
@@ -195,7 +196,7 @@ def _run_continuous(loop: _Loop, x0: np.ndarray, options: SimulationOptions, pro
     t_end = ts[-1]
     grid = output_grid(t_end, options.output_rate)
     if interpolants:
-        dense = OdeSolution(np.array(ts), interpolants)
+        dense = scipy.integrate.OdeSolution(np.array(ts), interpolants)
         y_grid = dense(grid).T
     else:
         y_grid = y0[None, :]

@@ -21,6 +21,8 @@ from .graph import loop_functions, on_grid
 
 #: Simulated length of one chunk [s] (fewer restarts of the integrator, against how often bounds are checked).
 CHUNK = 0.5
+#: Most CVODES steps within one output interval: a loop needing more is crawling (likely unstable).
+MAX_STEPS = 20000
 _COUNTERS = {"nsteps": "steps", "nfevals": "nfev", "n_call_jacF": "njev", "nlinsetups": "nlu"}
 
 
@@ -28,7 +30,7 @@ def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.
     """CVODES over local times ``times`` (after a chunk start p), the state y and the chunk start p."""
     tau, start = ca.SX.sym("tau"), ca.SX.sym("t_start")
     dae = {"x": functions.y, "p": start, "t": tau, "ode": functions.rhs(start + tau, functions.y)}
-    opts = {"reltol": rtol, "abstol": atol, "linear_solver": "lapacklu", "max_num_steps": 100000,
+    opts = {"reltol": rtol, "abstol": atol, "linear_solver": "lapacklu", "max_num_steps": MAX_STEPS,
             "error_on_fail": False, "print_stats": False}
     if np.isfinite(max_step):
         opts["max_step_size"] = float(max_step)
@@ -68,7 +70,7 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
         j = min(i + per_chunk, len(grid) - 1)
         out, failure = integrate(states[-1], i, j)
         if failure:  # retrace the chunk point by point to keep what was computed before the failure
-            out, k = [], i
+            out, k, failure = [], i, ""
             while k < j and not failure:
                 step, failure = integrate(states[-1] if not out else out[-1], k, k + 1)
                 out.extend(step)
@@ -140,5 +142,8 @@ def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, op
 def _cvodes_message(error: str) -> str:
     """The CVODES return flag in a CasADi error, e.g. ``CV_TOO_MUCH_WORK``, or the error's last line."""
     if 'CVode returned "' in error:
-        return error.split('CVode returned "')[1].split('"')[0]
+        flag = error.split('CVode returned "')[1].split('"')[0]
+        if flag == "CV_TOO_MUCH_WORK":
+            return f"{flag}, over {MAX_STEPS} steps within one output interval: the loop is likely unstable"
+        return flag
     return error.strip().splitlines()[-1]

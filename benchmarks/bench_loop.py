@@ -43,6 +43,7 @@ from fjdsc.experiment import build  # noqa: E402
 from fjdsc.simulation import simulate  # noqa: E402
 
 CONFIGS = ROOT / "configs"
+PLANAR = False
 
 
 def load() -> str:
@@ -112,7 +113,7 @@ def chain_urdf(n: int) -> str:
     """n revolute joints, axes alternating z / y, 0.1 m links of 0.5 kg (a snake of short links)."""
     parts = ['<?xml version="1.0"?>\n<robot name="chain">\n<link name="l0"/>']
     for i in range(1, n + 1):
-        axis = "0 0 1" if i % 2 else "0 1 0"
+        axis = "0 0 1" if i % 2 or PLANAR else "0 1 0"
         parts.append(f'<link name="l{i}"><inertial><origin xyz="0.05 0 0"/><mass value="0.5"/>'
                      f'<inertia ixx="1e-4" ixy="0" ixz="0" iyy="5e-4" iyz="0" izz="5e-4"/></inertial></link>')
         parts.append(f'<joint name="j{i}" type="revolute"><parent link="l{i - 1}"/><child link="l{i}"/>'
@@ -137,22 +138,46 @@ def chain_config(folder: Path, n: int, duration: float) -> Path:
     return path
 
 
-def chains_block(sizes: list[int], duration: float = 1.0) -> None:
-    print(f"\n3. chains of short links, {duration:g} s simulated, engine cvodes {load()}")
-    walls = []
+def graph_costs(setup) -> tuple[float, float, int]:
+    """Median time [s] of one right-hand side and one exact Jacobian of the compiled loop, and the graph's size."""
+    import casadi as ca
+
+    from fjdsc.engine.graph import loop_functions
+
+    f = loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance)
+    jac = ca.Function("loop_jacobian", [f.t, f.y], [ca.jacobian(f.rhs(f.t, f.y), f.y)])
+    y = np.concatenate([setup.x0, np.zeros(setup.controller.state_size)])
+    costs = []
+    for fn in (f.rhs, jac):
+        times = []
+        for _ in range(20):
+            start = time.perf_counter()
+            fn(0.1, y)
+            times.append(time.perf_counter() - start)
+        costs.append(float(np.median(times)))
+    return costs[0], costs[1], f.rhs.n_instructions()
+
+
+def chains_block(sizes: list[int], duration: float = 1.0, budget: float = 60.0) -> None:
+    print(f"\n3. chains of short links (gains: suggest), {duration:g} s simulated, engine cvodes, "
+          f"wall-time budget {budget:g} s {load()}")
+    walls, costs = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             setup = build(load_experiment(chain_config(Path(tmp), n, duration)))
-            wall, r = timed_run(setup)
+            rhs_cost, jac_cost, size = graph_costs(setup)
+            costs.append((n, jac_cost))
+            wall, r = timed_run(setup, max_wall_time=budget)
+            head = f"   n={n:3d}  graph {size:6d} instructions, rhs {rhs_cost * 1e6:7.0f} us, Jacobian {jac_cost * 1e3:7.2f} ms;"
             if r.diverged:
-                print(f"   n={n:3d}  stopped after {wall:.3f} s at t={r.t[-1]:.4g} s: {r.message}")
+                print(f"{head} run stopped after {wall:.1f} s at t={r.t[-1]:.4g} s: {r.message}")
                 continue
             walls.append((n, wall / r.sim_time_s))
-            print(f"   n={n:3d}  {walls[-1][1]:8.3f} s per simulated s  (integration {r.stats.wall_time_s:.3f} s, "
-                  f"{r.stats.steps} steps)")
-    if len(walls) > 1:
-        slope = np.polyfit(np.log([n for n, _ in walls]), np.log([w for _, w in walls]), 1)[0]
-        print(f"   growth over the runs that finished: wall ~ n^{slope:.2f}")
+            print(f"{head} {walls[-1][1]:7.3f} s per simulated s ({r.stats.steps} steps)")
+    for what, pairs in (("Jacobian evaluation", costs), ("wall per simulated s", walls)):
+        if len(pairs) > 1:
+            slope = np.polyfit(np.log([n for n, _ in pairs]), np.log([w for _, w in pairs]), 1)[0]
+            print(f"   growth of the {what}: ~ n^{slope:.2f} (over n = {', '.join(str(n) for n, _ in pairs)})")
 
 
 def step_block(steps: int) -> None:

@@ -1,4 +1,4 @@
-"""Cost of one ``Controller.step``: fjdsc's AdaptiveDSC against the same law written plainly.
+"""Cost of one ``Controller.step``: fjdsc's AdaptiveDSC (the law's compiled C form) against the plain twin.
 
 For the paper's two-link arm, UR5 and Panda (their configs: gains, K, J,
 reference), both controllers are stepped through the same 1 kHz sequence of
@@ -7,7 +7,8 @@ reference passed in), and each call is timed on its own. Printed per arm:
 median and 99th-percentile microseconds per step, the ratio plain / fast, and
 the largest difference in u between the two (relative to max |u|), which must
 stay at round-off. Then the wall time per simulated second of the paper's
-continuous-time run (BDF), and of the two arm configs.
+continuous-time run and of the two arm configs (default engine).
+``bench_loop.py`` has the full side-by-side comparison.
 
 Run from the checkout:  python benchmarks/bench_step.py [--steps 3000] [--no-runs]
 """
@@ -89,7 +90,7 @@ def main() -> None:
 
     if args.no_runs:
         return
-    print("\nclosed loop, continuous mode (BDF), wall time per simulated second:")
+    print("\nclosed loop, continuous mode (default engine), wall time per simulated second:")
     for name, path, duration in (("paper baseline", CONFIGS / "paper" / "baseline.yaml", 5.0),
                                  ("ur5_fj", ARMS["ur5 (6 DoF)"], 4.0), ("panda_fj", ARMS["panda (7 DoF)"], 4.0)):
         setup = build(load_experiment(path, {"simulation": {"duration": duration}}))

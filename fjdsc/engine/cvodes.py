@@ -22,7 +22,7 @@ from .graph import loop_functions, on_grid
 #: Simulated length of one chunk [s] (fewer restarts of the integrator, against how often bounds are checked).
 CHUNK = 0.5
 #: Most CVODES steps within one output interval: a loop needing more is crawling (likely unstable).
-MAX_STEPS = 20000
+MAX_STEPS = 5000
 _COUNTERS = {"nsteps": "steps", "nfevals": "nfev", "n_call_jacF": "njev", "nlinsetups": "nlu"}
 
 

@@ -74,3 +74,18 @@ def test_compiled_sampled_divergence_is_caught():
     result = _run("paper/baseline", duration=2.0, mode="sampled", sample_rate=2000.0, engine="cvodes")
     assert result.diverged and result.t[-1] < 2.0
     assert np.all(np.isfinite(result.q)) and np.all(np.abs(result.q) <= 1e4)
+
+
+def test_compiled_sampled_mode_without_a_compiler(monkeypatch):
+    """Without a C compiler the sampled mode says so once and runs in CasADi's virtual machine, with the same samples."""
+    import fjdsc.engine.sampled as sampled
+    from fjdsc.errors import FjdscWarning
+
+    monkeypatch.setenv("FJDSC_NO_CC", "1")
+    monkeypatch.setattr(sampled, "_NOTICE_GIVEN", False)
+    with pytest.warns(FjdscWarning, match="virtual machine"):
+        a = _run("configs/sampled/paper_arm_1khz.yaml", duration=0.1, engine="cvodes")
+    monkeypatch.delenv("FJDSC_NO_CC")
+    b = _run("configs/sampled/paper_arm_1khz.yaml", duration=0.1, engine="scipy")
+    np.testing.assert_allclose(a.q, b.q, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(a.u, b.u, rtol=1e-9, atol=1e-9 * np.max(np.abs(b.u)))

@@ -99,10 +99,10 @@ class AdaptiveDSC(Controller):
 
             self._compiled = compile_law(self) or False
             if self._compiled:
-                s = self.state_size
-                self._compiled_x = self._compiled.inputs[:s]
-                self._stack_buffer = self._compiled.inputs[s : s + 7 * self.n]
-                self._compiled_gains = self._compiled.inputs[s + 7 * self.n :]
+                s, (inputs,) = self.state_size, self._compiled.inputs
+                self._compiled_x = inputs[:s]
+                self._stack_buffer = inputs[s : s + 7 * self.n]
+                self._compiled_gains = inputs[s + 7 * self.n :]
                 self._stacked_gains = stacked_gains
                 if self._constant_gains is not None:
                     self._compiled_gains[:] = stacked_gains(self._constant_gains)
@@ -121,7 +121,7 @@ class AdaptiveDSC(Controller):
         if self._constant_gains is None:
             self._compiled_gains[:] = self._stacked_gains(gain_values(self.gains, t))
         law()
-        out = law.outputs.copy()
+        out = law.outputs[0].copy()
         return LawOutput(out[: self.n], out[self.n :])
 
     # -- the law, symbolically -------------------------------------------------------

@@ -12,16 +12,21 @@ output) and the sample time t_k:
 This is what ``Controller.step`` in a loop does (the scipy engine's sampled
 mode), compiled: ``mapaccum`` runs a chunk of samples in one call; between
 chunks the run checks its bounds, and a non-finite torque stops it, keeping the
-samples before.
+samples before. The chunk runs as native code (``fjdsc.native``: C generated
+by CasADi, built once by the system compiler and cached) or, without a C
+compiler, in CasADi's virtual machine after a one-line notice.
 """
 
 from __future__ import annotations
 
 import time
+import warnings
 
 import casadi as ca
 import numpy as np
 
+from ..errors import FjdscWarning
+from ..native import NativeError, native
 from ..result import SolverStats
 from .graph import loop_functions
 
@@ -29,10 +34,17 @@ from .graph import loop_functions
 CHUNK = 2000
 
 
-def sample_period_function(functions, controller, n: int, k: int, h: float, substeps: int) -> ca.Function:
-    """z_(k+1) from z_k = (x, x_c, ẋ_c, u) and the sample time t_k [s]."""
+_NOTICE_GIVEN = False
+
+
+def sample_period_function(functions, controller, n: int, k: int, h: float, substeps: int, sym=ca.SX) -> ca.Function:
+    """z_(k+1) from z_k = (x, x_c, ẋ_c, u) and the sample time t_k [s].
+
+    With ``sym=ca.MX`` the plant and the law stay calls (their code appears once in generated C);
+    with ``ca.SX`` they are inlined (faster in CasADi's virtual machine).
+    """
     s = controller.state_size
-    z, t = ca.SX.sym("z", k + 2 * s + n), ca.SX.sym("t")
+    z, t = sym.sym("z", k + 2 * s + n), sym.sym("t")
     x, xc, dxc, u = z[:k], z[k : k + s], z[k + s : k + 2 * s], z[k + 2 * s :]
     dt = h / substeps
     for i in range(substeps):  # RK4 on the plant, u held
@@ -44,7 +56,30 @@ def sample_period_function(functions, controller, n: int, k: int, h: float, subs
         x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
     xc = xc + ca.DM(controller.advance_factors(h)) * dxc  # Controller.advance
     u_next, dxc_next = functions.law(t + h, ca.vertcat(x, xc))
-    return ca.Function("sample_period", [z, t], [ca.vertcat(x, xc, dxc_next, u_next)])
+    return ca.Function("fjdsc_period", [z, t], [ca.vertcat(x, xc, dxc_next, u_next)])
+
+
+def chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int):
+    """A function (z_0, times of CHUNK sample starts) -> z after each of them, shape (CHUNK, len(z)): native or not."""
+    global _NOTICE_GIVEN
+    period = sample_period_function(functions, controller, n, k, h, substeps, ca.MX)
+    try:
+        fn = native(period.mapaccum("fjdsc_samples", CHUNK), ("-O1",))
+    except NativeError as e:
+        if not _NOTICE_GIVEN:
+            warnings.warn(f"sampled mode runs in CasADi's virtual machine (slower): {e}", FjdscWarning, stacklevel=4)
+            _NOTICE_GIVEN = True
+        vm = sample_period_function(functions, controller, n, k, h, substeps).mapaccum("fjdsc_samples", CHUNK)
+        return lambda z0, times: np.array(vm(z0, times[None, :])).T
+    z_in, times_in = fn.inputs
+    (z_out,) = fn.outputs
+
+    def run(z0: np.ndarray, times: np.ndarray) -> np.ndarray:
+        z_in[:], times_in[:] = z0, times
+        fn()
+        return z_out.reshape(CHUNK, len(z0)).copy()
+
+    return run
 
 
 def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
@@ -56,23 +91,19 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
     n_samples = int(round(options.duration * options.sample_rate))
     substeps = max(1, int(np.ceil(h / options.plant_substep - 1e-9)))
     stride = max(1, int(round(options.sample_rate / options.output_rate)))
-    period = sample_period_function(functions, controller, n, k, h, substeps)
-    chunks: dict[int, ca.Function] = {}
+    run_chunk = chunk_runner(functions, controller, n, k, h, substeps)
 
     start, cpu_start = time.perf_counter(), time.process_time()
     xc0 = controller.initial_state(0.0, *loop.inputs(0.0, x0))
     u0, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([x0, xc0])))
-    z = [np.concatenate([x0, xc0, dxc0, u0])]
+    blocks = [np.concatenate([x0, xc0, dxc0, u0])[None, :]]  # z at the samples, a block per chunk
     diverged, message = False, ""
     done = 0  # samples computed after the first
     with np.errstate(all="ignore"):
         while done < n_samples and not diverged:
-            m = min(CHUNK, n_samples - done)
-            if m not in chunks:
-                chunks[m] = period.mapaccum("samples", m)
-            times = (done + np.arange(m)) * h  # t_k of each period's start
-            out = np.array(chunks[m](z[-1], times[None, :])).T
-            x_part, u_part = out[:, :k], out[:, k + 2 * s :]
+            times = (done + np.arange(CHUNK)) * h  # t_k of each period's start; the last chunk runs past the end
+            out = run_chunk(blocks[-1][-1], times)[: n_samples - done]
+            x_part = out[:, :k]
             left = ~np.all(np.isfinite(x_part), axis=1) | (np.max(np.abs(x_part), axis=1) > options.divergence_limit)
             failed = ~np.all(np.isfinite(out[:, k:]), axis=1) & ~left
             bad = left | failed
@@ -85,13 +116,13 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
                 else:
                     message = f"controller failed at t={t_bad:.6g} s: the control law gave a non-finite torque"
                 out = out[:first]
-                u_part = u_part[:first]
-            z.extend(out)
+            if len(out):
+                blocks.append(out)
             done += len(out)
             if progress is not None:
                 progress(done * h / options.duration)
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
-    z = np.array(z)
+    z = np.vstack(blocks)
     step_t = np.arange(len(z)) * h
     keep = np.arange(0, len(z), stride)
     u_all = z[:, k + 2 * s :]

@@ -89,3 +89,14 @@ def test_compiled_sampled_mode_without_a_compiler(monkeypatch):
     b = _run("configs/sampled/paper_arm_1khz.yaml", duration=0.1, engine="scipy")
     np.testing.assert_allclose(a.q, b.q, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(a.u, b.u, rtol=1e-9, atol=1e-9 * np.max(np.abs(b.u)))
+
+
+def test_config_engine_key_is_checked():
+    """simulation.engine in a config is read as a string and an unknown one is refused with the file named."""
+    from fjdsc.errors import ConfigError
+
+    assert load_experiment("paper/baseline", {"simulation": {"engine": "scipy"}}).options.engine == "scipy"
+    with pytest.raises(ConfigError, match="engine must be one of cvodes, scipy"):
+        load_experiment("paper/baseline", {"simulation": {"engine": "euler"}})
+    with pytest.raises(ConfigError, match="simulation.engine"):
+        load_experiment("paper/baseline", {"simulation": {"engine": 7}})

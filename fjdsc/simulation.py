@@ -56,7 +56,9 @@ class SimulationOptions:
         plant_substep: largest RK4 step of the plant between samples [s].
         divergence_limit: a run whose |q|, |q̇|, |q_m| or |q̇_m| exceeds this [rad, rad/s] has diverged.
         max_wall_time: a continuous run still integrating after this long [s] stops, marked
-            diverged (a loop going unstable makes the stiff integrator crawl).
+            diverged (a loop going unstable makes the stiff integrator crawl); the cvodes engine
+            checks it between chunks of 0.5 s simulated, and stops a chunk that needs more than
+            5000 steps in one output interval by itself.
     """
 
     duration: float = 5.0

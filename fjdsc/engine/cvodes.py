@@ -52,10 +52,13 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
     i = 0  # index of the grid point reached
     def integrate(y, i, j) -> tuple[np.ndarray, str]:
         """States at grid points i+1..j from state y at point i, and the failure ('' when none)."""
-        local = tuple(np.round(grid[i + 1 : j + 1] - grid[i], 12))
-        if local not in integrators:
-            integrators[local] = _integrator(functions, options.rtol, options.atol, options.max_step, np.array(local))
-        F = integrators[local]
+        local = grid[i + 1 : j + 1] - grid[i]
+        uniform = dt * np.arange(1, j - i + 1)
+        key = j - i if np.allclose(local, uniform, rtol=0.0, atol=1e-9 * dt) else tuple(local)  # one integrator per chunk length
+        if key not in integrators:
+            times = uniform if isinstance(key, int) else local
+            integrators[key] = _integrator(functions, options.rtol, options.atol, options.max_step, times)
+        F = integrators[key]
         try:
             with np.errstate(all="ignore"):
                 out = np.array(F(x0=y, p=grid[i])["xf"]).T

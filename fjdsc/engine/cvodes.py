@@ -1,11 +1,13 @@
 """Continuous mode on SUNDIALS CVODES: the closed-loop graph integrated by CasADi's built-in CVODES.
 
 CVODES (variable-order BDF, Newton iterations with the graph's exact Jacobian)
-integrates ``fjdsc.engine.graph``'s closed loop onto the output grid. The run
-goes in chunks of the grid so that bounds, failures and the wall-time budget
-are checked as it goes: a run that leaves its bounds or fails stops and keeps
-what it computed, marked diverged. Within a chunk the integrator is not
-restarted; each chunk starts from the state the previous one reached.
+integrates ``fjdsc.engine.graph``'s closed loop onto the output grid in two
+calls of one integrator, each over half the run (the wall-time budget and the
+bounds are checked after the first; each restart of the integrator costs steps,
+and each integrator of another length costs building its Jacobian). A run that
+leaves its bounds or fails stops and keeps what it computed, marked diverged:
+a failed call is retraced in chunks of ``CHUNK`` seconds, and the failing chunk
+output interval by output interval.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from ..result import SolverStats
 from ..simulation import output_grid
 from .graph import loop_functions, on_grid
 
-#: Simulated length of one chunk [s] (fewer restarts of the integrator, against how often bounds are checked).
+#: Simulated length of the chunks a failed call is retraced in [s].
 CHUNK = 0.5
 #: Most CVODES steps within one output interval: a loop needing more is crawling (likely unstable).
 MAX_STEPS = 5000
@@ -50,18 +52,22 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
     diverged, message = False, ""
     start, cpu_start = time.perf_counter(), time.process_time()
     i = 0  # index of the grid point reached
-    def integrate(y, i, j) -> tuple[np.ndarray, str]:
-        """States at grid points i+1..j from state y at point i, and the failure ('' when none)."""
+    def integrate(y, i, j, length: int = 0) -> tuple[np.ndarray, str]:
+        """States at grid points i+1..j from state y at point i, and the failure ('' when none).
+
+        On a uniform stretch of the grid the integrator covers ``max(length, j − i)`` output intervals
+        (the outputs past j dropped), so that calls of one length share one integrator.
+        """
         local = grid[i + 1 : j + 1] - grid[i]
-        uniform = dt * np.arange(1, j - i + 1)
-        key = j - i if np.allclose(local, uniform, rtol=0.0, atol=1e-9 * dt) else tuple(local)  # one integrator per chunk length
+        uniform = dt * np.arange(1, max(length, j - i) + 1)
+        key = len(uniform) if np.allclose(local, uniform[: j - i], rtol=0.0, atol=1e-9 * dt) else tuple(local)
         if key not in integrators:
             times = uniform if isinstance(key, int) else local
             integrators[key] = _integrator(functions, options.rtol, options.atol, options.max_step, times)
         F = integrators[key]
         try:
             with np.errstate(all="ignore"):
-                out = np.array(F(x0=y, p=grid[i])["xf"]).T
+                out = np.array(F(x0=y, p=grid[i])["xf"]).T[: j - i]
             failure = ""
         except RuntimeError as e:
             out, failure = np.zeros((0, len(y))), _cvodes_message(str(e))
@@ -69,15 +75,26 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
             counts[name] += int(F.stats().get(key, 0))
         return out, failure
 
+    def retrace(y, i, j, piece) -> tuple[list, str]:
+        """States at points i+1..j from y at i in pieces of ``piece`` points; a failing piece point by point."""
+        out, k = [], i
+        while k < j:
+            m = min(k + piece, j)
+            got, failure = integrate(out[-1] if out else y, k, m)
+            if failure and m - k > 1:
+                got, failure = retrace(out[-1] if out else y, k, m, 1)
+            out.extend(got)
+            k += len(got)
+            if failure:
+                return out, failure
+        return out, ""
+
+    half = (len(grid)) // 2  # output intervals per call: the run in two calls of one integrator
     while i < len(grid) - 1 and not diverged:
-        j = min(i + per_chunk, len(grid) - 1)
-        out, failure = integrate(states[-1], i, j)
-        if failure:  # retrace the chunk point by point to keep what was computed before the failure
-            out, k, failure = [], i, ""
-            while k < j and not failure:
-                step, failure = integrate(states[-1] if not out else out[-1], k, k + 1)
-                out.extend(step)
-                k += len(step)
+        j = min(i + half, len(grid) - 1)
+        out, failure = integrate(states[-1], i, j, half)
+        if failure:  # retrace in chunks, the failing chunk point by point, to keep what was computed before
+            out, failure = retrace(states[-1], i, j, per_chunk if j - i > per_chunk else 1)
             out = np.array(out).reshape(-1, len(y0))
         plant_part = out[:, : loop.k]
         bad = ~np.all(np.isfinite(out), axis=1) | (np.max(np.abs(plant_part), axis=1, initial=0.0) > options.divergence_limit)

@@ -100,3 +100,31 @@ def test_config_engine_key_is_checked():
         load_experiment("paper/baseline", {"simulation": {"engine": "euler"}})
     with pytest.raises(ConfigError, match="simulation.engine"):
         load_experiment("paper/baseline", {"simulation": {"engine": 7}})
+
+
+def test_cvodes_failure_keeps_what_was_computed(monkeypatch):
+    """An integrator failure at t* stops the run there, diverged, keeping every output sample before t*."""
+    import fjdsc.engine.cvodes as cvodes
+
+    t_fail, build = 0.7234, cvodes._integrator
+
+    class FailsAcross:
+        """A CVODES call that fails when its window contains t_fail (as CasADi raises a CVODES error)."""
+
+        def __init__(self, F, times):
+            self.F, self.span = F, float(times[-1])
+
+        def __call__(self, x0, p):
+            if p <= t_fail < p + self.span:
+                raise RuntimeError('Error in Function::call for "F": CVode returned "CV_CONV_FAILURE". Consult ...')
+            return self.F(x0=x0, p=p)
+
+        def stats(self):
+            return self.F.stats()
+
+    monkeypatch.setattr(cvodes, "_integrator", lambda f, rtol, atol, max_step, times: FailsAcross(build(f, rtol, atol, max_step, times), times))
+    result = _run("paper/baseline", duration=2.0)
+    assert result.diverged and "integrator failed at t=0.723 s: CV_CONV_FAILURE" in result.message
+    np.testing.assert_allclose(result.t, np.arange(724) / 1000.0)
+    reference = _run("paper/baseline", duration=0.723)
+    np.testing.assert_allclose(result.q, reference.q, atol=1e-6)

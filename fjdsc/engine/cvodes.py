@@ -71,8 +71,12 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
             failure = ""
         except RuntimeError as e:
             out, failure = np.zeros((0, len(y))), _cvodes_message(str(e))
+        try:
+            stats = F.stats()
+        except RuntimeError:  # a call that failed before CVODES started has no statistics
+            stats = {}
         for key, name in _COUNTERS.items():
-            counts[name] += int(F.stats().get(key, 0))
+            counts[name] += int(stats.get(key, 0))
         return out, failure
 
     def retrace(y, i, j, piece) -> tuple[list, str]:

@@ -12,6 +12,7 @@ output interval by output interval.
 
 from __future__ import annotations
 
+import ctypes
 import time
 
 import casadi as ca
@@ -25,14 +26,34 @@ from .graph import loop_functions, on_grid
 CHUNK = 0.5
 #: Most CVODES steps within one output interval: a loop needing more is crawling (likely unstable).
 MAX_STEPS = 5000
+#: CVODES linear solver of the Newton iterations.
+LINEAR_SOLVER = "lapacklu"
 _COUNTERS = {"nsteps": "steps", "nfevals": "nfev", "n_call_jacF": "njev", "nlinsetups": "nlu"}
+
+
+def single_threaded_lapack() -> bool:
+    """Run the LAPACK that CasADi ships (its own OpenBLAS, not numpy's) on one thread; True when it could.
+
+    The Newton matrices are dense and small (24-400 states): OpenBLAS's threads cost
+    more than they give there, and on a loaded 2-core machine they made Panda's
+    4 s run 3x slower (0.5-0.67 s against 0.19 s of integration, measured).
+    """
+    from pathlib import Path
+
+    try:
+        for path in sorted(Path(ca.__file__).parent.glob("libcasadi-tp-openblas.so*")):
+            ctypes.CDLL(str(path)).openblas_set_num_threads(1)
+            return True
+    except (OSError, AttributeError):
+        pass
+    return False
 
 
 def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.ndarray) -> ca.Function:
     """CVODES over local times ``times`` (after a chunk start p), the state y and the chunk start p."""
     tau, start = ca.SX.sym("tau"), ca.SX.sym("t_start")
     dae = {"x": functions.y, "p": start, "t": tau, "ode": functions.rhs(start + tau, functions.y)}
-    opts = {"reltol": rtol, "abstol": atol, "linear_solver": "lapacklu", "max_num_steps": MAX_STEPS,
+    opts = {"reltol": rtol, "abstol": atol, "linear_solver": LINEAR_SOLVER, "max_num_steps": MAX_STEPS,
             "error_on_fail": False, "print_stats": False}
     if np.isfinite(max_step):
         opts["max_step_size"] = float(max_step)
@@ -42,6 +63,7 @@ def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.
 def run_cvodes(loop, x0: np.ndarray, options, progress):
     """The continuous-mode run on CVODES; returns (grid, states on it, u on it, stats, diverged, message)."""
     functions = loop_functions(loop.plant, loop.controller, loop.reference, loop.disturbance)
+    single_threaded_lapack()
     y0 = np.concatenate([x0, loop.controller.initial_state(0.0, *loop.inputs(0.0, x0))])
     dt = 1.0 / options.output_rate
     grid = output_grid(options.duration, options.output_rate)

@@ -1,4 +1,4 @@
-"""``Controller.step`` in a user's loop: the fast law equals the plain one, bad inputs leave the state alone."""
+"""``Controller.step`` in a user's loop: the package's law equals its plain twin, bad inputs leave the state alone."""
 
 from __future__ import annotations
 
@@ -8,10 +8,10 @@ import pytest
 from fjdsc.controllers.base import Measurement, ReferenceSample
 from fjdsc.controllers.dsc import AdaptiveDSC
 from fjdsc.controllers.dsc_gains import DSCGains, ThetaHat
-from fjdsc.controllers.dsc_plain import PlainDSC
 from fjdsc.errors import MeasurementError
 from fjdsc.reference import SinusoidReference
 from fjdsc.schedule import Constant, Sinusoidal
+from plain_dsc import PlainDSC
 
 
 def _gains(n, p, rng, scheduled=False):
@@ -40,8 +40,8 @@ def _samples(n, rng, count=40, rate=1000.0):
 
 @pytest.mark.parametrize("name", ["paper", "ur5", "panda"])
 @pytest.mark.parametrize("scheduled", [False, True])
-def test_fast_law_equals_plain_law(arms, base_sets, rng, name, scheduled):
-    """AdaptiveDSC's law and signals give the plain implementation's u and ẋ_c (constant or scheduled gains)."""
+def test_package_law_equals_plain_twin(arms, base_sets, rng, name, scheduled):
+    """AdaptiveDSC's law and signals give the plain twin's u and ẋ_c at random states (constant or scheduled gains)."""
     fast, plain = _pair(arms[name], base_sets[name], rng, scheduled)
     n = fast.n
     for t in (0.0, 0.7, 2.9):
@@ -152,3 +152,24 @@ def test_advance_follows_the_elapsed_time(paper_arm, base_sets, rng):
     for t in (0.0, 0.0004, 0.0013, 0.0015, 0.004):
         y = [rng.uniform(-1, 1, 2) for _ in range(4)]
         np.testing.assert_allclose(fast.step(t, *y), plain.step(t, *y), rtol=1e-9, atol=1e-9)
+
+
+def test_step_runs_the_compiled_law(paper_arm, base_sets, rng):
+    """With a C compiler here, ``step`` evaluates the C form of the law (and it matched the plain twin above)."""
+    fast, _ = _pair(paper_arm, base_sets["paper"], rng)
+    assert fast.compile_step()
+
+
+@pytest.mark.parametrize("scheduled", [False, True])
+def test_without_a_compiler_step_falls_back_to_numpy(paper_arm, base_sets, rng, monkeypatch, scheduled):
+    """Without a C compiler ``step`` warns once and evaluates the same law with numpy: the plain twin's torques."""
+    import fjdsc.controllers.dsc_compiled as compiled
+    from fjdsc.errors import FjdscWarning
+
+    monkeypatch.setenv("FJDSC_NO_CC", "1")
+    monkeypatch.setattr(compiled, "_NOTICE_GIVEN", False)
+    fast, plain = _pair(paper_arm, base_sets["paper"], rng, scheduled)
+    with pytest.warns(FjdscWarning, match="numpy evaluation of the law: no C compiler"):
+        assert not fast.compile_step()
+    for t, q, dq, q_m, dq_m in _samples(2, rng, count=10):
+        np.testing.assert_allclose(fast.step(t, q, dq, q_m, dq_m), plain.step(t, q, dq, q_m, dq_m), rtol=1e-9, atol=1e-9)

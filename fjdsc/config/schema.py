@@ -226,6 +226,7 @@ class SimulationSection(Section):
 
     duration: PositiveNumber = 5.0
     mode: Literal["continuous", "sampled"] = "continuous"
+    engine: Literal["cvodes", "scipy"] = "cvodes"
     method: Literal["BDF", "Radau", "LSODA"] = "BDF"
     rtol: PositiveNumber = 1e-6
     atol: PositiveNumber = 1e-8

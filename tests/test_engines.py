@@ -96,7 +96,7 @@ def test_config_engine_key_is_checked():
     from fjdsc.errors import ConfigError
 
     assert load_experiment("paper/baseline", {"simulation": {"engine": "scipy"}}).options.engine == "scipy"
-    with pytest.raises(ConfigError, match="engine must be one of cvodes, scipy"):
+    with pytest.raises(ConfigError, match="--set: simulation.engine: unknown value 'euler', expected 'cvodes' or 'scipy'"):
         load_experiment("paper/baseline", {"simulation": {"engine": "euler"}})
     with pytest.raises(ConfigError, match="simulation.engine"):
         load_experiment("paper/baseline", {"simulation": {"engine": 7}})

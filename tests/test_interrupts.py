@@ -32,7 +32,8 @@ def start(out: Path, duration: float, **pauses: float) -> subprocess.Popen:
     env = dict(os.environ, PYTHONPATH=str(ROOT), **{f"FJDSC_TEST_PAUSE_{k.upper()}": str(v) for k, v in pauses.items()})
     return subprocess.Popen(
         [sys.executable, "-m", "fjdsc.cli", "run", "paper/baseline", "--out", str(out),
-         "--duration", str(duration), "--no-plots", "-q"],  # -q: stderr holds only what goes wrong
+         "--duration", str(duration), "--no-plots", "-q",  # -q: stderr holds only what goes wrong
+         "--set", "simulation.engine=scipy"],  # the Python engine: slow enough to be caught simulating
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=out.parent,
     )
 

@@ -54,7 +54,8 @@ def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.
     tau, start = ca.SX.sym("tau"), ca.SX.sym("t_start")
     dae = {"x": functions.y, "p": start, "t": tau, "ode": functions.rhs(start + tau, functions.y)}
     opts = {"reltol": rtol, "abstol": atol, "linear_solver": LINEAR_SOLVER, "max_num_steps": MAX_STEPS,
-            "error_on_fail": False, "print_stats": False}
+            "error_on_fail": False, "print_stats": False,
+            "disable_internal_warnings": True}  # failures are reported once, by fjdsc, as one line
     if np.isfinite(max_step):
         opts["max_step_size"] = float(max_step)
     return ca.integrator("closed_loop", "cvodes", dae, 0.0, list(times), opts)

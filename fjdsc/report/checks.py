@@ -261,7 +261,7 @@ def reference_only(ev: Evidence) -> str:
 
 def walls(ev: Evidence) -> str:
     """Every run's wall time, shown beside a computing-time claim it cannot judge."""
-    return "wall time per run (Python, BDF): " + "; ".join(
+    return "wall time per run (compiled closed loop on CVODES unless the config says otherwise): " + "; ".join(
         f"{r.name}: {r.metrics['wall_time_s']:.3g} s (CPU {r.computing_time_s:.3g} s) for {r.duration:g} s"
         for r in ev.runs.values()
     )

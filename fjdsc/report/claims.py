@@ -102,12 +102,13 @@ CLAIMS: tuple[Claim, ...] = (
         "the end: its max over the last 1 s ≤ 1.5 × its max over the second before (needs T ≥ 2 s).",
         checks.bounded,
         note="A simulation shows boundedness on [0, T] from these initial conditions only: 'global' (and the "
-        "theorem's own 'uniformly semi-globally') cannot be shown by simulation.",
-        if_not="a run diverged or a signal still grows at the end of the run; see the measured column. In the "
-        "disturbance run the motor torque u breaks into bursts of fast oscillation (a few per 5 s) while the link "
-        "error stays small; the bursts come back at the same times with tighter tolerances and with Radau, but "
-        "their size does not converge with the tolerance, so this verdict can change with the integrator "
-        "settings (run on to 10 s, bursts reach 1e4 N·m).",
+        "theorem's own 'uniformly semi-globally') cannot be shown by simulation. Near the end of the paper's 5 s "
+        "the disturbance run's motor torque starts to break into bursts of fast oscillation while the link error "
+        "stays small; where the first burst falls depends on the integrator and its tolerance (the loop amplifies "
+        "a difference of 1e-6 by about 1e6 in 0.3 s), so this verdict can change with the engine or rtol. Run on "
+        "to 10 s (fjdsc run paper/disturbance --duration 10) and the bursts reach 1e4 N·m.",
+        if_not="a run diverged or a signal still grows at the end of the run; see the measured column and the "
+        "note on the disturbance run's torque bursts.",
     ),
     Claim(
         "beginning_15",
@@ -149,7 +150,7 @@ CLAIMS: tuple[Claim, ...] = (
         "vary with its load between identical runs (this count replaced a first criterion on wall time, after two "
         "identical reproductions gave opposite verdicts on it).",
         checks.fig3_times,
-        if_not="fjdsc's computing work is set by the adaptive-step stiff BDF integrator, whose step count follows the "
+        if_not="fjdsc's computing work is set by the adaptive-step stiff integrator (CVODES' BDF), whose step count follows the "
         "start-up transient, and θ̂(0) changes that transient (the peak motor torque grows by an order of magnitude "
         "from 0 % to 80 %, see the torque table). The paper's "
         "Simulink solver settings are not stated; a fixed-step solver would make the times equal by construction.",
@@ -251,7 +252,7 @@ CLAIMS: tuple[Claim, ...] = (
         "Conclusions, 3",
         "Shorter computation time to respond",
         "'Shorter' compares with other methods (the NN method of [14]) on the same machine; fjdsc runs only this "
-        "DSC, in Python with a stiff integrator rather than Simulink.",
+        "DSC, as a compiled closed loop on a stiff integrator (CVODES) rather than in Simulink.",
         checks.cannot_with(checks.walls),
     ),
     Claim(

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .controllers.base import Controller, Measurement, ReferenceSample
-from .errors import FjdscError
+from .errors import FjdscError, SimulationError
 from .plant import FlexibleJointPlant
 from .reference import Reference
 from .result import Result, SolverStats
@@ -76,14 +76,14 @@ class SimulationOptions:
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
-            raise FjdscError(f"simulation mode must be one of {', '.join(MODES)}, got '{self.mode}'")
+            raise SimulationError(f"simulation mode must be one of {', '.join(MODES)}, got '{self.mode}'")
         if self.engine not in ENGINES:
-            raise FjdscError(f"simulation engine must be one of {', '.join(ENGINES)}, got '{self.engine}'")
+            raise SimulationError(f"simulation engine must be one of {', '.join(ENGINES)}, got '{self.engine}'")
         if self.method not in _SOLVERS:
-            raise FjdscError(f"integrator must be one of {', '.join(_SOLVERS)}, got '{self.method}'")
+            raise SimulationError(f"integrator must be one of {', '.join(_SOLVERS)}, got '{self.method}'")
         for name in ("duration", "rtol", "atol", "max_step", "output_rate", "sample_rate", "plant_substep", "divergence_limit", "max_wall_time"):
             if not getattr(self, name) > 0:
-                raise FjdscError(f"simulation {name} must be positive, got {getattr(self, name)}")
+                raise SimulationError(f"simulation {name} must be positive, got {getattr(self, name)}")
 
 
 Disturbance = Callable[[float], np.ndarray]
@@ -140,7 +140,7 @@ def simulate(
     """
     x0 = np.asarray(x0, dtype=float)
     if x0.shape != (plant.state_size,):
-        raise FjdscError(f"initial state must have {plant.state_size} entries (q, dq, q_m, dq_m), got {x0.shape}")
+        raise SimulationError(f"initial state must have {plant.state_size} entries (q, dq, q_m, dq_m), got {x0.shape}")
     loop = _Loop(plant, controller, reference, disturbance)
     if options.engine == "scipy":
         run = _run_sampled if options.mode == "sampled" else _run_continuous

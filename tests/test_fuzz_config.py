@@ -65,7 +65,7 @@ def mutated_configs(draw):
         if draw(st.booleans()) and path[-1] in node and len(path) > 1:
             del node[path[-1]]
         else:
-            node[path[-1]] = draw(values)
+            node[path[-1]] = copy.deepcopy(draw(values))  # a later change must not edit a drawn value
     return data
 
 

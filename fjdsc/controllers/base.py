@@ -22,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import MeasurementError
+from ..errors import MeasurementError, quoted
 from ..reference import Reference
 
 
@@ -177,15 +177,16 @@ class Controller(ABC):
         except TypeError:
             t_ok = False
         if not t_ok:
-            raise MeasurementError(f"time t must be a finite number [s], got {t!r}")
+            raise MeasurementError(f"time t must be a finite number [s], got {quoted(t)}", name="t")
         if self._t is not None and not t > self._t:
-            raise MeasurementError(f"time must increase: got t={t} s after t={self._t} s")
+            raise MeasurementError(f"time must increase: got t={t} s after t={self._t} s", name="t")
         if reference is None:
             if self.reference is None:
-                raise MeasurementError("no reference: pass reference=(q_d, dq_d, ddq_d) or build the controller with one")
+                raise MeasurementError("no reference: pass reference=(q_d, dq_d, ddq_d) or build the controller with one",
+                                       name="reference")
             reference = self.reference.sample(t)
         elif len(reference) != 3:
-            raise MeasurementError(f"reference must be (q_d, dq_d, ddq_d), got {len(reference)} items")
+            raise MeasurementError(f"reference must be (q_d, dq_d, ddq_d), got {len(reference)} items", name="reference")
         n = self.n
         q_d, dq_d, ddq_d = reference
         values = (q, dq, q_m, dq_m, q_d, dq_d, ddq_d)
@@ -211,11 +212,12 @@ class Controller(ABC):
         try:
             arr = np.asarray(value, dtype=float)
         except (TypeError, ValueError) as e:
-            raise MeasurementError(f"{name} must be {self.n} numbers (one per joint), got {value!r}") from e
+            raise MeasurementError(f"{name} must be {self.n} numbers (one per joint), got {quoted(value)}",
+                                   name=name) from e
         if arr.shape != (self.n,):
-            raise MeasurementError(f"{name} must have shape ({self.n},) (one entry per joint), got {arr.shape}")
+            raise MeasurementError(f"{name} must have shape ({self.n},) (one entry per joint), got {arr.shape}", name=name)
         if not np.all(np.isfinite(arr)):
-            raise MeasurementError(f"{name} has a non-finite entry: {arr.tolist()}")
+            raise MeasurementError(f"{name} has a non-finite entry: {quoted(arr.tolist())}", name=name)
         return arr
 
 

@@ -14,7 +14,7 @@ from dataclasses import fields
 
 import numpy as np
 
-from ..errors import FjdscError
+from ..errors import ConfigError
 from ..model.base_parameters import BaseParameters
 from ..model.rigid import RigidModel
 from ..reference import Reference
@@ -61,7 +61,7 @@ class AdaptiveDSC(Controller):
         self.theta_hat0 = theta_hat0
         x0 = theta_hat0.stacked()
         if x0.shape != (p + 3 * n,):
-            raise FjdscError(f"theta_hat0 must stack to {p + 3 * n} entries (p={p}, 3n={3 * n}), got {x0.shape[0]}")
+            raise ConfigError(f"theta_hat0 must stack to {p + 3 * n} entries (p={p}, 3n={3 * n}), got {x0.shape[0]}")
         self.state_size = 2 * n + p + 3 * n
         self._columns = np.asarray(base.columns)
         self._tau = np.concatenate([gains.tau1, gains.tau2])

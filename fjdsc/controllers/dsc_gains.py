@@ -6,7 +6,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ..errors import FjdscError
+from ..errors import GainError, quoted
 from ..schedule import Schedule, Sinusoidal
 
 
@@ -62,17 +62,19 @@ class DSCGains:
         """Check sizes (n joints, p base parameters) and that gains (a schedule's amplitude) are positive.
 
         Raises:
-            FjdscError: naming the gain, its expected size and what it got.
+            GainError: naming the gain, its expected size and what it got.
         """
         for f in fields(self):
             value = getattr(self, f.name)
             size = 1 if f.name.startswith("eta") else (p if f.name == "Gamma1" else n)
             arr = np.asarray(value if f.name.startswith("tau") else value(0.0) if value.is_constant else value.amplitude)
             if arr.size != size and not (f.name.startswith("eta") and arr.size == 1):
-                raise FjdscError(f"gain {f.name} must have {size} entries, got {arr.size}")
+                raise GainError(f"gain {f.name} must have {size} entries, got {arr.size}", gain=f.name,
+                                expected=f"{size} entries", got=str(arr.size))
             if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
                 what = "amplitude" if isinstance(value, Sinusoidal) else "value"
-                raise FjdscError(f"gain {f.name} must have a positive {what}, got {arr.tolist()}")
+                raise GainError(f"gain {f.name} must have a positive {what}, got {quoted(arr.tolist())}", gain=f.name,
+                                expected=f"a positive {what}", got=quoted(arr.tolist()))
 
 
 @dataclass(frozen=True)

@@ -13,12 +13,15 @@ Printed, with the machine's load (``os.getloadavg``) before each block:
    simulated second of a 1 s run, and the growth exponent of that time in n.
 4. ``Controller.step``: median and p99 against the plain twin's step.
 
-Run from the checkout:  python benchmarks/bench_loop.py [--quick] [--chains 2 6 12 24] [--no-plain]
+Run from the checkout:  python benchmarks/bench_loop.py [--quick] [--chains 2 6 12 24] [--no-plain] [--save JSON]
+The README's speed tables: python benchmarks/bench_loop.py --save benchmarks/results/bench_loop.json, then
+python benchmarks/speed_tables.py (a test holds the README equal to the rendering of that file).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -82,8 +85,9 @@ def plain_run(setup, duration: float, rtol: float = 1e-6, atol: float = 1e-8):
     return time.perf_counter() - start, sol.y[:n].T
 
 
-def paper_block(with_plain: bool) -> None:
+def paper_block(with_plain: bool) -> dict:
     print(f"\n1. paper baseline, 5 s simulated {load()}")
+    block = {"load": os.getloadavg()[0], "rows": []}
     setup = build(load_experiment(CONFIGS / "paper" / "baseline.yaml"))
     _, tight = timed_run(setup, engine="cvodes", rtol=1e-10, atol=1e-12)
     rows = [("cvodes (rtol 1e-6)", *timed_run(setup, engine="cvodes")),
@@ -96,10 +100,14 @@ def paper_block(with_plain: bool) -> None:
     for name, wall, q in rows:
         speedup = f"{plain_wall / wall:7.1f}x" if plain_wall else "       -"
         print(f"   {name:24s} {wall:9.3f} {speedup} {np.max(np.abs(q - tight.q)):24.2e}")
+        block["rows"].append({"name": name, "wall_s": wall, "speedup": plain_wall / wall if plain_wall else None,
+                              "max_dq_rad": float(np.max(np.abs(q - tight.q)))})
+    return block
 
 
-def arms_block() -> None:
+def arms_block() -> dict:
     print(f"\n2. UR5 and Panda, 4 s simulated {load()}")
+    block = {"load": os.getloadavg()[0], "rows": []}
     for name in ("ur5_fj", "panda_fj"):
         setup = build(load_experiment(CONFIGS / f"{name}.yaml"))
         for engine in ("cvodes", "scipy"):
@@ -107,6 +115,8 @@ def arms_block() -> None:
             s = r.stats
             print(f"   {name:9s} {engine:7s} {wall:7.3f} s  (integration {s.wall_time_s:.3f} s, {s.steps} steps, "
                   f"{s.nfev} right-hand sides, {s.njev} Jacobians)")
+            block["rows"].append({"arm": name, "engine": engine, "wall_s": wall, "steps": s.steps})
+    return block
 
 
 def chain_urdf(n: int) -> str:
@@ -158,10 +168,11 @@ def graph_costs(setup) -> tuple[float, float, int]:
     return costs[0], costs[1], f.rhs.n_instructions()
 
 
-def chains_block(sizes: list[int], duration: float = 1.0, budget: float = 60.0) -> None:
+def chains_block(sizes: list[int], duration: float = 1.0, budget: float = 60.0) -> dict:
     print(f"\n3. chains of short links (gains: suggest), {duration:g} s simulated, engine cvodes, "
           f"wall-time budget {budget:g} s {load()}")
     walls, costs = [], []
+    block = {"load": os.getloadavg()[0], "rows": []}
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             setup = build(load_experiment(chain_config(Path(tmp), n, duration)))
@@ -169,6 +180,9 @@ def chains_block(sizes: list[int], duration: float = 1.0, budget: float = 60.0) 
             costs.append((n, jac_cost))
             wall, r = timed_run(setup, max_wall_time=budget)
             head = f"   n={n:3d}  graph {size:6d} instructions, rhs {rhs_cost * 1e6:7.0f} us, Jacobian {jac_cost * 1e3:7.2f} ms;"
+            block["rows"].append({"n": n, "jacobian_ms": jac_cost * 1e3, "stopped": bool(r.diverged),
+                                  "wall_per_sim_s": None if r.diverged else wall / r.sim_time_s,
+                                  "message": r.message if r.diverged else ""})
             if r.diverged:
                 print(f"{head} run stopped after {wall:.1f} s at t={r.t[-1]:.4g} s: {r.message}")
                 continue
@@ -178,10 +192,12 @@ def chains_block(sizes: list[int], duration: float = 1.0, budget: float = 60.0) 
         if len(pairs) > 1:
             slope = np.polyfit(np.log([n for n, _ in pairs]), np.log([w for _, w in pairs]), 1)[0]
             print(f"   growth of the {what}: ~ n^{slope:.2f} (over n = {', '.join(str(n) for n, _ in pairs)})")
+    return block
 
 
-def step_block(steps: int) -> None:
+def step_block(steps: int) -> dict:
     print(f"\n4. Controller.step, {steps} samples at 1 kHz {load()}")
+    block = {"load": os.getloadavg()[0], "rows": []}
     print(f"   {'arm':15s} {'median':>8s} {'p99':>8s} {'plain median':>13s} {'plain p99':>10s}")
     for name, path in (("paper (2 DoF)", CONFIGS / "paper" / "baseline.yaml"), ("ur5 (6 DoF)", CONFIGS / "ur5_fj.yaml"),
                        ("panda (7 DoF)", CONFIGS / "panda_fj.yaml")):
@@ -196,6 +212,9 @@ def step_block(steps: int) -> None:
         f, p = f[100:], p[100:]
         print(f"   {name:15s} {np.median(f):6.1f}us {np.percentile(f, 99):6.1f}us {np.median(p):11.1f}us "
               f"{np.percentile(p, 99):8.1f}us")
+        block["rows"].append({"arm": name, "median_us": float(np.median(f)), "p99_us": float(np.percentile(f, 99)),
+                              "plain_median_us": float(np.median(p)), "plain_p99_us": float(np.percentile(p, 99))})
+    return block
 
 
 def main() -> None:
@@ -203,14 +222,23 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="chains 2 and 6 only, 1000 step samples")
     parser.add_argument("--chains", type=int, nargs="*", default=None, help="chain sizes (default 2 6 12 24)")
     parser.add_argument("--no-plain", action="store_true", help="skip the plain implementation (slow)")
+    parser.add_argument("--save", metavar="JSON", help="also write the figures to JSON (the README's speed tables are "
+                        "rendered from benchmarks/results/bench_loop.json by benchmarks/speed_tables.py)")
     args = parser.parse_args()
     chains = args.chains if args.chains is not None else ([2, 6] if args.quick else [2, 6, 12, 24])
+    import casadi
+
     print(f"fjdsc closed-loop benchmark, Python {sys.version.split()[0]}, pin {pin.__version__}")
-    paper_block(not args.no_plain)
-    arms_block()
+    results = {"machine": {"python": sys.version.split()[0], "pin": pin.__version__, "casadi": casadi.__version__,
+                           "cores": os.cpu_count(), "date": time.strftime("%Y-%m-%d")},
+               "paper": paper_block(not args.no_plain), "arms": arms_block()}
     if chains:
-        chains_block(chains)
-    step_block(1000 if args.quick else 3000)
+        results["chains"] = chains_block(chains)
+    results["step"] = step_block(1000 if args.quick else 3000)
+    if args.save:
+        Path(args.save).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.save).write_text(json.dumps(results, indent=1) + "\n")
+        print(f"\nwritten: {args.save}")
 
 
 if __name__ == "__main__":

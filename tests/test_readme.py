@@ -42,3 +42,38 @@ def test_own_arm_config_builds_and_runs(tmp_path):
     assert setup.rigid.n == 7
     _, metrics = run(setup)
     assert not metrics["diverged"] and max(metrics["max_abs_error_ratio"]) < 0.05
+
+
+def _table_rows(marker: str) -> list[list[str]]:
+    block = README.split(f"<!-- {marker}")[1].split("-->", 1)[1].split("<!--")[0]
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in block.strip().splitlines()]
+    return [r for r in rows[2:]]  # after the header and its rule
+
+
+def _agrees(printed: str, value: float) -> bool:
+    """True when value rounds to the printed number (half a unit of its last digit)."""
+    from decimal import Decimal
+
+    d = Decimal(printed)
+    return abs(float(d) - value) <= 0.5 * 10.0 ** d.as_tuple().exponent * (1 + 1e-9)
+
+
+def test_paper_table_is_what_the_runs_give():
+    """Every number of the README's paper-runs table is what `fjdsc run paper/<name>` measures now."""
+    from fjdsc.config import load_experiment
+    from fjdsc.experiment import build, run
+
+    rows = _table_rows("paper-table")
+    assert {r[0] for r in rows} == {"baseline", "initial_50", "initial_80", "varying_gains", "disturbance"}
+    for name, *cells in rows:
+        _, metrics = run(build(load_experiment(f"paper/{name}")))
+        for cell, key in zip(cells, ("max_abs_error", "steady_max_abs_error", "max_abs_torque")):
+            printed = [v.strip() for v in cell.split(",")]
+            assert all(_agrees(p, v) for p, v in zip(printed, metrics[key])), (name, key, printed, metrics[key])
+
+
+def test_speed_tables_are_rendered_from_the_benchmark_data():
+    """The README's speed tables are exactly what benchmarks/speed_tables.py renders from the saved benchmark."""
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "speed_tables.py"), "--check"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr

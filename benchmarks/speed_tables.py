@@ -1,0 +1,87 @@
+"""Render the README's speed tables from ``benchmarks/results/bench_loop.json`` (written by ``bench_loop.py --save``).
+
+    python benchmarks/speed_tables.py          # rewrite the block between the markers in README.md
+    python benchmarks/speed_tables.py --check  # exit 1 when README.md is not what the data give
+
+``tests/test_readme.py`` runs the check, so the tables cannot drift from the
+measurements they claim to show.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+RESULTS = ROOT / "benchmarks" / "results" / "bench_loop.json"
+README = ROOT / "README.md"
+START, END = "<!-- speed-tables:start (benchmarks/speed_tables.py) -->", "<!-- speed-tables:end -->"
+
+
+def _s(x: float) -> str:
+    return f"{x:.3g} s" if x >= 0.01 else f"{x * 1e3:.2g} ms"
+
+
+def render(results: dict) -> str:
+    """The Markdown of the speed tables for one benchmark run."""
+    m = results["machine"]
+    paper, arms, step = results["paper"], results["arms"], results["step"]
+    lines = [f"Measured {m['date']} on this project's {m['cores']}-core shared machine (Python {m['python']}, "
+             f"pin {m['pin']}, casadi {m['casadi']}); the 1-minute load average is given with each table.", "",
+             f"Paper baseline, 5 s simulated (load {paper['load']:.2f}); accuracy against a CVODES run at rtol 1e-10:", "",
+             "| implementation | wall | speed-up vs plain | max \\|q − q_tight\\| [rad] |", "| --- | --- | --- | --- |"]
+    for row in paper["rows"]:
+        speedup = f"{row['speedup']:.1f}×" if row["speedup"] is not None else "-"
+        lines.append(f"| {row['name']} | {_s(row['wall_s'])} | {speedup} | {row['max_dq_rad']:.1e} |")
+    lines += ["", f"UR5 and Panda, 4 s simulated (load {arms['load']:.2f}):", "",
+              "| config | engine: cvodes | engine: scipy |", "| --- | --- | --- |"]
+    by_arm: dict[str, dict[str, float]] = {}
+    for row in arms["rows"]:
+        by_arm.setdefault(row["arm"], {})[row["engine"]] = row["wall_s"]
+    for arm, walls in by_arm.items():
+        lines.append(f"| `{arm}` | {_s(walls['cvodes'])} | {_s(walls['scipy'])} |")
+    if "chains" in results:
+        chains = results["chains"]
+        lines += ["", f"Chains of short links under `gains: suggest`, 1 s simulated (load {chains['load']:.2f}):", "",
+                  "| joints | exact Jacobian | wall per simulated second |", "| --- | --- | --- |"]
+        for row in chains["rows"]:
+            run = "stopped: the loop crawls under these gains" if row["stopped"] else _s(row["wall_per_sim_s"])
+            lines.append(f"| {row['n']} | {row['jacobian_ms']:.2g} ms | {run} |")
+    lines += ["", f"`Controller.step` (load {step['load']:.2f}), against the plain twin of the law in the same process:", "",
+              "| arm | step median / p99 | plain median / p99 | speed-up (median) |", "| --- | --- | --- | --- |"]
+    for row in step["rows"]:
+        lines.append(f"| {row['arm']} | {row['median_us']:.1f} µs / {row['p99_us']:.0f} µs | "
+                     f"{row['plain_median_us']:.0f} µs / {row['plain_p99_us']:.0f} µs | "
+                     f"{row['plain_median_us'] / row['median_us']:.0f}× |")
+    return "\n".join(lines)
+
+
+def readme_with_tables(readme: str, tables: str) -> str:
+    """README text with the block between the markers replaced by ``tables``."""
+    head, start, rest = readme.partition(START)
+    _, end, tail = rest.partition(END)
+    if not start or not end:
+        raise SystemExit(f"README.md has no {START} ... {END} block")
+    return f"{head}{START}\n{tables}\n{END}{tail}"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="fail when README.md differs from the data")
+    args = parser.parse_args()
+    readme = README.read_text()
+    wanted = readme_with_tables(readme, render(json.loads(RESULTS.read_text())))
+    if args.check:
+        if wanted != readme:
+            print("README.md's speed tables differ from benchmarks/results/bench_loop.json; "
+                  "run python benchmarks/speed_tables.py", file=sys.stderr)
+            return 1
+        return 0
+    README.write_text(wanted)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -55,7 +55,7 @@ class SimulationOptions:
         sample_rate: control rate in sampled mode [Hz].
         plant_substep: largest RK4 step of the plant between samples [s].
         divergence_limit: a run whose |q|, |q̇|, |q_m| or |q̇_m| exceeds this [rad, rad/s] has diverged.
-        max_wall_time: a continuous run still integrating after this long [s] stops, marked
+        max_wall_time: a run still going after this long [s] (continuous or sampled) stops, marked
             diverged (a loop going unstable makes the stiff integrator crawl); the cvodes engine
             checks it between chunks of 0.5 s simulated, and stops a chunk that needs more than
             5000 steps in one output interval by itself.
@@ -243,8 +243,14 @@ def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progre
                 diverged = True
                 message = f"state left |x| <= {options.divergence_limit:g} at t={t + h:.6g} s"
                 break
-            if progress is not None and k % 100 == 0:
-                progress(t / options.duration)
+            if k % 100 == 0:
+                if progress is not None:
+                    progress(t / options.duration)
+                if time.perf_counter() - start > options.max_wall_time:
+                    diverged = True
+                    message = (f"stopped after {options.max_wall_time:g} s of wall time at t={t + h:.6g} s; "
+                               "raise simulation.max_wall_time to go on")
+                    break
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     stats = SolverStats(
         method=f"sampled-rk4 ({options.sample_rate:g} Hz, {substeps} substeps)",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 
@@ -128,3 +130,15 @@ def test_cvodes_failure_keeps_what_was_computed(monkeypatch):
     np.testing.assert_allclose(result.t, np.arange(724) / 1000.0)
     reference = _run("paper/baseline", duration=0.723)
     np.testing.assert_allclose(result.q, reference.q, atol=1e-6)
+
+
+@pytest.mark.parametrize("engine", ["cvodes", "scipy"])
+def test_sampled_run_stops_at_its_wall_time_budget(engine):
+    """A sampled run far too long for its budget stops, keeps what it computed and says why."""
+    setup = build(load_experiment("paper/baseline", {"simulation": {
+        "mode": "sampled", "sample_rate": 1e6, "duration": 100.0, "max_wall_time": 0.5, "engine": engine,
+        "output_rate": 1000.0}}))
+    start = time.perf_counter()
+    result = simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options)
+    assert time.perf_counter() - start < 30.0
+    assert result.diverged and "wall time" in result.message and 0 < result.t[-1] < 100.0

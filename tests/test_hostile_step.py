@@ -22,7 +22,7 @@ BAD_VECTORS = {
     "strings": lambda n: ["a"] * n,
     "object": lambda n: object(),
     "nested": lambda n: [[0.0]] * n,
-    "huge": lambda n: np.full(n, 1e308) * 10,
+    "huge": lambda n: np.full(n, float("1e309")),  # past the largest float: inf
 }
 
 

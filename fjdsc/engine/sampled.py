@@ -96,13 +96,20 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
     start, cpu_start = time.perf_counter(), time.process_time()
     xc0 = controller.initial_state(0.0, *loop.inputs(0.0, x0))
     u0, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([x0, xc0])))
-    blocks = [np.concatenate([x0, xc0, dxc0, u0])[None, :]]  # z at the samples, a block per chunk
+    last = np.concatenate([x0, xc0, dxc0, u0])  # z = (x, x_c, ẋ_c, u) at the newest sample
+    kept = [last[None, :]]  # z at the output samples (every `stride`-th), a block per chunk
+    peak = np.abs(u0)  # |u| over every sample, not only the kept ones
     diverged, message = False, ""
     done = 0  # samples computed after the first
     with np.errstate(all="ignore"):
         while done < n_samples and not diverged:
+            if time.perf_counter() - start > options.max_wall_time:
+                diverged = True
+                message = (f"stopped after {options.max_wall_time:g} s of wall time at t={done * h:.6g} s; "
+                           "raise simulation.max_wall_time to go on")
+                break
             times = (done + np.arange(CHUNK)) * h  # t_k of each period's start; the last chunk runs past the end
-            out = run_chunk(blocks[-1][-1], times)[: n_samples - done]
+            out = run_chunk(last, times)[: n_samples - done]
             x_part = out[:, :k]
             left = ~np.all(np.isfinite(x_part), axis=1) | (np.max(np.abs(x_part), axis=1) > options.divergence_limit)
             failed = ~np.all(np.isfinite(out[:, k:]), axis=1) & ~left
@@ -117,17 +124,15 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
                     message = f"controller failed at t={t_bad:.6g} s: the control law gave a non-finite torque"
                 out = out[:first]
             if len(out):
-                blocks.append(out)
+                kept.append(out[(-(done + 1)) % stride :: stride])  # global sample index done+1+j
+                peak = np.fmax(peak, np.nanmax(np.abs(out[:, k + 2 * s :]), axis=0))
+                last = out[-1]
             done += len(out)
             if progress is not None:
                 progress(done * h / options.duration)
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
-    z = np.vstack(blocks)
-    step_t = np.arange(len(z)) * h
-    keep = np.arange(0, len(z), stride)
-    u_all = z[:, k + 2 * s :]
+    z = np.vstack(kept)
     stats = SolverStats(method=f"sampled-rk4, compiled ({options.sample_rate:g} Hz, {substeps} substeps)",
-                        steps=len(z), nfev=4 * substeps * (len(z) - 1), wall_time_s=wall, cpu_time_s=cpu,
+                        steps=done + 1, nfev=4 * substeps * done, wall_time_s=wall, cpu_time_s=cpu,
                         message=message or "reached the end of the run")
-    y = z[:, : k + s]
-    return step_t[keep], y[keep], u_all[keep], u_all, stats, diverged, message
+    return np.arange(len(z)) * stride * h, z[:, : k + s], z[:, k + 2 * s :], peak[None, :], stats, diverged, message

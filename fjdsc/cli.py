@@ -20,8 +20,8 @@ import traceback
 import warnings
 from pathlib import Path
 
-EXIT_USER_ERROR = 2
-EXIT_DIVERGED = 3
+from .errors import EXIT_DIVERGED, EXIT_USER_ERROR  # noqa: F401 (re-exported)
+
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141
 
@@ -54,6 +54,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .experiment import build, run
     from .progress import terminal_progress
     from .run_files import write_run
+    from .result import summary_line
     from .run_folder import check_folder, prepare_output
 
     overrides: dict = {}
@@ -85,7 +86,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             out = write_run(folder, setup, result, metrics, plots=not args.no_plots)
             if folder.existed:  # said with the results: an earlier run is gone
                 print(f"{exp.name}: replaced the earlier run in {out}")
-            print(run_summary(exp.name, metrics, setup.rigid.joint_units(), out))
+            print(summary_line(exp.name, metrics, setup.rigid.joint_units(), out))
             if args.html:
                 from .viewer.html import export_html
 
@@ -98,30 +99,6 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         view_run(folder.target)
     return status
-
-
-def run_summary(name: str, metrics: dict, units, out: Path) -> str:
-    """One line: the errors, the peak torque (and its share of the URDF effort limit) and the cost.
-
-    Args:
-        name: the experiment.
-        metrics: the run's metrics.
-        units: (position, torque) unit per joint, e.g. ('rad', 'N.m') or ('m', 'N').
-        out: the run folder.
-    """
-    def joined(values, unit_index: int) -> str:
-        same = len({u[unit_index] for u in units}) == 1
-        text = ", ".join(f"{v:.4g}" + ("" if same else f" {u[unit_index]}") for v, u in zip(values, units))
-        return f"[{text}]" + (f" {units[0][unit_index]}" if same and units else "")
-
-    parts = [f"max |e| = {joined(metrics['max_abs_error'], 0)}",
-             f"last-second max |e| = {joined(metrics['steady_max_abs_error'], 0)}",
-             f"peak |u| = {joined(metrics['max_abs_torque'], 1)}"]
-    ratios = [r for r in metrics.get("max_abs_torque_to_limit") or [] if r is not None]
-    if ratios:
-        parts.append(f"{max(ratios):.2g} x effort limit at most" + (" (OVER)" if max(ratios) > 1 else ""))
-    parts.append(f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated")
-    return f"{name}: " + ", ".join(parts) + f" -> {out}"
 
 
 def _run_folder(out: str | None, name: str, count: int) -> Path:

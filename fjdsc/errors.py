@@ -14,6 +14,11 @@ from __future__ import annotations
 
 from typing import Any
 
+#: Exit status of the command line for any FjdscError (a user's mistake, said in one line).
+EXIT_USER_ERROR = 2
+#: Exit status of a run that diverged (its files kept, marked diverged).
+EXIT_DIVERGED = 3
+
 #: Longest text of a value quoted in a message; longer values are cut (a YAML alias bomb
 #: or a 10 MB list must not be rendered whole).
 MAX_QUOTED = 80

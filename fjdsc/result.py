@@ -141,3 +141,27 @@ def compute_metrics(result: Result, amplitude: np.ndarray, steady_window: float 
         "diverged": result.diverged,
         "message": result.message,
     }
+
+
+def summary_line(name: str, metrics: dict, units, out) -> str:
+    """One line: the errors, the peak torque (and its share of the URDF effort limit) and the cost.
+
+    Args:
+        name: the experiment.
+        metrics: the run's metrics.
+        units: (position, torque) unit per joint, e.g. ('rad', 'N.m') or ('m', 'N').
+        out: the run folder.
+    """
+    def joined(values, unit_index: int) -> str:
+        same = len({u[unit_index] for u in units}) == 1
+        text = ", ".join(f"{v:.4g}" + ("" if same else f" {u[unit_index]}") for v, u in zip(values, units))
+        return f"[{text}]" + (f" {units[0][unit_index]}" if same and units else "")
+
+    parts = [f"max |e| = {joined(metrics['max_abs_error'], 0)}",
+             f"last-second max |e| = {joined(metrics['steady_max_abs_error'], 0)}",
+             f"peak |u| = {joined(metrics['max_abs_torque'], 1)}"]
+    ratios = [r for r in metrics.get("max_abs_torque_to_limit") or [] if r is not None]
+    if ratios:
+        parts.append(f"{max(ratios):.2g} x effort limit at most" + (" (OVER)" if max(ratios) > 1 else ""))
+    parts.append(f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated")
+    return f"{name}: " + ", ".join(parts) + f" -> {out}"

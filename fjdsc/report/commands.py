@@ -33,7 +33,8 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     Returns:
         0, or 3 when a run diverged (the report is written either way).
     """
-    from ..cli import EXIT_DIVERGED, run_summary
+    from ..errors import EXIT_DIVERGED
+    from ..result import summary_line
     from ..progress import terminal_progress
     from .reproduce import reproduce, verdict_counts
 
@@ -44,7 +45,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
         return None if getattr(args, "quiet", False) else terminal_progress(f"[{index + 1}/{count}] {name}")
 
     def on_run(record) -> None:  # the line `fjdsc run` prints, DIVERGED added where it did
-        line = run_summary(record.name, record.metrics, record.setup.rigid.joint_units(), record.run_dir)
+        line = summary_line(record.name, record.metrics, record.setup.rigid.joint_units(), record.run_dir)
         print(line.replace(" -> ", " DIVERGED -> ") if record.result.diverged else line, flush=True)
 
     def status(message: str) -> None:  # what is being done now, so a 20 s command is never silent

@@ -20,6 +20,7 @@ import traceback
 import warnings
 from pathlib import Path
 
+from .arguments import finite_float, positive_float
 from .errors import EXIT_DIVERGED, EXIT_USER_ERROR  # noqa: F401 (re-exported)
 
 EXIT_INTERRUPTED = 130
@@ -128,25 +129,6 @@ def cmd_params(args: argparse.Namespace) -> int:
     for i, (expr, value) in enumerate(zip(base.expressions(), base.nominal), start=1):
         print(f"  beta{i:<3d} = {expr:<{width}}  = {value: .6g}")
     return 0
-
-
-def finite_float(text: str) -> float:
-    """An argparse type: a finite number."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got '{text[:40]}'") from None
-    if value != value or value in (float("inf"), float("-inf")):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got '{text[:40]}'")
-    return value
-
-
-def positive_float(text: str) -> float:
-    """An argparse type: a finite positive number."""
-    value = finite_float(text)
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got '{text[:40]}'")
-    return value
 
 
 def build_parser() -> argparse.ArgumentParser:

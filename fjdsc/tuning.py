@@ -33,6 +33,7 @@ the filter-lag torque causes. The procedure and its derivation are in
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -162,6 +163,28 @@ def _floored(mean_square: np.ndarray) -> np.ndarray:
     return np.maximum(mean_square, EXCITATION_FLOOR * np.max(mean_square))
 
 
+def _reported(procedure):
+    """``suggest_gains`` whose numerical failures (K, J or a bandwidth far out of range) are one ConfigError."""
+
+    @functools.wraps(procedure)
+    def checked(*args, **kwargs) -> "GainSuggestion":
+        try:
+            with np.errstate(all="ignore"):
+                suggestion = procedure(*args, **kwargs)
+        except np.linalg.LinAlgError as e:
+            raise ConfigError(f"the gain procedure failed ({e}): K, J, the reference or the bandwidth are far out "
+                              "of range for this arm; check their sizes and units", key="controller.gains") from e
+        bad = [name for name, value in suggestion.gains.items() if not np.all(np.isfinite(np.asarray(value, float)))]
+        if bad:
+            raise ConfigError(f"the gain procedure gave non-finite {', '.join(bad)}: K, J, the reference or the "
+                              "bandwidth are far out of range for this arm; check their sizes and units",
+                              key="controller.gains")
+        return suggestion
+
+    return checked
+
+
+@_reported
 def suggest_gains(
     rigid: RigidModel,
     stiffness,

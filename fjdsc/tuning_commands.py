@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from .arguments import finite_float
 from .errors import ConfigError
 
 def register(subparsers) -> None:
@@ -16,22 +17,22 @@ def register(subparsers) -> None:
     p.add_argument("robot", help="a URDF path, a robot name (ur5, panda, two_link_fj, ...), or an experiment "
                    "YAML whose robot, joints and reference are used")
     p.add_argument("--lock", nargs="*", metavar="JOINT", help="joints to lock (grippers)")
-    p.add_argument("--gravity", nargs=3, type=float, metavar=("GX", "GY", "GZ"), help="gravity [m/s^2] (default 0 0 -9.81)")
-    p.add_argument("--stiffness", nargs="+", type=float, metavar="K", help="K per joint or one for all [N.m/rad]")
-    p.add_argument("--motor-inertia", nargs="+", type=float, metavar="J", help="J per joint or one for all [kg.m^2]")
-    p.add_argument("--amplitude", nargs="+", type=float, default=[0.3], help="reference amplitude [rad] (default 0.3)")
-    p.add_argument("--frequency", nargs="+", type=float, default=[0.5], help="reference frequency [Hz] (default 0.5)")
-    p.add_argument("--phase", nargs="+", type=float, default=[-math.pi / 2], help="reference phase [rad] (default -pi/2: starts at rest)")
-    p.add_argument("--offset", nargs="+", type=float, default=[0.0], help="posture the reference moves about [rad]")
+    p.add_argument("--gravity", nargs=3, type=finite_float, metavar=("GX", "GY", "GZ"), help="gravity [m/s^2] (default 0 0 -9.81)")
+    p.add_argument("--stiffness", nargs="+", type=finite_float, metavar="K", help="K per joint or one for all [N.m/rad]")
+    p.add_argument("--motor-inertia", nargs="+", type=finite_float, metavar="J", help="J per joint or one for all [kg.m^2]")
+    p.add_argument("--amplitude", nargs="+", type=finite_float, default=[0.3], help="reference amplitude [rad] (default 0.3)")
+    p.add_argument("--frequency", nargs="+", type=finite_float, default=[0.5], help="reference frequency [Hz] (default 0.5)")
+    p.add_argument("--phase", nargs="+", type=finite_float, default=[-math.pi / 2], help="reference phase [rad] (default -pi/2: starts at rest)")
+    p.add_argument("--offset", nargs="+", type=finite_float, default=[0.0], help="posture the reference moves about [rad]")
     # The procedure's options: a config's own `suggest` options are used unless given here.
-    p.add_argument("--bandwidth", type=float, help="smallest link bandwidth omega [rad/s] (default 10)")
-    p.add_argument("--ratio", type=float, help="spacing rho of the nested loops (default 3)")
-    p.add_argument("--error-budget", type=float, help="filter-lag error / amplitude (default 0.005)")
-    p.add_argument("--adaptation-time", type=float, help="time constant of the fastest adaptation mode [s] (default 1)")
-    p.add_argument("--leakage-bias", type=float, help="largest relative bias of the leakage (default 0.01)")
-    p.add_argument("--drift-fraction", type=float,
+    p.add_argument("--bandwidth", type=finite_float, help="smallest link bandwidth omega [rad/s] (default 10)")
+    p.add_argument("--ratio", type=finite_float, help="spacing rho of the nested loops (default 3)")
+    p.add_argument("--error-budget", type=finite_float, help="filter-lag error / amplitude (default 0.005)")
+    p.add_argument("--adaptation-time", type=finite_float, help="time constant of the fastest adaptation mode [s] (default 1)")
+    p.add_argument("--leakage-bias", type=finite_float, help="largest relative bias of the leakage (default 0.01)")
+    p.add_argument("--drift-fraction", type=finite_float,
                    help="largest move of an estimate within one adaptation time, as a fraction of its size (default 1)")
-    p.add_argument("--sample-rate", type=float, help="rate [Hz] of a loop calling Controller.step (caps 1/tau)")
+    p.add_argument("--sample-rate", type=finite_float, help="rate [Hz] of a loop calling Controller.step (caps 1/tau)")
     p.set_defaults(func=_cmd_gains)
 
 

@@ -99,8 +99,10 @@ def load_experiment(path: str | Path, overrides: dict | None = None) -> Experime
         ConfigError: naming the file (or ``--set``), the key and what was expected.
     """
     path = resolve_config_path(path)
-    data = _load_layers(path, chain=())
     overrides = overrides or {}
+    if "extends" in overrides:
+        raise ConfigError("is read from config files only; write it in a file", source=SET_SOURCE, key="extends")
+    data = _load_layers(path, chain=())
     merge_overrides(data, copy.deepcopy(overrides))
     return parse_experiment(data, source=path, set_keys=tuple(_dotted_keys(overrides)))
 
@@ -209,7 +211,12 @@ def parse_experiment(data: dict, source: Path | None = None, set_keys: tuple[str
 
 
 def _source(key: str, src: str, set_keys: tuple[str, ...]) -> str:
-    return SET_SOURCE if any(key == k or key.startswith(k + ".") for k in set_keys) else src
+    """``--set`` for a value it gave; the file and ``--set`` for a section both wrote (a check across its keys)."""
+    if any(key == k or key.startswith(k + ".") for k in set_keys):
+        return SET_SOURCE
+    if any(k.startswith(key + ".") for k in set_keys) or (not key and set_keys):
+        return f"{src} with {SET_SOURCE}"
+    return src
 
 
 def schema_error(error: ValidationError, src: str, set_keys: tuple[str, ...] = (),

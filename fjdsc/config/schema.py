@@ -26,6 +26,8 @@ GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2",
 MAX_OUTPUT_SAMPLES = 1e6
 #: Most control samples of a sampled run.
 MAX_CONTROL_SAMPLES = 1e9
+#: Most RK4 substeps of the plant in one sample period (the compiled sampled mode unrolls them in its graph).
+MAX_SUBSTEPS = 200
 
 
 class Section(BaseModel):
@@ -244,6 +246,14 @@ class SimulationSection(Section):
             raise PydanticCustomError(
                 "fjdsc", "duration x output_rate records {rows} samples, at most {most}: lower output_rate",
                 {"rows": f"{rows:.3g}", "most": f"{MAX_OUTPUT_SAMPLES:.0e}"})
+        if self.mode == "sampled" and self.duration * self.sample_rate < 1:
+            raise PydanticCustomError("fjdsc", "duration x sample_rate is {n}: fewer than one control sample",
+                                      {"n": f"{self.duration * self.sample_rate:.3g}"})
+        if self.mode == "sampled" and 1.0 / (self.sample_rate * self.plant_substep) > MAX_SUBSTEPS:
+            raise PydanticCustomError(
+                "fjdsc", "a sample period of {h} s is {k} plant substeps of {dt} s, at most {most}: raise sample_rate "
+                "or plant_substep", {"h": f"{1 / self.sample_rate:.3g}", "k": f"{1 / (self.sample_rate * self.plant_substep):.3g}",
+                                     "dt": f"{self.plant_substep:.3g}", "most": f"{MAX_SUBSTEPS:g}"})
         if self.mode == "sampled" and self.duration * self.sample_rate > MAX_CONTROL_SAMPLES:
             raise PydanticCustomError(
                 "fjdsc", "duration x sample_rate is {n} control samples, at most {most}: lower sample_rate",

@@ -80,7 +80,10 @@ def gravity(value: Any) -> tuple[float, float, float]:
     """Three finite numbers [m/s^2]."""
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise _fail("3 numbers (gx, gy, gz) [m/s^2]", value)
-    return tuple(vector(list(value)))  # type: ignore[return-value]
+    g = tuple(vector(list(value)))
+    if math.hypot(*g) > 981.0:  # fjdsc.model.spec.MAX_GRAVITY
+        raise _fail("a gravity of at most 981 m/s^2 (100 g; Earth's is 9.81)", value)
+    return g  # type: ignore[return-value]
 
 
 def text(value: Any) -> str:

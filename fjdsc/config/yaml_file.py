@@ -1,6 +1,6 @@
 """Reading a YAML file that may be hostile: size, encoding, aliases and nesting bounded.
 
-``yaml.safe_load`` only (no tags run). A file over ``MAX_BYTES``, text that is
+``yaml.SafeLoader`` only (no tags run), with a key given twice refused. A file over ``MAX_BYTES``, text that is
 not UTF-8, nesting deeper than ``MAX_DEPTH`` or more than ``MAX_NODES`` values
 once aliases are expanded (a "billion laughs" file) is refused with one line,
 quickly, and its content is never echoed whole.
@@ -50,7 +50,7 @@ def parse_yaml(text: str, source: str) -> Any:
         ConfigError: the text is not YAML, too deep, or too large once aliases are expanded.
     """
     try:
-        data = yaml.safe_load(text)
+        data = _safe_load_unique(text)
     except yaml.YAMLError as e:
         first = str(e).replace("\n", " ").strip()
         raise ConfigError(f"not valid YAML: {first[:200]}", source=source) from e
@@ -60,6 +60,34 @@ def parse_yaml(text: str, source: str) -> Any:
         raise ConfigError(f"a value cannot be read ({type(e).__name__}: {str(e).split(';')[0][:100]})", source=source) from e
     check_bounds(data, source)
     return data
+
+
+class _UniqueKeySafeLoader(yaml.SafeLoader):
+    """PyYAML's SafeLoader (no tags run), refusing a key given twice in one mapping (PyYAML keeps the last)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                repeated = key in seen
+                seen.add(key)
+            except TypeError:  # an unhashable key: the base class says so
+                break
+            if repeated:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} is given twice in one mapping (line {key_node.start_mark.line + 1})",
+                    key_node.start_mark)
+        return super().construct_mapping(node, deep=deep)
+
+
+def _safe_load_unique(text: str) -> Any:
+    """``yaml.safe_load`` with duplicate keys refused (the same loader class, one check more)."""
+    loader = _UniqueKeySafeLoader(text)
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
 
 
 def check_bounds(data: Any, source: str) -> None:

@@ -55,7 +55,7 @@ def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.
     dae = {"x": functions.y, "p": start, "t": tau, "ode": functions.rhs(start + tau, functions.y)}
     opts = {"reltol": rtol, "abstol": atol, "linear_solver": LINEAR_SOLVER, "max_num_steps": MAX_STEPS,
             "error_on_fail": False, "print_stats": False,
-            "disable_internal_warnings": True}  # failures are reported once, by fjdsc, as one line
+            "disable_internal_warnings": True, "show_eval_warnings": False}  # a failure is said once, by fjdsc
     if np.isfinite(max_step):
         opts["max_step_size"] = float(max_step)
     return ca.integrator("closed_loop", "cvodes", dae, 0.0, list(times), opts)

@@ -103,6 +103,9 @@ def compute_base_parameters(model: RigidModel, samples: int | None = None, seed:
     """
     rng = np.random.default_rng(seed)
     W = _stacked_regressor(model, samples or max(100, 20 * model.n), rng)
+    if not np.all(np.isfinite(W)):
+        raise RobotModelError(f"{model.urdf.path}: the regressor is not finite at random states: an inertial value, "
+                              "a joint offset or the gravity is far out of range")
     norms = np.linalg.norm(W, axis=0)
     scale = norms.max()
     # Rank from QR with column pivoting (Gautier), on columns scaled to unit norm.

@@ -16,6 +16,10 @@ from ..resources import bundled_urdf, example_robot_data_share, example_robot_ur
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]{0,63}")
 
 
+#: Largest gravity accepted [m/s^2] (100 g): beyond it the model's numbers lose meaning (and precision).
+MAX_GRAVITY = 981.0
+
+
 def _finite_floats(values: Any, what: str, count: int | None, key: str) -> tuple[float, ...]:
     """A tuple of finite floats from a sequence, or a one-line error naming ``what``."""
     if isinstance(values, (str, bytes)) or not hasattr(values, "__len__"):
@@ -87,7 +91,11 @@ class RobotSpec:
             raise RobotModelError(f"locked joints must be a list of joint names, got {quoted(locked)}",
                                   key="locked_joints")
         object.__setattr__(self, "locked_joints", tuple(locked))
-        object.__setattr__(self, "gravity", _finite_floats(self.gravity, "gravity [m/s^2]", 3, "gravity"))
+        gravity = _finite_floats(self.gravity, "gravity [m/s^2]", 3, "gravity")
+        if math.hypot(*gravity) > MAX_GRAVITY:
+            raise RobotModelError(f"gravity {quoted(list(gravity))} m/s^2 has a size over {MAX_GRAVITY:g} m/s^2 "
+                                  "(Earth's is 9.81); give it in m/s^2", key="gravity")
+        object.__setattr__(self, "gravity", gravity)
         positions = _finite_floats(self.locked_positions, "locked_positions [rad or m]", None, "locked_positions")
         if positions and len(positions) != len(self.locked_joints):
             raise RobotModelError(

@@ -7,25 +7,7 @@ from __future__ import annotations
 
 import argparse
 
-
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a positive number, got '{text}'")
-    return value
-
-
-def _port(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a port number, got '{text}'") from None
-    if not 0 < value < 65536:
-        raise argparse.ArgumentTypeError(f"expected a port in 1..65535, got {value}")
-    return value
+from ..arguments import port, positive_float
 
 
 def cmd_view(args: argparse.Namespace) -> int:
@@ -48,10 +30,10 @@ def cmd_export_html(args: argparse.Namespace) -> int:
 
 
 def _playback_options(p: argparse.ArgumentParser, fps: float) -> None:
-    p.add_argument("--speed", type=_positive_float, default=1.0,
+    p.add_argument("--speed", type=positive_float, default=1.0,
                    help="run seconds per wall-clock second (default 1: real time; 0.25 is slow motion)")
-    p.add_argument("--fps", type=_positive_float, default=fps, help=f"frames per wall-clock second (default {fps:g})")
-    p.add_argument("--deflection-scale", type=_positive_float, default=1.0, metavar="S",
+    p.add_argument("--fps", type=positive_float, default=fps, help=f"frames per wall-clock second (default {fps:g})")
+    p.add_argument("--deflection-scale", type=positive_float, default=1.0, metavar="S",
                    help="draw the motor needle at q + S (q_m - q) to make small joint deflections visible (default 1)")
 
 
@@ -62,7 +44,7 @@ def register(subparsers) -> None:
         description="Shows the arm at q(t), a green ghost at the reference q_d(t), and per joint a red motor "
                     "needle (q_m) against a dark link needle (q): their angle is the joint deflection.")
     p.add_argument("run_dir", help="a run folder written by 'fjdsc run'")
-    p.add_argument("--port", type=_port, help="HTTP port on 127.0.0.1 (default: first free from 7000)")
+    p.add_argument("--port", type=port, help="HTTP port on 127.0.0.1 (default: first free from 7000)")
     p.add_argument("--open", action="store_true", help="also open the URL in the default browser")
     _playback_options(p, fps=30.0)
     p.set_defaults(func=cmd_view)

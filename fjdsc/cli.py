@@ -215,6 +215,12 @@ def main(argv: list[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return EXIT_BROKEN_PIPE
+    except OSError as e:  # the machine said no: a full disk, a closed or unwritable output
+        if verbose:
+            traceback.print_exc()
+        where = f": {e.filename}" if getattr(e, "filename", None) else ""
+        print(f"fjdsc: error: cannot read or write{where}: {e.strerror or e}", file=sys.stderr)
+        return EXIT_USER_ERROR
     except Exception as e:  # noqa: BLE001 - the one place that turns every failure into one line
         from .errors import FjdscError
 

@@ -89,6 +89,7 @@ def build(exp: Experiment) -> Setup:
         })
 
     x0 = initial_state(cfg.initial_state, plant, reference, src)
+    _warn_initial_outside_limits(rigid, plant.split(x0)[0], exp)
 
     gains_cfg = cfg.controller.gains
     if isinstance(gains_cfg, SuggestedGains):
@@ -145,6 +146,15 @@ def _warn_outside_limits(rigid: RigidModel, reference: SinusoidReference, exp: E
             f"{exp.name}: reference: joint '{rigid.joint_names[j]}' moves over "
             f"[{low[j]:.4g}, {high[j]:.4g}], outside its URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]",
             FjdscWarning, stacklevel=3)
+
+
+def _warn_initial_outside_limits(rigid: RigidModel, q0: np.ndarray, exp: Experiment) -> None:
+    """Warn when the initial link position is outside a joint's URDF range."""
+    lower, upper = rigid.position_limits()
+    bounded = (upper > lower) & (upper - lower < 1e3)
+    for j in np.flatnonzero(bounded & ((q0 < lower - 1e-9) | (q0 > upper + 1e-9))):
+        warnings.warn(f"{exp.name}: initial_state: joint '{rigid.joint_names[j]}' starts at {q0[j]:.4g}, outside its "
+                      f"URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]", FjdscWarning, stacklevel=3)
 
 
 def initial_state(init: InitialStateSection | dict | None, plant: FlexibleJointPlant, reference: SinusoidReference,

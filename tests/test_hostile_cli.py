@@ -135,3 +135,21 @@ def test_broken_pipe_is_quiet(workdir):
     proc.wait(timeout=120)
     assert "Traceback" not in err and "BrokenPipe" not in err and err == "", err
     assert proc.returncode == 141
+
+
+@pytest.mark.parametrize("target", ["user_animation", "user_file", "run_data"])
+def test_export_html_never_writes_over_a_file_it_did_not_write(tmp_path, target, capsys):
+    """export-html refuses to replace a user's file or a run's own data; its own page it replaces."""
+    run = tmp_path / "run"
+    assert main(["run", "paper/baseline", "--out", str(run), "--duration", "0.05", "--no-plots", "-q"]) == 0
+    out = {"user_animation": run / "animation.html", "user_file": tmp_path / "mine.yaml",
+           "run_data": run / "timeseries.csv"}[target]
+    if not out.exists():
+        out.write_text("mine\n")
+    before = out.read_bytes()
+    args = ["export-html", str(run)] + ([] if target == "user_animation" else ["--out", str(out)])
+    assert main(args) == 2
+    assert "is not an animation fjdsc wrote" in capsys.readouterr().err and out.read_bytes() == before
+    out.unlink() if target != "run_data" else None
+    if target == "user_animation":
+        assert main(["export-html", str(run)]) == 0 and main(["export-html", str(run)]) == 0  # its own page: replaced

@@ -371,3 +371,29 @@ def test_malformed_set_assignments(text):
     with pytest.raises(ConfigError) as info:
         parse_assignment(text)
     assert str(info.value).startswith("--set") and "\n" not in str(info.value)
+
+
+def test_errors_name_the_file_of_the_layer_that_wrote_the_value(tmp_path):
+    """A bad value in the file a config extends is blamed on that file, not on the one that extends it."""
+    parent = _set(BASELINE, "controller.gains.Lambda2", -1.0)
+    (tmp_path / "parent.yaml").write_text(yaml.safe_dump(parent))
+    (tmp_path / "child.yaml").write_text("extends: parent.yaml\nname: child\n")
+    with pytest.raises(ConfigError) as info:
+        load_experiment(tmp_path / "child.yaml")
+    assert info.value.source == str(tmp_path / "parent.yaml") and info.value.key == "controller.gains.Lambda2"
+    (tmp_path / "child.yaml").write_text("extends: parent.yaml\nname: child\ncontroller: {gains: {Lambda2: 5.0}}\n")
+    assert load_experiment(tmp_path / "child.yaml").config.controller.gains.Lambda2 == 5.0  # the child's value wins
+
+
+def test_unicode_digits_are_not_numbers(tmp_path):
+    """Digits of other scripts (Arabic-Indic, full-width) are not read as numbers."""
+    for text in ("٦٠", "６０"):
+        _refused(tmp_path, _set(BASELINE, "controller.gains.Lambda1", text), "controller.gains.Lambda1")
+
+
+def test_duplicate_keys_are_refused(tmp_path):
+    """A key given twice in one mapping is refused (YAML would silently keep the last)."""
+    path = tmp_path / "dup.yaml"
+    path.write_text(yaml.safe_dump(BASELINE) + "simulation: {duration: 1.0}\n")
+    with pytest.raises(ConfigError, match="'simulation' is given twice"):
+        load_experiment(path)

@@ -9,7 +9,7 @@ error names the layer the faulty value came from: the file, or ``--set``.
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +41,7 @@ class Experiment:
         raw: the merged YAML as a dict (no ``extends``), URDF paths made absolute.
         robot: which arm.
         options: simulation options.
-        set_keys: dotted keys given by ``--set`` (errors about them name ``--set``).
+        origins: where each dotted key's value came from (a file, or ``--set``), for messages.
     """
 
     name: str
@@ -51,7 +51,7 @@ class Experiment:
     raw: dict
     robot: RobotSpec
     options: SimulationOptions
-    set_keys: tuple[str, ...] = ()
+    origins: dict[str, str] = field(default_factory=dict)
 
     @property
     def theta_hat0(self) -> ThetaHat0:
@@ -60,9 +60,7 @@ class Experiment:
 
     def source_of(self, key: str) -> str:
         """Where the value at dotted ``key`` came from: ``--set`` or the file."""
-        if any(key == k or key.startswith(k + ".") for k in self.set_keys):
-            return SET_SOURCE
-        return str(self.source) if self.source else "<config>"
+        return source_of(key, self.origins, str(self.source) if self.source else "<config>")
 
 
 def resolve_config_path(name_or_path: str | Path) -> Path:
@@ -102,13 +100,16 @@ def load_experiment(path: str | Path, overrides: dict | None = None) -> Experime
     overrides = overrides or {}
     if "extends" in overrides:
         raise ConfigError("is read from config files only; write it in a file", source=SET_SOURCE, key="extends")
-    data = _load_layers(path, chain=())
+    origins: dict[str, str] = {}
+    data = _load_layers(path, (), origins)
     merge_overrides(data, copy.deepcopy(overrides))
-    return parse_experiment(data, source=path, set_keys=tuple(_dotted_keys(overrides)))
+    _record(origins, overrides, SET_SOURCE)
+    return parse_experiment(data, source=path, origins=origins)
 
 
-def _load_layers(path: Path, chain: tuple[Path, ...]) -> dict:
-    """The file at ``path`` merged over what it ``extends``, URDF paths made absolute per file."""
+def _load_layers(path: Path, chain: tuple[Path, ...], origins: dict[str, str]) -> dict:
+    """The file at ``path`` merged over what it ``extends``, URDF paths made absolute per file; ``origins``
+    gets the file each dotted key's value came from."""
     src = str(path)
     resolved = path.resolve()
     if resolved in chain:
@@ -124,6 +125,7 @@ def _load_layers(path: Path, chain: tuple[Path, ...]) -> dict:
         robot["urdf"] = str(urdf if urdf.is_absolute() else (path.parent / urdf).resolve())
     parent = data.pop("extends", None)
     if parent is None:
+        _record(origins, data, src)
         return data
     if not isinstance(parent, str) or not parent:
         raise ConfigError(f"expected a config file (relative to this one) or a bundled name, got {quoted(parent)}",
@@ -134,9 +136,11 @@ def _load_layers(path: Path, chain: tuple[Path, ...]) -> dict:
             parent_path = resolve_config_path(parent)
         except ConfigError as e:
             raise ConfigError(f"{parent}: no such file next to this one, nor a bundled config", source=src, key="extends") from e
-    base = _load_layers(parent_path, chain + (resolved,))
+    base = _load_layers(parent_path, chain + (resolved,), origins)
     base.pop("name", None)  # a name belongs to its own file
+    origins.pop("name", None)
     merge_overrides(base, data)
+    _record(origins, data, src)
     return base
 
 
@@ -147,6 +151,14 @@ def merge_overrides(data: dict, overrides: dict) -> None:
             merge_overrides(data[key], value)
         else:
             data[key] = value
+
+
+def _record(origins: dict[str, str], layer: dict, source: str) -> None:
+    """Note that ``source`` wrote every value of ``layer`` (what it replaces below a key is forgotten)."""
+    for key in _dotted_keys(layer):
+        for below in [k for k in origins if k.startswith(key + ".")]:
+            del origins[below]
+        origins[key] = source
 
 
 def _dotted_keys(tree: dict, prefix: str = ""):
@@ -179,7 +191,7 @@ def parse_assignment(text: str) -> dict:
     return out
 
 
-def parse_experiment(data: dict, source: Path | None = None, set_keys: tuple[str, ...] = ()) -> Experiment:
+def parse_experiment(data: dict, source: Path | None = None, origins: dict[str, str] | None = None) -> Experiment:
     """Check an experiment given as a dict (the parsed YAML); see ``load_experiment``.
 
     Raises:
@@ -193,7 +205,7 @@ def parse_experiment(data: dict, source: Path | None = None, set_keys: tuple[str
     try:
         config = ExperimentConfig.model_validate(data)
     except ValidationError as e:
-        raise schema_error(e, src, set_keys) from None
+        raise schema_error(e, src, origins) from None
     robot = config.robot
     try:
         spec = RobotSpec(urdf=robot.urdf, name=robot.name, locked_joints=robot.locked_joints,
@@ -203,30 +215,33 @@ def parse_experiment(data: dict, source: Path | None = None, set_keys: tuple[str
         raise ConfigError(str(e), source=src, key="robot") from e
     if spec.urdf is not None and not Path(spec.urdf).is_file():
         key = "robot.urdf"
-        raise ConfigError(f"URDF file not found: {spec.urdf}", source=_source(key, src, set_keys), key=key)
+        raise ConfigError(f"URDF file not found: {spec.urdf}", source=source_of(key, origins, src), key=key)
     options = SimulationOptions(**config.simulation.model_dump())
     name = config.name or check_run_name(source.stem if source else "experiment", source=src)
     return Experiment(name=name, description=config.description, source=source, config=config, raw=data,
-                      robot=spec, options=options, set_keys=set_keys)
+                      robot=spec, options=options, origins=dict(origins or {}))
 
 
-def _source(key: str, src: str, set_keys: tuple[str, ...]) -> str:
-    """``--set`` for a value it gave; the file and ``--set`` for a section both wrote (a check across its keys)."""
-    if any(key == k or key.startswith(k + ".") for k in set_keys):
-        return SET_SOURCE
-    if any(k.startswith(key + ".") for k in set_keys) or (not key and set_keys):
-        return f"{src} with {SET_SOURCE}"
-    return src
+def source_of(key: str, origins: dict[str, str] | None, default: str) -> str:
+    """Where the value at dotted ``key`` came from: its own origin or its nearest ancestor's; for a section,
+    the origins of what it holds (``a.yaml with --set`` when several wrote it); else ``default``."""
+    origins = origins or {}
+    parts = key.split(".") if key else []
+    for i in range(len(parts), 0, -1):
+        if ".".join(parts[:i]) in origins:
+            return origins[".".join(parts[:i])]
+    inside = sorted({v for k, v in origins.items() if not key or k.startswith(key + ".")})
+    return " with ".join(inside) if inside else default
 
 
-def schema_error(error: ValidationError, src: str, set_keys: tuple[str, ...] = (),
+def schema_error(error: ValidationError, src: str, origins: dict[str, str] | None = None,
                  prefix: tuple[str, ...] = ()) -> ConfigError:
     """The first of pydantic's errors as one line: ``source: dotted.key: message``.
 
     Args:
         error: pydantic's error.
         src: the file the data came from.
-        set_keys: dotted keys given by ``--set``.
+        origins: where each dotted key's value came from (``Experiment.origins``).
         prefix: the keys above the validated model (``("controller", "gains")`` for a gains section).
     """
     first = error.errors(include_url=False)[0]
@@ -244,7 +259,7 @@ def schema_error(error: ValidationError, src: str, set_keys: tuple[str, ...] = (
         message = first["msg"]
     else:  # a pydantic check of its own (e.g. tuple length, string length)
         message = f"{first['msg'][:200]}, got {quoted(first.get('input'))}"
-    facts = dict(source=_source(key or "", src, set_keys), key=key, expected=ctx.get("expected"),
+    facts = dict(source=source_of(key or "", origins, src), key=key, expected=ctx.get("expected"),
                  got=ctx.get("got"))
     gain = gain_named_by(key)
     return GainError(message, gain=gain, **facts) if gain else ConfigError(message, **facts)

@@ -19,7 +19,7 @@ from pydantic_core import PydanticCustomError
 from ..errors import ConfigError, quoted
 
 #: A decimal number as YAML 1.1 may leave it a string (``1e-3``, ``2.0e4``); nothing else.
-_NUMBER_TEXT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
+_NUMBER_TEXT = re.compile(r"[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")  # ASCII digits only
 #: Most entries of a vector: more joints or base parameters than any arm has.
 MAX_ENTRIES = 10_000
 #: Longest string value (a path, a name).

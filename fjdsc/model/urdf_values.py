@@ -16,6 +16,7 @@ normalises it too, so the model is the same).
 from __future__ import annotations
 
 import math
+import re
 import warnings
 from pathlib import Path
 
@@ -47,6 +48,10 @@ _OPTIONAL_JOINT_NUMBERS = {
 _SHAPE_NUMBERS = {"box": (("size", 3),), "cylinder": (("radius", 1), ("length", 1)), "sphere": (("radius", 1),)}
 
 
+#: A number as a URDF writes it: ASCII digits, an optional point and exponent.
+_DECIMAL = re.compile(r"[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")
+
+
 def _numbers(path: Path, where: str, element, attribute: str, count: int, default: str | None) -> list[float]:
     """The ``count`` finite numbers of an attribute, or a one-line error naming the element."""
     text = element.get(attribute, default)
@@ -54,10 +59,10 @@ def _numbers(path: Path, where: str, element, attribute: str, count: int, defaul
         raise RobotModelError(f"{path}: {where}: <{element.tag}> has no '{attribute}', expected {count} number(s)",
                               path=str(path))
     parts = text.split()
-    try:
-        values = [float(p) for p in parts]
-    except ValueError:
-        values = []
+    # Pinocchio's URDF reader takes plain decimals only: " 6.07 " (one value with spaces) or "6_07"
+    # (Python's float reads both) would be read one way here and another way there.
+    plain = all(_DECIMAL.fullmatch(p) for p in parts) and (count > 1 or text == text.strip())
+    values = [float(p) for p in parts] if plain else []
     if len(values) != count or not all(math.isfinite(v) for v in values):
         raise RobotModelError(
             f"{path}: {where}: <{element.tag} {attribute}={quoted(text)}>, expected {count} finite number(s)",

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ViewerError
+from ..errors import RunFolderError, ViewerError
 from ..run_folder import record_files, write_file_atomic
 from .scene import ROOT, ArmScene, load_scene
 
@@ -34,10 +34,10 @@ def check_playback(speed: float, fps: float) -> None:
     Raises:
         ViewerError: either is not a positive finite number, or fps exceeds MAX_FPS.
     """
-    if not (np.isfinite(speed) and speed > 0):
-        raise ViewerError(f"speed must be a positive factor (1 = real time), got {speed}")
-    if not (np.isfinite(fps) and 0 < fps <= MAX_FPS):
-        raise ViewerError(f"fps must be in (0, {MAX_FPS:g}] frames per second, got {fps}")
+    if not (np.isfinite(speed) and 1e-3 <= speed <= 1e3):
+        raise ViewerError(f"speed must be a factor in [0.001, 1000] (1 = real time), got {speed}")
+    if not (np.isfinite(fps) and 0.1 <= fps <= MAX_FPS):
+        raise ViewerError(f"fps must be in [0.1, {MAX_FPS:g}] frames per second, got {fps}")
 
 
 def frame_times(scene: ArmScene, speed: float, fps: float) -> tuple[np.ndarray, np.ndarray]:
@@ -182,6 +182,29 @@ def html_document(scene: ArmScene, commands: list[bytes], speed: float) -> str:
     )
 
 
+#: The last line of every page export_html writes: an existing file that ends with it may be replaced.
+PAGE_SIGNATURE = "\n<!-- written by fjdsc export-html -->\n"
+
+
+def check_replaceable_page(out: Path) -> None:
+    """Refuse to write over a file fjdsc did not write (a user's file, or a run's own data).
+
+    Raises:
+        RunFolderError: ``out`` exists and is not a page of export-html.
+    """
+    if not out.exists():
+        return
+    try:
+        with out.open("rb") as f:
+            f.seek(max(0, out.stat().st_size - 200))
+            tail = f.read().decode("utf-8", "replace")
+    except OSError as e:
+        raise RunFolderError(f"{out}: cannot read the file in the way: {e.strerror or e}", path=str(out)) from e
+    if not tail.endswith(PAGE_SIGNATURE):
+        raise RunFolderError(f"{out} exists and is not an animation fjdsc wrote; give another --out or move it away",
+                             path=str(out))
+
+
 def export_html(
     run_dir: str | Path,
     output: str | Path | None = None,
@@ -210,10 +233,11 @@ def export_html(
     out = Path(output) if output is not None else Path(run_dir) / "animation.html"
     if out.is_dir():
         raise ViewerError(f"{out} is a folder; give a file name such as {out / 'animation.html'}")
+    check_replaceable_page(out)
     scene = load_scene(run_dir, deflection_scale=deflection_scale)
     commands = [pack(c) for c in scene.static_commands()]
     commands.append(pack(build_animation(scene, speed=speed, fps=fps)))
-    page = html_document(scene, commands, speed)
+    page = html_document(scene, commands, speed) + PAGE_SIGNATURE
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         write_file_atomic(out, page)

@@ -26,9 +26,10 @@ _EXPORTS: dict[str, str] = {
     "Controller": ".controllers.base",
     "Measurement": ".controllers.base",
     "ReferenceSample": ".controllers.base",
-    "AdaptiveDSC": ".controllers.dsc",
-    "DSCGains": ".controllers.dsc_gains",
-    "ThetaHat": ".controllers.dsc_gains",
+    "StateBlock": ".controllers.base",
+    "AdaptiveDSC": ".controllers",
+    "DSCGains": ".controllers",
+    "ThetaHat": ".controllers",
     "ConfigError": ".errors",
     "FjdscError": ".errors",
     "FjdscWarning": ".errors",
@@ -75,9 +76,8 @@ def __dir__() -> list[str]:
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
     from .config import build_gains, load_experiment
-    from .controllers.base import Controller, Measurement, ReferenceSample
-    from .controllers.dsc import AdaptiveDSC
-    from .controllers.dsc_gains import DSCGains, ThetaHat
+    from .controllers import AdaptiveDSC, DSCGains, ThetaHat
+    from .controllers.base import Controller, Measurement, ReferenceSample, StateBlock
     from .errors import ConfigError, FjdscError, FjdscWarning, GainError, MeasurementError, ReproduceError, RobotModelError, RunFolderError, SimulationError, ViewerError
     from .experiment import build, run
     from .model.base_parameters import BaseParameters, compute_base_parameters

@@ -10,10 +10,8 @@ import numpy as np
 
 from .config import Experiment, build_gains, vector_for_joints
 from .config.schema import InitialStateSection, SuggestedGains
-from .controllers.dsc import AdaptiveDSC
-from .controllers.dsc_gains import ThetaHat
+from .controllers import AdaptiveDSC, Controller, ThetaHat
 from .errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
-from .lyapunov import lyapunov_terms
 from .model.base_parameters import BaseParameters, compute_base_parameters
 from .model.rigid import RigidModel, load_robot
 from .plant import FlexibleJointPlant
@@ -31,7 +29,7 @@ class Setup:
         rigid: the rigid arm.
         base: its base parameters (β = the true θ1).
         plant: the flexible-joint arm with the true K, J.
-        controller: the adaptive DSC.
+        controller: the controller (``Controller``; today the adaptive DSC).
         reference: the desired trajectory.
         disturbance: the link-side torque, or None.
         x0: initial plant state (q, q̇, q_m, q̇_m).
@@ -43,7 +41,7 @@ class Setup:
     rigid: RigidModel
     base: BaseParameters
     plant: FlexibleJointPlant
-    controller: AdaptiveDSC
+    controller: Controller
     reference: SinusoidReference
     disturbance: SinusoidDisturbance | None
     x0: np.ndarray
@@ -194,12 +192,13 @@ def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
         setup.plant, setup.controller, setup.reference, setup.x0,
         setup.experiment.options, setup.disturbance, progress,
     )
-    result.lyapunov = lyapunov_terms(setup, result)
+    y = np.hstack([result.q, result.dq, result.q_m, result.dq_m])
+    result.diagnostics = setup.controller.diagnostics(setup.plant, setup.reference, result.t, y, result.controller_state)
     metrics = compute_metrics(result, setup.reference.amplitude_per_joint())
     metrics["experiment"] = setup.experiment.name
     metrics["base_parameter_count"] = setup.base.count
     metrics["nominal_theta"] = setup.nominal.stacked().tolist()
-    metrics["initial_theta_hat"] = setup.controller.theta_hat0.stacked().tolist()
+    metrics["initial_theta_hat"] = setup.controller.initial_estimates().tolist()
     limits = setup.rigid.effort_limits()  # NaN where the URDF states none
     stated = np.isfinite(limits)
     metrics["effort_limit"] = [float(v) if ok else None for v, ok in zip(limits, stated)]

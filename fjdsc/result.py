@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .controllers.base import StateBlock, block_slices
+
 
 @dataclass
 class SolverStats:
@@ -45,12 +47,15 @@ class Result:
         spring_torque: K (q_m − q) [N.m], shape (N, n).
         tau_ext: link-side disturbance torque [N.m], shape (N, n).
         controller_state: x_c, shape (N, s).
-        theta_hat: the controller's estimates (``Controller.estimates``; the DSC: θ̂1..θ̂4 stacked, shape (N, p + 3n)).
+        theta_hat: the controller's estimates (``Controller.estimates``: its estimate blocks stacked, shape (N, m)).
         peak_abs_torque: max |u| per joint over the output grid and every solver step [N.m].
         stats: integrator statistics.
         diverged: whether the run stopped early because it left its bounds.
         message: why it stopped, when it did.
-        lyapunov: V1, V2, V3 of eqs. (35)-(37) per sample, shape (N, 3), when computed.
+        estimate_blocks: the controller's estimate blocks (``Controller.estimate_blocks``), how
+            ``theta_hat`` is stacked.
+        diagnostic_names: names of the controller's diagnostic series (``Controller.diagnostic_names``).
+        diagnostics: those series per sample, shape (N, len(diagnostic_names)), when computed.
         sim_time_s: simulated time actually reached [s].
     """
 
@@ -71,7 +76,37 @@ class Result:
     stats: SolverStats
     diverged: bool = False
     message: str = ""
-    lyapunov: np.ndarray | None = field(default=None, repr=False)
+    estimate_blocks: tuple[StateBlock, ...] = ()
+    diagnostic_names: tuple[str, ...] = ()
+    diagnostics: np.ndarray | None = field(default=None, repr=False)
+
+    def estimate(self, name: str) -> np.ndarray:
+        """The estimate block ``name`` over the run, shape (N, size).
+
+        Raises:
+            KeyError: the controller has no estimate block of that name (the message lists them).
+        """
+        slices = self.estimate_slices
+        if name not in slices:
+            raise KeyError(f"no estimate block {name!r}; the run has: {', '.join(slices) or 'none'}")
+        return self.theta_hat[:, slices[name]]
+
+    @property
+    def estimate_slices(self) -> dict[str, slice]:
+        """Where each estimate block lies in a row of ``theta_hat``, by name."""
+        return block_slices(self.estimate_blocks)
+
+    def diagnostic(self, name: str) -> np.ndarray | None:
+        """The diagnostic series ``name`` over the run, shape (N,), or None when the run has none of that name."""
+        if self.diagnostics is None or name not in self.diagnostic_names:
+            return None
+        return self.diagnostics[:, self.diagnostic_names.index(name)]
+
+    @property
+    def lyapunov(self) -> np.ndarray | None:
+        """The DSC's V1, V2, V3 of eqs. (35)-(37) per sample, shape (N, 3), when the run has them."""
+        series = [self.diagnostic(name) for name in ("V1", "V2", "V3")]
+        return None if any(s is None for s in series) else np.column_stack(series)
 
     @property
     def n(self) -> int:

@@ -3,8 +3,10 @@
 ``timeseries.csv`` has a column ``t`` [s], then for each quantity and joint
 j = 1..n a column ``<quantity>_<j>``: ``q_d``, ``q``, ``dq``, ``q_m``, ``dq_m``
 [rad, rad/s], ``u``, ``spring_torque``, ``tau_ext`` [N.m], ``e`` = q − q_d
-[rad]; then ``theta_hat1_1..p``, ``theta_hat2_1..n``, ``theta_hat3_1..n``,
-``theta_hat4_1..n``; then ``V1``, ``V2``, ``V3`` (eqs. 35-37).
+[rad]; then the controller's estimate blocks by name, ``<block>_1..size``
+(``Controller.state_blocks``; the DSC: ``theta_hat1_1..p``, ``theta_hat2_1..n``,
+``theta_hat3_1..n``, ``theta_hat4_1..n``); then its diagnostics by name
+(``Controller.diagnostic_names``; the DSC: ``V1``, ``V2``, ``V3`` of eqs. 35-37).
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from .run_paths import shown
 JOINT_SERIES = ("q_d", "q", "dq", "q_m", "dq_m", "u", "e", "spring_torque", "tau_ext")
 
 
-def timeseries_columns(result: Result, p: int) -> tuple[list[str], np.ndarray]:
+def timeseries_columns(result: Result) -> tuple[list[str], np.ndarray]:
     """Column names and the table of a run's time series."""
     n = result.n
     values = {
@@ -37,15 +39,12 @@ def timeseries_columns(result: Result, p: int) -> tuple[list[str], np.ndarray]:
     for key in JOINT_SERIES:
         names += [f"{key}_{j + 1}" for j in range(n)]
         blocks.append(values[key])
-    sizes = (p, n, n, n)
-    start = 0
-    for block, size in enumerate(sizes, start=1):
-        names += [f"theta_hat{block}_{j + 1}" for j in range(size)]
-        blocks.append(result.theta_hat[:, start : start + size])
-        start += size
-    if result.lyapunov is not None:
-        names += ["V1", "V2", "V3"]
-        blocks.append(result.lyapunov)
+    for block in result.estimate_blocks:
+        names += [f"{block.name}_{j + 1}" for j in range(block.size)]
+        blocks.append(result.estimate(block.name))
+    if result.diagnostics is not None:
+        names += list(result.diagnostic_names)
+        blocks.append(result.diagnostics)
     return names, np.hstack(blocks)
 
 
@@ -96,7 +95,7 @@ def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict
     folder = out_dir
     try:
         tmp = folder.new_dir()
-        names, table = timeseries_columns(result, setup.base.count)
+        names, table = timeseries_columns(result)
         np.savetxt(tmp / "timeseries.csv", table, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
         (tmp / "metrics.json").write_text(json.dumps(_plain(metrics, finite=True), indent=2, allow_nan=False) + "\n",
                                           encoding="utf-8")

@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .controllers.dsc_gains import DSCGains
+from .controllers import DSCGains
 from .joint_model import joint_closed_loop, sinusoid_error_ratio
 from .checks import per_joint, positive_number
 from .errors import ConfigError

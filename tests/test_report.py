@@ -273,7 +273,9 @@ def _record(setup, name: str, error_of_t, duration: float = 3.0) -> RunRecord:
         theta_hat=np.zeros((len(t), p + 3 * n)),
         peak_abs_torque=np.zeros(n),
         stats=SolverStats("BDF"),
-        lyapunov=np.ones((len(t), 3)),
+        estimate_blocks=setup.controller.estimate_blocks(),
+        diagnostic_names=setup.controller.diagnostic_names,
+        diagnostics=np.ones((len(t), 3)),
     )
     metrics = compute_metrics(result, np.ones(n))
     return RunRecord(name, Path("synthetic.yaml"), setup, result, metrics)

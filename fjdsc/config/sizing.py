@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
-from ..controllers.dsc_gains import DSCGains
+from ..controllers import DSCGains
 from ..errors import ConfigError, GainError
 from ..schedule import Constant, Sinusoidal
 from .loading import gain_named_by, schema_error

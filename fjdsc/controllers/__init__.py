@@ -1,0 +1,34 @@
+"""Controllers of flexible-joint arms behind one interface (``Controller``).
+
+The public names: ``Controller`` and its data types (``base.py``), and the
+adaptive DSC of the paper (``AdaptiveDSC``, its gains ``DSCGains`` and
+estimates ``ThetaHat``). Code outside this package imports these names from
+here (or the interface from ``base``), never a controller's own modules
+(``tests/test_layers.py`` holds it). The names are imported on first use
+(PEP 562): the interface alone does not load Pinocchio.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import TYPE_CHECKING
+
+from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
+
+_LAZY = {"AdaptiveDSC": ".dsc", "DSCGains": ".dsc_gains", "ThetaHat": ".dsc_gains"}
+
+__all__ = ["AdaptiveDSC", "Controller", "DSCGains", "LawOutput", "Measurement", "ReferenceSample", "StateBlock",
+           "ThetaHat"]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(import_module(_LAZY[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .dsc import AdaptiveDSC
+    from .dsc_gains import DSCGains, ThetaHat

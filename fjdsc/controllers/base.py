@@ -18,12 +18,16 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from typing import NamedTuple
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from ..errors import MeasurementError, quoted
 from ..reference import Reference
+
+if TYPE_CHECKING:
+    from ..plant import FlexibleJointPlant
 
 
 class Measurement(NamedTuple):
@@ -48,6 +52,33 @@ class ReferenceSample(NamedTuple):
     q_d: np.ndarray
     dq_d: np.ndarray
     ddq_d: np.ndarray
+
+
+@dataclass(frozen=True)
+class StateBlock:
+    """A named block of a controller's internal state x_c, in the order the blocks are stacked.
+
+    Attributes:
+        name: the block's name, also the prefix of its ``timeseries.csv`` columns (``theta_hat2`` ->
+            ``theta_hat2_1..size``).
+        size: its number of entries.
+        unit: the unit of its entries (e.g. ``rad``), or a description where they differ.
+        estimate: whether it holds parameter estimates (written to the run files and metrics).
+    """
+
+    name: str
+    size: int
+    unit: str
+    estimate: bool = False
+
+
+def block_slices(blocks) -> dict[str, slice]:
+    """Where each of ``blocks`` (``StateBlock``s, stacked in order) lies in the stacked vector, by name."""
+    out, start = {}, 0
+    for b in blocks:
+        out[b.name] = slice(start, start + b.size)
+        start += b.size
+    return out
 
 
 class LawOutput(NamedTuple):
@@ -84,9 +115,50 @@ class Controller(ABC):
     def advance(self, x: np.ndarray, out: LawOutput, h: float) -> np.ndarray:
         """x_c after a sample period h [s] with the law's inputs held (sampled use)."""
 
+    def state_blocks(self) -> tuple[StateBlock, ...]:
+        """The named blocks of x_c, stacked in this order (default: one block ``x_c``, none when stateless)."""
+        return (StateBlock("x_c", self.state_size, "mixed"),) if self.state_size else ()
+
+    def block(self, x: np.ndarray, name: str) -> np.ndarray:
+        """The block ``name`` of internal states x (shape (..., s)), a view.
+
+        Raises:
+            KeyError: no block of that name (the message lists the controller's blocks).
+        """
+        slices = block_slices(self.state_blocks())
+        if name not in slices:
+            raise KeyError(f"{type(self).__name__} has no state block {name!r}; its blocks: {', '.join(slices) or 'none'}")
+        return x[..., slices[name]]
+
+    def estimate_blocks(self) -> tuple[StateBlock, ...]:
+        """The blocks of x_c that hold parameter estimates, in stacking order."""
+        return tuple(b for b in self.state_blocks() if b.estimate)
+
     def estimates(self, x: np.ndarray) -> np.ndarray:
-        """The parameter estimates held in internal states x (shape (..., s)); none by default."""
-        return x[..., :0]
+        """The parameter estimates held in internal states x (shape (..., s)), the estimate blocks stacked."""
+        parts = [self.block(x, b.name) for b in self.estimate_blocks()]
+        return np.concatenate(parts, axis=-1) if parts else x[..., :0]
+
+    def initial_estimates(self) -> np.ndarray:
+        """The estimates the controller starts from (empty when it estimates nothing)."""
+        return np.zeros(sum(b.size for b in self.estimate_blocks()))
+
+    # -- diagnostics: what a controller computes about its own run -----------------
+    #: names of the diagnostic series of ``diagnostics`` (e.g. the DSC's V1, V2, V3), in order
+    diagnostic_names: tuple[str, ...] = ()
+
+    def diagnostics(self, plant: "FlexibleJointPlant", reference: Reference, t: np.ndarray, y: np.ndarray,
+                    x: np.ndarray) -> np.ndarray | None:
+        """The controller's own diagnostic series along a run, shape (N, len(diagnostic_names)), or None.
+
+        Args:
+            plant: the true plant the run was simulated on.
+            reference: the run's desired trajectory.
+            t: sample times [s], shape (N,).
+            y: plant states (q, q̇, q_m, q̇_m) at those times, shape (N, 4n).
+            x: internal states x_c at those times, shape (N, s).
+        """
+        return None
 
     # -- sampled use: the user's own loop -------------------------------------
     def reset(self) -> None:

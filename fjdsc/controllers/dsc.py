@@ -18,7 +18,7 @@ from ..errors import ConfigError
 from ..model.base_parameters import BaseParameters
 from ..model.rigid import RigidModel
 from ..reference import Reference
-from .base import Controller, LawOutput, Measurement, ReferenceSample
+from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from .dsc_gains import DSCGains, ThetaHat
 from .dsc_law import NUMPY, ArrayOps, DSCSignals, GainValues, casadi_ops, dsc_law, schedule_value
 
@@ -163,9 +163,39 @@ class AdaptiveDSC(Controller):
         return x + self._advance_scale * out.dx
 
     # -- views of the state ------------------------------------------------------
+    def state_blocks(self) -> tuple[StateBlock, ...]:
+        """x_c = (α1, α2, θ̂1, θ̂2, θ̂3, θ̂4): the filters of eqs. (12), (21) and the estimates of eq. (38)."""
+        n, p = self.n, self.p
+        return (
+            StateBlock("alpha1", n, "rad"),
+            StateBlock("alpha2", n, "rad/s"),
+            StateBlock("theta_hat1", p, "base parameters (kg, kg.m, kg.m^2)", estimate=True),
+            StateBlock("theta_hat2", n, "rad/(N.m)", estimate=True),
+            StateBlock("theta_hat3", n, "N.m/rad", estimate=True),
+            StateBlock("theta_hat4", n, "kg.m^2", estimate=True),
+        )
+
     def estimates(self, x: np.ndarray) -> np.ndarray:
         """θ̂1..θ̂4 stacked, from internal states x (shape (..., s)): x_c after α1, α2."""
         return x[..., 2 * self.n :]
+
+    def initial_estimates(self) -> np.ndarray:
+        """θ̂1(0)..θ̂4(0) stacked."""
+        return self.theta_hat0.stacked()
+
+    # -- diagnostics: the Lyapunov function of eqs. (34)-(37) ---------------------------
+    diagnostic_names = ("V1", "V2", "V3")
+
+    def diagnostics(self, plant, reference, t: np.ndarray, y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """V1, V2, V3 of eqs. (35)-(37) at every sample, shape (N, 3) (``dsc_lyapunov``).
+
+        The true θ is (β of this controller's arm, diag(K⁻¹), diag(K), diag(J) of ``plant``).
+        """
+        from .dsc_lyapunov import lyapunov_terms
+
+        theta_true = np.concatenate([self.base.nominal, *plant.nominal_theta()])
+        ref = np.array([np.concatenate(reference.sample(ti)) for ti in t]).reshape(len(t), 3 * self.n)
+        return lyapunov_terms(self, plant, theta_true, np.asarray(t, dtype=float), y, x, ref)
 
     def theta_hat(self, x: np.ndarray | None = None) -> ThetaHat:
         """θ̂1..θ̂4 in state x (default: the state of the last ``step``)."""

@@ -173,14 +173,14 @@ def torque_start_all(records: Sequence[RunRecord]) -> Figure:
     return Figure("torque_start", "Start-up motor torque, all runs", caption, _png(fig))
 
 
+#: The DSC's estimate blocks (``AdaptiveDSC.state_blocks``) and their titles.
+_BLOCK_TITLES = (("theta_hat1", "θ1 (base inertial)"), ("theta_hat2", "θ2 = K⁻¹"),
+                 ("theta_hat3", "θ3 = K"), ("theta_hat4", "θ4 = J"))
+
+
 def _block_slices(run: RunRecord) -> list[tuple[str, slice]]:
-    p, n = run.setup.base.count, run.setup.rigid.n
-    return [
-        ("θ1 (base inertial)", slice(0, p)),
-        ("θ2 = K⁻¹", slice(p, p + n)),
-        ("θ3 = K", slice(p + n, p + 2 * n)),
-        ("θ4 = J", slice(p + 2 * n, p + 3 * n)),
-    ]
+    slices = run.result.estimate_slices
+    return [(title, slices[name]) for name, title in _BLOCK_TITLES]
 
 
 def theta_hat_figure(run: RunRecord) -> Figure:

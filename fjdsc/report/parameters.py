@@ -106,7 +106,8 @@ def parameter_table(records: Sequence[RunRecord]) -> tuple[Table, list[Paragraph
 
 
 def _block_size(record: RunRecord, block: int) -> int:
-    return record.setup.base.count if block == 1 else record.setup.rigid.n
+    sl = record.result.estimate_slices[f"theta_hat{block}"]
+    return sl.stop - sl.start
 
 
 def initial_table(records: Sequence[RunRecord]) -> tuple[Table, Paragraph] | None:
@@ -186,5 +187,6 @@ def estimate_progress(records: Sequence[RunRecord]) -> Table:
 
 
 def _block_slices(record: RunRecord) -> list[slice]:
-    p, n = record.setup.base.count, record.setup.rigid.n
-    return [slice(0, p), slice(p, p + n), slice(p + n, p + 2 * n), slice(p + 2 * n, p + 3 * n)]
+    """Where θ̂1..θ̂4 lie in the stacked estimates, from the DSC's named blocks."""
+    slices = record.result.estimate_slices
+    return [slices[f"theta_hat{b}"] for b in range(1, 5)]

@@ -40,8 +40,7 @@ def signals_section(records: Sequence[RunRecord]) -> Section:
 
 def block(record: RunRecord, b: int) -> slice:
     """Slice of block b (0: θ1, 1: θ2, 2: θ3, 3: θ4) in the stacked θ."""
-    p, n = record.setup.base.count, record.setup.rigid.n
-    return [slice(0, p), slice(p, p + n), slice(p + n, p + 2 * n), slice(p + 2 * n, p + 3 * n)][b]
+    return record.result.estimate_slices[f"theta_hat{b + 1}"]
 
 
 def observations(records: Sequence[RunRecord]) -> list[str]:

@@ -10,7 +10,7 @@ import numpy as np
 
 from .config import Experiment, build_gains, vector_for_joints
 from .config.schema import InitialStateSection, SuggestedGains
-from .controllers import AdaptiveDSC, Controller, ThetaHat
+from .controllers import AdaptiveDSC, Controller, ThetaHat, controller_class
 from .errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
 from .model.base_parameters import BaseParameters, compute_base_parameters
 from .model.rigid import RigidModel, load_robot
@@ -88,37 +88,57 @@ def build(exp: Experiment) -> Setup:
 
     x0 = initial_state(cfg.initial_state, plant, reference, src)
 
-    gains_cfg = cfg.controller.gains
+    nominal = ThetaHat(base.nominal, *plant.nominal_theta())
+    section = cfg.controller
+    if section.type in ("adaptive_dsc", "dsc_known"):
+        controller, gains_section = _dsc(exp, section, rigid, base, plant, reference, nominal)
+    else:  # a baseline: its gains from its rule, overridden by the section's keys
+        try:
+            controller = controller_class(section.type).for_arm(rigid, plant, reference, **section.gains.given())
+        except FjdscError as e:
+            key = getattr(e, "key", None) or "controller.gains"
+            raise ConfigError(str(e), source=src(key), key=key) from e
+        gains_section = controller.gains_used()
+    return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal, gains_section)
+
+
+def _dsc(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plant: FlexibleJointPlant,
+         reference: SinusoidReference, nominal: ThetaHat) -> tuple[Controller, dict]:
+    """The adaptive DSC (or ``dsc_known``: the truth held) and the gains section it used."""
+    src, n = exp.source_of, rigid.n
+    gains_cfg = section.gains
     if isinstance(gains_cfg, SuggestedGains):
         from .tuning import suggest_gains
 
         options = gains_cfg.options()
         bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
         sampled = exp.options.mode == "sampled"
-        suggestion = suggest_gains(rigid, K, J, reference, bandwidth, base=base,
+        suggestion = suggest_gains(rigid, plant.stiffness, plant.motor_inertia, reference, bandwidth, base=base,
                                    sample_rate=exp.options.sample_rate if sampled else None, **options)
         for note in suggestion.notes:
-            warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=2)
+            warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=3)
         gains_section = suggestion.gains
         gains = build_gains(gains_section, n, base.count, src("controller.gains"))
     else:
         gains_section = exp.raw["controller"]["gains"]
         gains = build_gains(gains_cfg, n, base.count, src("controller.gains"), source_of=src)
-    nominal = ThetaHat(base.nominal, *plant.nominal_theta())
-    est = cfg.controller.theta_hat0
-    if est.fraction is not None:
-        theta_hat0 = ThetaHat.fraction_of(nominal, est.fraction)
-    else:
-        key = "controller.theta_hat0"
-        theta_hat0 = ThetaHat(
-            _exact(est.theta1, base.count, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
-            *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
-        )
     try:
-        controller = AdaptiveDSC(rigid, base, gains, theta_hat0, reference)
+        if section.type == "dsc_known":
+            return controller_class("dsc_known")(rigid, base, gains, nominal, reference), gains_section
+        est = section.theta_hat0
+        if est.fraction is not None:
+            theta_hat0 = ThetaHat.fraction_of(nominal, est.fraction)
+        else:
+            key = "controller.theta_hat0"
+            theta_hat0 = ThetaHat(
+                _exact(est.theta1, base.count, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
+                *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
+            )
+        return AdaptiveDSC(rigid, base, gains, theta_hat0, reference), gains_section
+    except ConfigError:
+        raise
     except FjdscError as e:
         raise ConfigError(str(e), source=src("controller.gains"), key="controller.gains") from e
-    return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal, gains_section)
 
 
 def _load_arm(exp: Experiment) -> RigidModel:

@@ -66,7 +66,8 @@ def resolved_config(setup) -> dict:
     ctrl = dict(raw["controller"])
     ctrl["gains"] = setup.gains_section  # the values used, also when they were suggested
     ctrl.setdefault("type", "adaptive_dsc")
-    ctrl.setdefault("theta_hat0", {"fraction": 0.0})
+    if ctrl["type"] == "adaptive_dsc":
+        ctrl.setdefault("theta_hat0", {"fraction": 0.0})
     raw["controller"] = ctrl
     raw["simulation"] = {k: (float(v) if isinstance(v, (int, float)) else v) for k, v in asdict(setup.experiment.options).items()}
     return raw

@@ -35,13 +35,13 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("fjdsc.simulation", "fjdsc.engine", "fjdsc.result"),
     ("fjdsc.experiment", "fjdsc.config"),
     ("fjdsc.plots", "fjdsc.run_files", "fjdsc.report", "fjdsc.viewer", "fjdsc.tuning_commands",
-     "fjdsc.compare_commands", "fjdsc.compare"),
+     "fjdsc.compare_commands", "fjdsc.compare", "fjdsc.compare_figures"),
     ("fjdsc.cli",),
 )
 #: What code outside fjdsc/controllers/ may import from it: the package's public names and the interface.
 PUBLIC_CONTROLLER_MODULES = ("fjdsc.controllers", "fjdsc.controllers.base")
 PUBLIC_CONTROLLER_NAMES = {"AdaptiveDSC", "DSCGains", "ThetaHat", "Controller", "LawOutput", "Measurement",
-                           "ReferenceSample", "StateBlock"}
+                           "ReferenceSample", "StateBlock", "CONTROLLER_TYPES", "DEFAULT_TYPE", "controller_class"}
 
 
 def module_name(path: Path) -> str:

@@ -54,9 +54,9 @@ class Experiment:
     set_keys: tuple[str, ...] = ()
 
     @property
-    def theta_hat0(self) -> ThetaHat0:
-        """θ̂(0) as the file gives it (``fraction`` or theta1..theta4)."""
-        return self.config.controller.theta_hat0
+    def theta_hat0(self) -> ThetaHat0 | None:
+        """θ̂(0) as the file gives it (``fraction`` or theta1..theta4); None for a controller without one."""
+        return getattr(self.config.controller, "theta_hat0", None)
 
     def source_of(self, key: str) -> str:
         """Where the value at dotted ``key`` came from: ``--set`` or the file."""

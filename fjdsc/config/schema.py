@@ -214,11 +214,102 @@ class ThetaHat0(Section):
 
 
 class ControllerSection(Section):
-    """``controller``: the law, its gains and θ̂(0)."""
+    """``controller`` of type ``adaptive_dsc`` (the default): the law, its gains and θ̂(0)."""
 
     type: Literal["adaptive_dsc"] = "adaptive_dsc"
     gains: Gains
     theta_hat0: ThetaHat0 = ThetaHat0(fraction=0.0)
+
+
+class DSCKnownSection(Section):
+    """``controller`` of type ``dsc_known``: the DSC with the true θ and adaptation off (Γ = η = 0).
+
+    ``gains`` as for ``adaptive_dsc`` (Γ and η are replaced by 0); default: the suggested gains.
+    """
+
+    type: Literal["dsc_known"]
+    gains: Gains = SuggestedGains()
+
+
+class LinkGains(Section):
+    """Gains of a link-side error law: explicit Kp [1/s^2], Kd [1/s], or the rule's bandwidth [rad/s] and damping.
+
+    Left out, Kp = ω², Kd = 2 ζ ω per joint (ω = ``bandwidth``, default 10 rad/s; ζ = ``damping``, default 1).
+    """
+
+    bandwidth: PositiveNumber | None = None
+    damping: PositiveNumber | None = None
+    Kp: PositiveVector | None = None
+    Kd: PositiveVector | None = None
+
+    def given(self) -> dict[str, Any]:
+        """The keys that were set, as keyword arguments of the controller's ``for_arm``."""
+        return {k: v for k, v in self.model_dump().items() if v is not None}
+
+
+class CompositeGains(LinkGains):
+    """``singular_perturbation`` gains: those of the rigid law plus the fast damping Kv [N.m.s/rad].
+
+    Left out, Kv = 2 ζ_f √(K J) per joint (ζ_f = ``fast_damping``, default 0.7).
+    """
+
+    fast_damping: PositiveNumber | None = None
+    Kv: PositiveVector | None = None
+
+
+class ComputedTorqueSection(Section):
+    """``controller`` of type ``computed_torque_rigid``: the rigid-model computed torque."""
+
+    type: Literal["computed_torque_rigid"]
+    gains: LinkGains = LinkGains()
+
+
+class PDGravitySection(Section):
+    """``controller`` of type ``pd_gravity``: motor-side PD with gravity compensation (Tomei 1991).
+
+    Here Kp [N.m/rad] and Kd [N.m.s/rad] are motor-side torque gains; left out, they follow the
+    rule in ``fjdsc.controllers.pd_gravity``.
+    """
+
+    type: Literal["pd_gravity"]
+    gains: LinkGains = LinkGains()
+
+
+class SingularPerturbationSection(Section):
+    """``controller`` of type ``singular_perturbation``: Spong's composite control (1987)."""
+
+    type: Literal["singular_perturbation"]
+    gains: CompositeGains = CompositeGains()
+
+
+#: The section of each controller type (``fjdsc.controllers.registry`` holds the same names, a test checks).
+CONTROLLER_SECTIONS: dict[str, type[Section]] = {
+    "adaptive_dsc": ControllerSection,
+    "dsc_known": DSCKnownSection,
+    "computed_torque_rigid": ComputedTorqueSection,
+    "pd_gravity": PDGravitySection,
+    "singular_perturbation": SingularPerturbationSection,
+}
+
+
+class UnknownController(BaseModel):
+    """A ``controller`` whose type is none of the known ones: its error lists them."""
+
+    model_config = ConfigDict(extra="ignore", frozen=True)
+    type: Literal[tuple(CONTROLLER_SECTIONS)]  # type: ignore[valid-type]
+
+
+def _controller_form(value: Any) -> str:
+    kind = value.get("type", "adaptive_dsc") if isinstance(value, dict) else "adaptive_dsc"
+    return f"*{kind}" if isinstance(kind, str) and kind in CONTROLLER_SECTIONS else "*unknown"
+
+
+#: ``controller``: one section per type, chosen by ``type`` (default ``adaptive_dsc``).
+AnyController = Annotated[
+    Union[tuple(Annotated[section, Tag(f"*{name}")] for name, section in CONTROLLER_SECTIONS.items())
+          + (Annotated[UnknownController, Tag("*unknown")],)],  # type: ignore[valid-type]
+    Discriminator(_controller_form),
+]
 
 
 class SimulationSection(Section):
@@ -261,7 +352,7 @@ class ExperimentConfig(Section):
     initial_state: InitialStateSection | None = None
     reference: ReferenceSection
     disturbance: DisturbanceSection | None = None
-    controller: ControllerSection
+    controller: AnyController
     simulation: SimulationSection = SimulationSection()
 
 

@@ -2,7 +2,8 @@
 
 The public names: ``Controller`` and its data types (``base.py``), and the
 adaptive DSC of the paper (``AdaptiveDSC``, its gains ``DSCGains`` and
-estimates ``ThetaHat``). Code outside this package imports these names from
+estimates ``ThetaHat``), and the registry of controller types a config names
+(``CONTROLLER_TYPES``, ``controller_class``; the baselines are reached through it). Code outside this package imports these names from
 here (or the interface from ``base``), never a controller's own modules
 (``tests/test_layers.py`` holds it). The names are imported on first use
 (PEP 562): the interface alone does not load Pinocchio.
@@ -15,10 +16,11 @@ from typing import TYPE_CHECKING
 
 from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 
-_LAZY = {"AdaptiveDSC": ".dsc", "DSCGains": ".dsc_gains", "ThetaHat": ".dsc_gains"}
+_LAZY = {"AdaptiveDSC": ".dsc", "DSCGains": ".dsc_gains", "ThetaHat": ".dsc_gains",
+         "CONTROLLER_TYPES": ".registry", "DEFAULT_TYPE": ".registry", "controller_class": ".registry"}
 
-__all__ = ["AdaptiveDSC", "Controller", "DSCGains", "LawOutput", "Measurement", "ReferenceSample", "StateBlock",
-           "ThetaHat"]
+__all__ = ["AdaptiveDSC", "CONTROLLER_TYPES", "Controller", "DEFAULT_TYPE", "DSCGains", "LawOutput", "Measurement",
+           "ReferenceSample", "StateBlock", "ThetaHat", "controller_class"]
 
 
 def __getattr__(name: str):
@@ -32,3 +34,4 @@ def __getattr__(name: str):
 if TYPE_CHECKING:  # pragma: no cover
     from .dsc import AdaptiveDSC
     from .dsc_gains import DSCGains, ThetaHat
+    from .registry import CONTROLLER_TYPES, DEFAULT_TYPE, controller_class

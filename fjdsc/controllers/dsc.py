@@ -56,7 +56,7 @@ class AdaptiveDSC(Controller):
         self.base = base
         self.n = n = rigid.n
         self.p = p = base.count
-        gains.check(n, p)
+        self._check_gains(gains, n, p)
         self.gains = gains
         self.theta_hat0 = theta_hat0
         x0 = theta_hat0.stacked()
@@ -69,6 +69,10 @@ class AdaptiveDSC(Controller):
         self._advance_h: float | None = None
         self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
         super().__init__(reference)
+
+    def _check_gains(self, gains: DSCGains, n: int, p: int) -> None:
+        """Sizes and signs of the gains (``DSCGains.check``)."""
+        gains.check(n, p)
 
     # -- the law, numerically ------------------------------------------------------
     def _regressor(self, q: np.ndarray, dq: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:

@@ -1,0 +1,37 @@
+"""The controller types a config names in ``controller.type``, and where each one lives.
+
+``adaptive_dsc`` (the paper's law) is the default. Each type's class is imported
+on first use; its ``controller`` section is typed in ``fjdsc.config.schema``
+(``CONTROLLER_SECTIONS``, held equal to this table by a test).
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+
+from ..errors import ConfigError, quoted
+from .base import Controller
+
+#: type name -> (module under fjdsc.controllers, class), in the order they are listed
+CONTROLLER_TYPES: dict[str, tuple[str, str]] = {
+    "adaptive_dsc": ("dsc", "AdaptiveDSC"),
+    "dsc_known": ("dsc_known", "DSCKnown"),
+    "computed_torque_rigid": ("computed_torque_rigid", "ComputedTorqueRigid"),
+    "pd_gravity": ("pd_gravity", "PDGravity"),
+    "singular_perturbation": ("singular_perturbation", "SingularPerturbation"),
+}
+#: the type of a config that names none
+DEFAULT_TYPE = "adaptive_dsc"
+
+
+def controller_class(name: str) -> type[Controller]:
+    """The class of controller type ``name``.
+
+    Raises:
+        ConfigError: an unknown type, naming ``controller.type`` and listing the known ones.
+    """
+    if name not in CONTROLLER_TYPES:
+        raise ConfigError(f"unknown controller type {quoted(name)}; known types: {', '.join(CONTROLLER_TYPES)}",
+                          key="controller.type")
+    module, cls = CONTROLLER_TYPES[name]
+    return getattr(import_module(f".{module}", __package__), cls)

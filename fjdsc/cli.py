@@ -26,7 +26,8 @@ EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141
 
 #: Modules that add subcommands: each has ``register(subparsers)``.
-COMMAND_MODULES: tuple[str, ...] = ("fjdsc.viewer.commands", "fjdsc.report.commands", "fjdsc.tuning_commands")
+COMMAND_MODULES: tuple[str, ...] = ("fjdsc.viewer.commands", "fjdsc.report.commands", "fjdsc.tuning_commands",
+                                    "fjdsc.compare_commands")
 
 
 class UsageError(Exception):

@@ -1,0 +1,97 @@
+"""``fjdsc compare``: every controller on the same experiment, its folders, table and failures."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import fjdsc.compare as compare_module
+from fjdsc.compare import compare
+from fjdsc.config import load_experiment
+from fjdsc.errors import ConfigError
+
+KINDS = ["singular_perturbation", "computed_torque_rigid", "pd_gravity"]
+
+
+@pytest.fixture(scope="module")
+def outcome(tmp_path_factory):
+    """The paper's baseline for 0.5 s with three baselines (the rigid computed torque diverges at 0.4 s)."""
+    exp = load_experiment("paper/baseline", {"simulation": {"duration": 0.5}})
+    return compare(exp, KINDS, tmp_path_factory.mktemp("cmp") / "out")
+
+
+def test_one_run_folder_per_controller_from_the_same_initial_state(outcome):
+    """Each controller has its run folder; all start from the same state and follow the same reference."""
+    out, n = outcome.out_dir, outcome.results[KINDS[0]].n
+    first = [np.loadtxt(out / k / "timeseries.csv", delimiter=",", skiprows=1)[0] for k in KINDS]
+    for row in first[1:]:
+        np.testing.assert_array_equal(row[: 1 + 5 * n], first[0][: 1 + 5 * n])  # t, q_d, q, dq, q_m, dq_m at t = 0
+
+
+def test_table_holds_each_runs_metrics_and_marks_divergence(outcome):
+    """compare.json's figures are the run folders' metrics; the diverging law is marked, the others are ok."""
+    data = json.loads((outcome.out_dir / "compare.json").read_text())
+    rows = {r["controller"]: r for r in data["controllers"]}
+    assert list(rows) == KINDS
+    assert rows["computed_torque_rigid"]["status"] == "diverged" and rows["computed_torque_rigid"]["message"]
+    for kind in ("singular_perturbation", "pd_gravity"):
+        assert rows[kind]["status"] == "ok"
+    for kind in KINDS:
+        metrics = json.loads((outcome.out_dir / kind / "metrics.json").read_text())
+        for key in ("max_abs_error", "steady_max_abs_error", "rms_error", "max_abs_torque", "max_abs_deflection"):
+            assert rows[kind][key] == metrics[key], (kind, key)
+        assert rows[kind]["step_cpu_us"] > 0
+        u = outcome.results[kind].u
+        np.testing.assert_allclose(rows[kind]["rms_torque"], np.sqrt(np.mean(u**2, axis=0)))
+    md = (outcome.out_dir / "compare.md").read_text()
+    assert "| computed_torque_rigid | DIVERGED |" in md
+    worst = max(rows["pd_gravity"]["max_abs_error"])
+    assert f"| pd_gravity | ok | {worst:.3g} |" in md
+
+
+def test_a_figure_per_joint(outcome):
+    """figures/ holds one PNG per joint."""
+    names = sorted(p.name for p in (outcome.out_dir / "figures").glob("*.png"))
+    assert names == ["joint_1.png", "joint_2.png"]
+
+
+def test_a_failing_controller_is_a_row_and_the_others_still_run(tmp_path, monkeypatch):
+    """A controller whose run raises is a FAILED row with its message; the others are compared."""
+    real_run = compare_module.run
+
+    def run(setup, progress=None):
+        if type(setup.controller).__name__ == "PDGravity":
+            raise RuntimeError("planted failure")
+        return real_run(setup, progress)
+
+    monkeypatch.setattr(compare_module, "run", run)
+    exp = load_experiment("paper/baseline", {"simulation": {"duration": 0.1}})
+    got = compare(exp, ["pd_gravity", "singular_perturbation"], tmp_path / "out", plots=False)
+    rows = {r.controller: r for r in got.rows}
+    assert rows["pd_gravity"].status == "failed" and "planted failure" in rows["pd_gravity"].message
+    assert rows["singular_perturbation"].status == "ok"
+    assert "| pd_gravity | FAILED |" in (tmp_path / "out" / "compare.md").read_text()
+    assert (tmp_path / "out" / "singular_perturbation" / "metrics.json").is_file()
+
+
+def test_unknown_controller_is_refused_before_anything_is_written(tmp_path):
+    """An unknown type is a ConfigError listing the known ones, and no folder is made."""
+    exp = load_experiment("paper/baseline", {"simulation": {"duration": 0.1}})
+    with pytest.raises(ConfigError, match="known types: adaptive_dsc, dsc_known"):
+        compare(exp, ["pd_gravity", "pid"], tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_command_line(tmp_path):
+    """`fjdsc compare CONFIG --controllers a,b --out DIR` exits 0 and writes compare.md; a bad name exits 2."""
+    cmd = [sys.executable, "-m", "fjdsc.cli", "compare", "paper/baseline", "--controllers",
+           "dsc_known,singular_perturbation", "--duration", "0.2", "--no-plots", "--out", str(tmp_path / "c")]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "singular_perturbation" in done.stdout and (tmp_path / "c" / "compare.md").is_file()
+    bad = subprocess.run(cmd[:6] + ["pid"] + cmd[7:], capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and "controller.type" in bad.stderr and "pd_gravity" in bad.stderr

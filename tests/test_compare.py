@@ -95,3 +95,15 @@ def test_command_line(tmp_path):
     assert "singular_perturbation" in done.stdout and (tmp_path / "c" / "compare.md").is_file()
     bad = subprocess.run(cmd[:6] + ["pid"] + cmd[7:], capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and "controller.type" in bad.stderr and "pd_gravity" in bad.stderr
+
+
+def test_a_baseline_run_folder_reruns_and_plays(outcome, tmp_path):
+    """A baseline's run folder is a whole run: its config.yaml runs again to the same metrics, and it exports to HTML."""
+    from fjdsc.experiment import build, run
+    from fjdsc.viewer.html import export_html
+
+    folder = outcome.out_dir / "singular_perturbation"
+    again = run(build(load_experiment(folder / "config.yaml")))[1]
+    before = json.loads((folder / "metrics.json").read_text())
+    np.testing.assert_allclose(again["max_abs_error"], before["max_abs_error"], rtol=1e-9)
+    assert export_html(folder).is_file()

@@ -10,10 +10,8 @@ import numpy as np
 
 from .config import Experiment, build_gains, vector_for_joints
 from .config.schema import InitialStateSection, SuggestedGains
-from .controllers.dsc import AdaptiveDSC
-from .controllers.dsc_gains import ThetaHat
+from .controllers import AdaptiveDSC, Controller, ThetaHat, controller_class
 from .errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
-from .lyapunov import lyapunov_terms
 from .model.base_parameters import BaseParameters, compute_base_parameters
 from .model.rigid import RigidModel, load_robot
 from .plant import FlexibleJointPlant
@@ -31,7 +29,7 @@ class Setup:
         rigid: the rigid arm.
         base: its base parameters (β = the true θ1).
         plant: the flexible-joint arm with the true K, J.
-        controller: the adaptive DSC.
+        controller: the controller (``Controller``; today the adaptive DSC).
         reference: the desired trajectory.
         disturbance: the link-side torque, or None.
         x0: initial plant state (q, q̇, q_m, q̇_m).
@@ -43,7 +41,7 @@ class Setup:
     rigid: RigidModel
     base: BaseParameters
     plant: FlexibleJointPlant
-    controller: AdaptiveDSC
+    controller: Controller
     reference: SinusoidReference
     disturbance: SinusoidDisturbance | None
     x0: np.ndarray
@@ -91,37 +89,57 @@ def build(exp: Experiment) -> Setup:
     x0 = initial_state(cfg.initial_state, plant, reference, src)
     _warn_initial_outside_limits(rigid, plant.split(x0)[0], exp)
 
-    gains_cfg = cfg.controller.gains
+    nominal = ThetaHat(base.nominal, *plant.nominal_theta())
+    section = cfg.controller
+    if section.type in ("adaptive_dsc", "dsc_known"):
+        controller, gains_section = _dsc(exp, section, rigid, base, plant, reference, nominal)
+    else:  # a baseline: its gains from its rule, overridden by the section's keys
+        try:
+            controller = controller_class(section.type).for_arm(rigid, plant, reference, **section.gains.given())
+        except FjdscError as e:
+            key = getattr(e, "key", None) or "controller.gains"
+            raise ConfigError(str(e), source=src(key), key=key) from e
+        gains_section = controller.gains_used()
+    return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal, gains_section)
+
+
+def _dsc(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plant: FlexibleJointPlant,
+         reference: SinusoidReference, nominal: ThetaHat) -> tuple[Controller, dict]:
+    """The adaptive DSC (or ``dsc_known``: the truth held) and the gains section it used."""
+    src, n = exp.source_of, rigid.n
+    gains_cfg = section.gains
     if isinstance(gains_cfg, SuggestedGains):
         from .tuning import suggest_gains
 
         options = gains_cfg.options()
         bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
         sampled = exp.options.mode == "sampled"
-        suggestion = suggest_gains(rigid, K, J, reference, bandwidth, base=base,
+        suggestion = suggest_gains(rigid, plant.stiffness, plant.motor_inertia, reference, bandwidth, base=base,
                                    sample_rate=exp.options.sample_rate if sampled else None, **options)
         for note in suggestion.notes:
-            warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=2)
+            warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=3)
         gains_section = suggestion.gains
         gains = build_gains(gains_section, n, base.count, src("controller.gains"))
     else:
         gains_section = exp.raw["controller"]["gains"]
         gains = build_gains(gains_cfg, n, base.count, src("controller.gains"), source_of=src)
-    nominal = ThetaHat(base.nominal, *plant.nominal_theta())
-    est = cfg.controller.theta_hat0
-    if est.fraction is not None:
-        theta_hat0 = ThetaHat.fraction_of(nominal, est.fraction)
-    else:
-        key = "controller.theta_hat0"
-        theta_hat0 = ThetaHat(
-            _exact(est.theta1, base.count, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
-            *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
-        )
     try:
-        controller = AdaptiveDSC(rigid, base, gains, theta_hat0, reference)
+        if section.type == "dsc_known":
+            return controller_class("dsc_known")(rigid, base, gains, nominal, reference), gains_section
+        est = section.theta_hat0
+        if est.fraction is not None:
+            theta_hat0 = ThetaHat.fraction_of(nominal, est.fraction)
+        else:
+            key = "controller.theta_hat0"
+            theta_hat0 = ThetaHat(
+                _exact(est.theta1, base.count, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
+                *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
+            )
+        return AdaptiveDSC(rigid, base, gains, theta_hat0, reference), gains_section
+    except ConfigError:
+        raise
     except FjdscError as e:
         raise ConfigError(str(e), source=src("controller.gains"), key="controller.gains") from e
-    return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal, gains_section)
 
 
 def _load_arm(exp: Experiment) -> RigidModel:
@@ -204,12 +222,13 @@ def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
         setup.plant, setup.controller, setup.reference, setup.x0,
         setup.experiment.options, setup.disturbance, progress,
     )
-    result.lyapunov = lyapunov_terms(setup, result)
+    y = np.hstack([result.q, result.dq, result.q_m, result.dq_m])
+    result.diagnostics = setup.controller.diagnostics(setup.plant, setup.reference, result.t, y, result.controller_state)
     metrics = compute_metrics(result, setup.reference.amplitude_per_joint())
     metrics["experiment"] = setup.experiment.name
     metrics["base_parameter_count"] = setup.base.count
     metrics["nominal_theta"] = setup.nominal.stacked().tolist()
-    metrics["initial_theta_hat"] = setup.controller.theta_hat0.stacked().tolist()
+    metrics["initial_theta_hat"] = setup.controller.initial_estimates().tolist()
     limits = setup.rigid.effort_limits()  # NaN where the URDF states none
     stated = np.isfinite(limits)
     metrics["effort_limit"] = [float(v) if ok else None for v, ok in zip(limits, stated)]

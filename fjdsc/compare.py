@@ -76,7 +76,7 @@ def experiment_for(exp: Experiment, kind: str) -> Experiment:
     if raw.get("controller", {}).get("type", DEFAULT_TYPE) != kind:
         raw["controller"] = {"type": kind}
     raw["name"] = f"{exp.name}_{kind}"
-    return parse_experiment(raw, exp.source, exp.set_keys)
+    return parse_experiment(raw, exp.source, exp.origins)
 
 
 def step_cost(setup: Setup, result: Result, samples: int = STEP_SAMPLES) -> float | None:

@@ -25,7 +25,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "fjdsc"
 
-SHARED = ("errors", "checks", "reference", "schedule", "native", "progress", "resources", "run_paths",
+SHARED = ("errors", "checks", "arguments", "reference", "schedule", "native", "progress", "resources", "run_paths",
           "run_folder", "joint_model")
 LAYERS: tuple[tuple[str, ...], ...] = (
     tuple(f"fjdsc.{m}" for m in SHARED),

@@ -397,3 +397,11 @@ def test_duplicate_keys_are_refused(tmp_path):
     path.write_text(yaml.safe_dump(BASELINE) + "simulation: {duration: 1.0}\n")
     with pytest.raises(ConfigError, match="'simulation' is given twice"):
         load_experiment(path)
+
+
+@pytest.mark.parametrize("key", ["controller.gains.Lambda1", "joints.stiffness", "initial_state.q",
+                                 "controller.theta_hat0.fraction", "controller.gains.tau1", "joints.motor_inertia"])
+def test_numbers_beyond_any_physical_size_are_refused(tmp_path, key):
+    """A finite number over 1e100 (1e300 gains, stiffness, times) is refused, not run into a divergence at t = 0."""
+    err = _refused(tmp_path, _set(BASELINE, key, 1e300), key)
+    assert "magnitude at most 1e+100" in str(err)

@@ -22,6 +22,9 @@ from ..errors import ConfigError, quoted
 _NUMBER_TEXT = re.compile(r"[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")  # ASCII digits only
 #: Most entries of a vector: more joints or base parameters than any arm has.
 MAX_ENTRIES = 10_000
+#: Largest magnitude of a config number: no gain, stiffness, inertia or time in SI units comes near it,
+#: and beyond it products in the law overflow to inf (a run that "diverges" at t = 0).
+MAX_MAGNITUDE = 1e100
 #: Longest string value (a path, a name).
 MAX_TEXT = 4096
 
@@ -37,11 +40,13 @@ def number(value: Any, *, allow_inf: bool = False, expected: str = "a finite num
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise _fail(expected, value)
     if isinstance(value, int):
-        if abs(value) > 1e300:
+        if abs(value) > MAX_MAGNITUDE:
             raise _fail(expected, value)
         value = float(value)
     if math.isnan(value) or (math.isinf(value) and not allow_inf):
         raise _fail(expected, value)
+    if math.isfinite(value) and abs(value) > MAX_MAGNITUDE:
+        raise _fail(f"{expected} of magnitude at most {MAX_MAGNITUDE:g}", value)
     return value
 
 

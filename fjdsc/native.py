@@ -11,10 +11,12 @@ caller falls back (the numpy law, CasADi's virtual machine).
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import hashlib
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
 from pathlib import Path
@@ -71,6 +73,30 @@ class NativeFunction:
         return self._fn(*self._call_args)
 
 
+def _compile(cc: str, args: list[str], timeout: float = 600.0) -> None:
+    """Run the compiler in a process group of its own, and end the whole group (the driver and its cc1)
+    if this process is interrupted or the build takes too long.
+
+    Raises:
+        NativeError: the compiler cannot be run, fails or times out.
+    """
+    try:
+        proc = subprocess.Popen([cc, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    except OSError as e:
+        raise NativeError(f"the C compiler {cc} cannot be run ({e.strerror or e})") from e
+    try:
+        proc.communicate(timeout=timeout)
+    except BaseException as e:  # Ctrl-C, SIGTERM, a timeout: leave no compiler running
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        if isinstance(e, subprocess.TimeoutExpired):
+            raise NativeError(f"the C compiler {cc} took over {timeout:g} s") from e
+        raise
+    if proc.returncode != 0:
+        raise NativeError(f"the C compiler {cc} failed (exit {proc.returncode})")
+
+
 def native(function, flags: tuple[str, ...] = ("-O2",)) -> NativeFunction:
     """``function`` (a CasADi Function) built as native code, from the cache when built before.
 
@@ -93,11 +119,7 @@ def native(function, flags: tuple[str, ...] = ("-O2",)) -> NativeFunction:
         with tempfile.TemporaryDirectory() as tmp:
             source, built = Path(tmp) / f"{name}.c", Path(tmp) / f"{name}.so"
             source.write_text(code)
-            try:
-                subprocess.run([cc, *flags, "-shared", "-fPIC", "-o", str(built), str(source)],
-                               check=True, capture_output=True, timeout=600)
-            except (subprocess.SubprocessError, OSError) as e:
-                raise NativeError(f"the C compiler {cc} failed ({type(e).__name__})") from e
+            _compile(cc, [*flags, "-shared", "-fPIC", "-o", str(built), str(source)])
             partial = library.with_suffix(f".{os.getpid()}.tmp")
             shutil.move(str(built), str(partial))
             partial.replace(library)  # atomic: a parallel build never sees half a library

@@ -36,12 +36,8 @@ def register(subparsers) -> None:
     p.set_defaults(func=_cmd_gains)
 
 
-#: The procedure's options that ``fjdsc gains`` takes as flags (``--error-budget`` is ``error_budget``).
-_OPTIONS = ("bandwidth", "ratio", "error_budget", "adaptation_time", "leakage_bias", "drift_fraction")
-
-
 def _cmd_gains(args) -> int:
-    from .config import load_experiment
+    from .config import SUGGEST_OPTIONS, load_experiment  # the procedure's options, each also a flag here
     from .config.schema import SuggestedGains
     from .experiment import DEFAULT_BANDWIDTH, build
     from .model.rigid import RobotSpec, load_robot
@@ -69,7 +65,7 @@ def _cmd_gains(args) -> int:
                              "or an experiment YAML that has them")
         K, J = (_cli_vector(name, v, n) for name, v in (("--stiffness", args.stiffness), ("--motor-inertia", args.motor_inertia)))
         reference = SinusoidReference(*(_cli_vector(f"--{k}", getattr(args, k), n) for k in ("amplitude", "frequency", "phase", "offset")))
-    options.update({k: getattr(args, k) for k in _OPTIONS if getattr(args, k) is not None})
+    options.update({k: getattr(args, k) for k in SUGGEST_OPTIONS if getattr(args, k) is not None})
     bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
     suggestion = suggest_gains(rigid, K, J, reference, bandwidth, sample_rate=sample_rate, base=base, **options)
     print(suggestion.to_yaml(rigid.joint_names), end="")

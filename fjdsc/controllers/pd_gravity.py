@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .stateless import DEFAULT_BANDWIDTH, DEFAULT_DAMPING, StatelessController, vector_gain
+from ..checks import per_joint
+from .stateless import DEFAULT_BANDWIDTH, DEFAULT_DAMPING, StatelessController, gain_vector
 
 
 class PDGravity(StatelessController):
@@ -36,8 +37,8 @@ class PDGravity(StatelessController):
 
     def __init__(self, rigid, stiffness, Kp, Kd, reference=None) -> None:
         n = rigid.n
-        self.stiffness = vector_gain(stiffness, n, "stiffness")
-        self.Kp, self.Kd = vector_gain(Kp, n, "Kp"), vector_gain(Kd, n, "Kd")
+        self.stiffness = per_joint(stiffness, n, "stiffness K", "N.m/rad", positive=True)
+        self.Kp, self.Kd = gain_vector(Kp, n, "Kp", "N.m/rad"), gain_vector(Kd, n, "Kd", "N.m.s/rad")
         super().__init__(rigid, reference)
 
     @classmethod

@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .stateless import StatelessController, link_gains, vector_gain
+from ..checks import per_joint
+from .stateless import StatelessController, gain_vector, link_gains
 
 #: Damping ratio ζ_f of the fast (spring) loop when none is given.
 DEFAULT_FAST_DAMPING = 0.7
@@ -42,9 +43,9 @@ class SingularPerturbation(StatelessController):
 
     def __init__(self, rigid, motor_inertia, Kp, Kd, Kv, reference=None) -> None:
         n = rigid.n
-        self.motor_inertia = vector_gain(motor_inertia, n, "motor_inertia")
+        self.motor_inertia = per_joint(motor_inertia, n, "motor inertia J", "kg.m^2", positive=True)
         self.Kp, self.Kd = link_gains(n, Kp=Kp, Kd=Kd)
-        self.Kv = vector_gain(Kv, n, "Kv")
+        self.Kv = gain_vector(Kv, n, "Kv", "N.m.s/rad")
         super().__init__(rigid, reference)
 
     @classmethod

@@ -16,7 +16,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..checks import per_joint
+from ..errors import ConfigError, GainError
 from ..model.rigid import RigidModel
 from ..reference import Reference
 from .base import Controller, LawOutput, Measurement, ReferenceSample
@@ -41,15 +42,16 @@ class StatelessSignals(NamedTuple):
     dx: Any
 
 
-def vector_gain(value, n: int, name: str) -> np.ndarray:
-    """A gain given as one number or one per joint, as a length-n vector; a ConfigError naming it otherwise."""
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
-    if arr.size == 1:
-        arr = np.full(n, float(arr[0]))
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-        raise ConfigError(f"gain {name} must be one positive number or {n} (one per joint), got {arr.tolist()}",
-                          key=f"controller.gains.{name}")
-    return arr
+def gain_vector(value, n: int, name: str, unit: str) -> np.ndarray:
+    """A gain given as one positive number or one per joint, as a length-n vector.
+
+    Raises:
+        GainError: naming the gain (key ``controller.gains.<name>``), what was expected and what came.
+    """
+    try:
+        return per_joint(value, n, f"gain {name}", unit, positive=True)
+    except ConfigError as e:
+        raise GainError(str(e), gain=name, expected=e.expected, got=e.got) from None
 
 
 def link_gains(n: int, bandwidth: float | None = None, damping: float | None = None,
@@ -57,7 +59,7 @@ def link_gains(n: int, bandwidth: float | None = None, damping: float | None = N
     """Kp [1/s^2], Kd [1/s] of ë + Kd ė + Kp e = 0: given, or Kp = ω², Kd = 2 ζ ω (critically damped at ζ = 1)."""
     w = DEFAULT_BANDWIDTH if bandwidth is None else bandwidth
     z = DEFAULT_DAMPING if damping is None else damping
-    return (vector_gain(w * w if Kp is None else Kp, n, "Kp"), vector_gain(2 * z * w if Kd is None else Kd, n, "Kd"))
+    return gain_vector(w * w if Kp is None else Kp, n, "Kp", "1/s^2"), gain_vector(2 * z * w if Kd is None else Kd, n, "Kd", "1/s")
 
 
 class StatelessController(Controller):

@@ -33,3 +33,11 @@ def port(text: str) -> int:
     if not 0 < value < 65536:
         raise argparse.ArgumentTypeError(f"expected a port in 1..65535, got {value}")
     return value
+
+
+def add_config_overrides(parser: argparse.ArgumentParser) -> None:
+    """Add ``--duration`` and ``--set KEY=VALUE`` (repeatable), read back by ``fjdsc.config.command_overrides``."""
+    parser.add_argument("--duration", type=positive_float, help="override simulation.duration [s]")
+    parser.add_argument("--set", action="append", metavar="KEY=VALUE",
+                        help="override one config value, e.g. --set controller.theta_hat0.fraction=0 (repeatable)")
+

@@ -20,7 +20,7 @@ import traceback
 import warnings
 from pathlib import Path
 
-from .arguments import finite_float, positive_float
+from .arguments import add_config_overrides, finite_float, positive_float
 from .errors import EXIT_DIVERGED, EXIT_USER_ERROR  # noqa: F401 (re-exported)
 
 EXIT_INTERRUPTED = 130
@@ -51,7 +51,7 @@ def _say(args: argparse.Namespace, message: str) -> None:
 def cmd_run(args: argparse.Namespace) -> int:
     from contextlib import ExitStack
 
-    from .config import load_experiment, merge_overrides, parse_assignment
+    from .config import command_overrides, load_experiment
     from .errors import ConfigError
     from .experiment import build, run
     from .progress import terminal_progress
@@ -59,11 +59,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .result import summary_line
     from .run_folder import check_folder, prepare_output
 
-    overrides: dict = {}
-    for assignment in args.set or ():
-        merge_overrides(overrides, parse_assignment(assignment))
-    if args.duration is not None:
-        merge_overrides(overrides, {"simulation": {"duration": args.duration}})
+    overrides = command_overrides(args.set, args.duration)
     # Check every config before running any, so a typo in the last one costs nothing.
     experiments = [load_experiment(config, overrides) for config in args.config]
     names = [exp.name for exp in experiments]
@@ -115,7 +111,7 @@ def cmd_params(args: argparse.Namespace) -> int:
     from .model.rigid import RobotSpec, load_robot
 
     if args.robot.endswith((".yaml", ".yml")):  # an experiment: its robot section
-        from .config import load_experiment
+        from .config import command_overrides, load_experiment
 
         spec = load_experiment(args.robot).robot
     else:
@@ -144,9 +140,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("config", nargs="+", help="YAML files, or bundled config names such as paper/baseline")
     p.add_argument("-o", "--out", help="output folder (default: runs/<experiment name>); with several configs, "
                    "the folder that holds one folder per experiment")
-    p.add_argument("--duration", type=positive_float, help="override simulation.duration [s]")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override one config value, e.g. --set controller.theta_hat0.fraction=0 (repeatable)")
+    add_config_overrides(p)
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--html", action="store_true", help="also write an offline HTML animation of the run")
     p.add_argument("--view", action="store_true", help="then play the run in a meshcat viewer")

@@ -1,27 +1,30 @@
 """Controllers side by side: the same arm, reference, disturbance and initial state for each.
 
-``compare(exp, kinds, out_dir)`` replaces the experiment's ``controller`` section
-by ``{type: <kind>}`` for each other controller type (each one's gains from its
-documented default rule; the experiment's own section is kept for its own
-type), runs each, and writes
+``compare(exp, kinds, out_dir)`` runs the experiment once per controller type
+(``kinds``, else the config's ``compare.controllers``, else every type). Each
+run's ``controller`` section is the experiment's own for its own type, the
+config's ``compare.<type>`` section when it gives one, else ``{type: <type>}``
+(the type's documented default gains). It writes
 
     DIR/<kind>/        one run folder per controller (``run_files.write_run``)
     DIR/compare.md     the table below, one row per controller
     DIR/compare.json   the same figures per joint, with each run's status
     DIR/figures/       per joint: tracking error and motor torque of every controller, one axis each
 
-The table gives max / steady (last second) / RMS |e| [rad], peak |u| and RMS u
+The tables give max / steady (last second) / RMS |e| [rad], peak |u| and RMS u
 [N.m], peak spring deflection |q_m − q| [rad] (each the largest over the
-joints), and the CPU time of one ``Controller.step`` [µs], measured in this
-process on the run's own samples. A controller that fails to build or run, or
-diverges, is a row marked so; the others are still compared.
+joints), and the cost of each law (``compare_cost``: graph operations, CPU time
+per law evaluation and per ``Controller.step``, CPU time of the run), measured
+in this process. A config error in any controller's section stops the
+comparison before anything runs, naming its key; a controller that fails to
+build for another reason, fails to run or diverges is a row marked so, and the
+others are still compared.
 """
 
 from __future__ import annotations
 
 import copy
 import json
-import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -30,16 +33,13 @@ import numpy as np
 from .config import Experiment
 from .config.loading import parse_experiment
 from .controllers import CONTROLLER_TYPES, DEFAULT_TYPE, controller_class
-from .errors import FjdscError, RunFolderError
+from .errors import ConfigError, FjdscError, RunFolderError
 from .experiment import Setup, build, run
+from .compare_cost import law_cost
 from .result import Result
 from .run_files import write_run
 from .run_folder import prepare_output, write_file_atomic, write_marker
 from .run_paths import shown
-
-#: Samples timed per controller for the CPU cost of ``Controller.step``.
-STEP_SAMPLES = 300
-
 
 @dataclass
 class CompareRow:
@@ -52,7 +52,12 @@ class CompareRow:
         max_abs_error, steady_max_abs_error, rms_error: |e| per joint [rad].
         max_abs_torque, rms_torque: |u| per joint [N.m].
         max_abs_deflection: |q_m − q| per joint [rad].
+        state_size: length of the controller's internal state x_c.
+        graph_ops: operations of the law's symbolic graph (``compare_cost``).
+        graph_eval_us: CPU time of one law evaluation in CasADi's virtual machine [µs].
+        law_cpu_us: CPU time of one ``Controller.law`` call (numpy, Pinocchio) [µs].
         step_cpu_us: CPU time of one ``Controller.step`` [µs].
+        run_cpu_s: CPU time of the whole closed-loop run [s].
         run_dir: the run folder (relative to the comparison's folder).
     """
 
@@ -65,51 +70,65 @@ class CompareRow:
     max_abs_torque: list = field(default_factory=list)
     rms_torque: list = field(default_factory=list)
     max_abs_deflection: list = field(default_factory=list)
+    state_size: int | None = None
+    graph_ops: int | None = None
+    graph_eval_us: float | None = None
+    law_cpu_us: float | None = None
     step_cpu_us: float | None = None
+    run_cpu_s: float | None = None
     run_dir: str | None = None
 
 
+def compared_kinds(exp: Experiment, kinds: list[str] | None = None) -> list[str]:
+    """The controller types to compare: ``kinds``, else the config's ``compare.controllers``, else every type."""
+    listed = exp.config.compare.controllers if exp.config.compare is not None else None
+    return list(kinds or listed or CONTROLLER_TYPES)
+
+
 def experiment_for(exp: Experiment, kind: str) -> Experiment:
-    """The experiment with controller ``kind``: its own section for its own type, else ``{type: kind}``."""
+    """The experiment with controller ``kind``.
+
+    Its section is the experiment's own ``controller`` for its own type, else ``compare.<kind>``
+    when the config gives one, else ``{type: kind}`` (the type's documented default gains).
+    Errors in a ``compare.<kind>`` section name that key and the layer that wrote it.
+    """
     controller_class(kind)  # an unknown type is refused here, listing the known ones
     raw = copy.deepcopy(exp.raw)
+    origins = dict(exp.origins)
     if raw.get("controller", {}).get("type", DEFAULT_TYPE) != kind:
-        raw["controller"] = {"type": kind}
+        given = (raw.get("compare") or {}).get(kind)
+        raw["controller"] = {**(given or {}), "type": kind}
+        prefix = f"compare.{kind}"
+        origins = {k: v for k, v in origins.items() if not k.startswith("controller")}
+        origins.update({"controller" + k[len(prefix):]: v for k, v in exp.origins.items()
+                        if k == prefix or k.startswith(prefix + ".")})
+    raw.pop("compare", None)  # each run is one controller's experiment
     raw["name"] = f"{exp.name}_{kind}"
-    return parse_experiment(raw, exp.source, exp.origins)
-
-
-def step_cost(setup: Setup, result: Result, samples: int = STEP_SAMPLES) -> float | None:
-    """CPU time of one ``Controller.step`` [s] on the run's first output samples (the first call, which may
-    compile the law, is not timed); None when the run has too few samples or step refuses them."""
-    ctrl = setup.controller
-    count = min(samples, len(result.t) - 1)
-    if count < 10:
-        return None
-    ctrl.reset()
     try:
-        rows = [(float(result.t[i]), result.q[i], result.dq[i], result.q_m[i], result.dq_m[i],
-                 setup.reference.sample(float(result.t[i]))) for i in range(count + 1)]
-        ctrl.step(*rows[0][:5], reference=rows[0][5])
-        start = time.process_time()
-        for t, q, dq, q_m, dq_m, ref in rows[1:]:
-            ctrl.step(t, q, dq, q_m, dq_m, reference=ref)
-        return (time.process_time() - start) / count
-    except FjdscError:
-        return None
-    finally:
-        ctrl.reset()
+        return parse_experiment(raw, exp.source, origins)
+    except ConfigError as e:
+        raise in_compare_section(e, exp, kind) from None
+
+
+def in_compare_section(error: ConfigError, exp: Experiment, kind: str) -> ConfigError:
+    """``error`` about ``controller.*`` re-keyed as ``compare.<kind>.*`` when that section came from ``compare``."""
+    own = exp.raw.get("controller", {}).get("type", DEFAULT_TYPE) == kind
+    key = error.key or ""
+    if own or not (key == "controller" or key.startswith("controller.")):
+        return error
+    return ConfigError(error.message, source=error.source, key=f"compare.{kind}" + key[len("controller"):],
+                       expected=error.expected, got=error.got)
 
 
 def _row(kind: str, setup: Setup, result: Result, metrics: dict, run_dir: str) -> CompareRow:
-    status = "diverged" if result.diverged else "ok"
-    cost = step_cost(setup, result)
+    cost = law_cost(setup, result)
     return CompareRow(
-        controller=kind, status=status, message=result.message if result.diverged else "",
+        controller=kind, status="diverged" if result.diverged else "ok", message=result.message if result.diverged else "",
         max_abs_error=metrics["max_abs_error"], steady_max_abs_error=metrics["steady_max_abs_error"],
         rms_error=metrics["rms_error"], max_abs_torque=metrics["max_abs_torque"],
         rms_torque=np.sqrt(np.mean(result.u**2, axis=0)).tolist(), max_abs_deflection=metrics["max_abs_deflection"],
-        step_cpu_us=None if cost is None else 1e6 * cost, run_dir=run_dir,
+        state_size=cost.state_size, graph_ops=cost.graph_ops, graph_eval_us=cost.graph_eval_us,
+        law_cpu_us=cost.law_cpu_us, step_cpu_us=cost.step_cpu_us, run_cpu_s=result.stats.cpu_time_s, run_dir=run_dir,
     )
 
 
@@ -130,21 +149,23 @@ def compare(exp: Experiment, kinds: list[str] | None = None, out_dir: str | Path
         ConfigError: an unknown controller type (before anything runs).
         RunFolderError: the output folder cannot be written.
     """
-    kinds = list(kinds or CONTROLLER_TYPES)
+    kinds = compared_kinds(exp, kinds)
     experiments = {kind: experiment_for(exp, kind) for kind in kinds}
     out_dir = Path(out_dir) if out_dir is not None else Path("runs") / f"compare_{exp.name}"
-    rows, results, setups = [], {}, {}
+    rows, results = [], {}
     with prepare_output(out_dir, kind="compare") as folder:
         tmp = folder.new_dir()
-        for kind, kexp in experiments.items():
+        setups = {kind: _built(kexp, exp, kind) for kind, kexp in experiments.items()}  # config errors before any run
+        for kind, setup in setups.items():
             if say:
-                say(f"{kind}: simulating {kexp.options.duration:g} s ...")
+                say(f"{kind}: simulating {exp.options.duration:g} s ...")
             try:
-                setup = build(kexp)
+                if isinstance(setup, Exception):
+                    raise setup
                 result, metrics = run(setup)
                 write_run(tmp / kind, setup, result, metrics, plots=False)
                 rows.append(_row(kind, setup, result, metrics, kind))
-                results[kind], setups[kind] = result, setup
+                results[kind] = result
             except RunFolderError:
                 raise
             except Exception as e:  # noqa: BLE001 - one controller's failure is its row, the others go on
@@ -158,6 +179,16 @@ def compare(exp: Experiment, kinds: list[str] | None = None, out_dir: str | Path
             write_marker(tmp / "figures", (p.name for p in (tmp / "figures").iterdir()), kind="figures")
         folder.commit()
     return CompareOutcome(out_dir, rows, results)
+
+
+def _built(kexp: Experiment, exp: Experiment, kind: str) -> Setup | Exception:
+    """The controller's setup; a config error is raised (naming its key), any other failure kept for its row."""
+    try:
+        return build(kexp)
+    except ConfigError as e:
+        raise in_compare_section(e, exp, kind) from None
+    except FjdscError as e:
+        return e
 
 
 def _finite(value):
@@ -178,37 +209,57 @@ def _worst(values: list) -> str:
 
 
 HEADERS = ("controller", "status", "max \\|e\\| [rad]", "steady max \\|e\\| [rad]", "RMS e [rad]", "peak \\|u\\| [N.m]",
-           "RMS u [N.m]", "peak \\|q_m − q\\| [rad]", "CPU / step [µs]")
+           "RMS u [N.m]", "peak \\|q_m − q\\| [rad]")
+COST_HEADERS = ("controller", "x_c size", "law graph ops", "law eval [µs]", "law numpy [µs]", "step [µs]",
+                "run CPU [s]")
+
+
+def _number(value, fmt: str = ".3g") -> str:
+    return "—" if value is None else format(value, fmt)
 
 
 def table_rows(rows: list[CompareRow]) -> list[tuple[str, ...]]:
-    """The cells of the comparison table: each figure the largest over the joints."""
+    """The cells of the tracking and effort table: each figure the largest over the joints."""
     out = []
     for r in rows:
         if r.status == "failed":
-            out.append((r.controller, "FAILED") + ("—",) * 7)
+            out.append((r.controller, "FAILED") + ("—",) * (len(HEADERS) - 2))
             continue
-        cost = "—" if r.step_cpu_us is None else f"{r.step_cpu_us:.3g}"
         out.append((r.controller, "DIVERGED" if r.status == "diverged" else "ok", _worst(r.max_abs_error),
                     _worst(r.steady_max_abs_error), _worst(r.rms_error), _worst(r.max_abs_torque),
-                    _worst(r.rms_torque), _worst(r.max_abs_deflection), cost))
+                    _worst(r.rms_torque), _worst(r.max_abs_deflection)))
     return out
 
 
+def cost_rows(rows: list[CompareRow]) -> list[tuple[str, ...]]:
+    """The cells of the cost table (``compare_cost``): per law evaluation, per step and per run."""
+    return [(r.controller, _number(r.state_size, "d"), _number(r.graph_ops, "d"), _number(r.graph_eval_us),
+             _number(r.law_cpu_us), _number(r.step_cpu_us), _number(r.run_cpu_s)) for r in rows]
+
+
+def _table(headers: tuple[str, ...], cells: list[tuple[str, ...]]) -> list[str]:
+    return ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)] + ["| " + " | ".join(c) + " |" for c in cells]
+
+
 def markdown(exp: Experiment, rows: list[CompareRow]) -> str:
-    """compare.md: what was run, the table, and each divergence or failure in words."""
+    """compare.md: what was run, the two tables, and each divergence or failure in words."""
     opts = exp.options
     lines = [f"# Controllers compared on {exp.name}", "",
              f"Same arm, reference, disturbance and initial state; {opts.duration:g} s, {opts.mode} "
              f"({opts.engine}). Each figure is the largest over the joints (per joint in compare.json); "
-             "steady = the last second; CPU / step = one `Controller.step` in this process.", "",
-             "| " + " | ".join(HEADERS) + " |", "|" + "---|" * len(HEADERS)]
-    lines += ["| " + " | ".join(cells) + " |" for cells in table_rows(rows)]
+             "steady = the last second.", ""]
+    lines += _table(HEADERS, table_rows(rows))
+    lines += ["", "Cost, measured in this process: the law's graph operations and one evaluation in CasADi's "
+              "virtual machine (the same evaluator for every law), one `Controller.law` call (numpy and Pinocchio), "
+              "one `Controller.step` call (the adaptive DSC's runs compiled C), and the CPU time of the whole run.", ""]
+    lines += _table(COST_HEADERS, cost_rows(rows))
     notes = [f"- {r.controller}: {r.status}: {r.message}" for r in rows if r.message]
     return "\n".join(lines + ([""] + notes if notes else [])) + "\n"
 
 
 def describe(outcome: CompareOutcome) -> str:
     """One line per controller for the terminal."""
-    return "\n".join(" ".join(f"{c:>12}" for c in cells) for cells in table_rows(outcome.rows)) + \
-        f"\n-> {shown(outcome.out_dir)}"
+    cost = {r.controller: r for r in outcome.rows}
+    lines = [" ".join(f"{c:>12}" for c in cells) + f"  step {_number(cost[cells[0]].step_cpu_us)} µs"
+             for cells in table_rows(outcome.rows)]
+    return "\n".join(lines) + f"\n-> {shown(outcome.out_dir)}"

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from .arguments import add_config_overrides
+
 
 def register(subparsers) -> None:
     """Add ``fjdsc compare CONFIG [--controllers a,b,...] [--out DIR]``."""
@@ -14,18 +16,17 @@ def register(subparsers) -> None:
     p.add_argument("config", help="an experiment YAML or bundled config name (paper/baseline)")
     p.add_argument("--controllers", help="comma-separated controller types (default: all)")
     p.add_argument("--out", help="output folder (default runs/compare_<name>)")
-    p.add_argument("--duration", type=float, help="override simulation.duration [s]")
+    add_config_overrides(p)
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.set_defaults(func=_cmd_compare)
 
 
 def _cmd_compare(args) -> int:
     from .compare import compare, describe
-    from .config import load_experiment
+    from .config import command_overrides, load_experiment
     from .errors import ConfigError
 
-    overrides = {"simulation": {"duration": args.duration}} if args.duration is not None else None
-    exp = load_experiment(args.config, overrides)
+    exp = load_experiment(args.config, command_overrides(args.set, args.duration))
     kinds = None
     if args.controllers is not None:
         kinds = [k.strip() for k in args.controllers.split(",") if k.strip()]

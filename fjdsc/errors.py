@@ -51,6 +51,7 @@ class ConfigError(FjdscError):
     """An experiment file with a wrong key, value, type or length.
 
     Attributes:
+        message: what is wrong, without the source and key in front.
         source: the file (or ``--set``) the value came from, or None.
         key: the dotted key, e.g. ``controller.gains.Lambda1``, or None.
         expected: what was expected, in words, or None.
@@ -61,6 +62,7 @@ class ConfigError(FjdscError):
                  expected: str | None = None, got: str | None = None):
         where = ": ".join(p for p in (source, key) if p)
         super().__init__(f"{where}: {message}" if where else message)
+        self.message = message
         self.source = source
         self.key = key
         self.expected = expected

@@ -98,7 +98,7 @@ def build(exp: Experiment) -> Setup:
             controller = controller_class(section.type).for_arm(rigid, plant, reference, **section.gains.given())
         except FjdscError as e:
             key = getattr(e, "key", None) or "controller.gains"
-            raise ConfigError(str(e), source=src(key), key=key) from e
+            raise ConfigError(getattr(e, "message", str(e)), source=src(key), key=key) from e
         gains_section = controller.gains_used()
     return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal, gains_section)
 

@@ -13,7 +13,7 @@ sections), ``yaml_file`` (safe reading), ``loading`` (layers and errors),
 """
 
 from .loading import (
-    SET_SOURCE, Experiment, load_experiment, merge_overrides, parse_assignment, parse_experiment,
+    SET_SOURCE, Experiment, command_overrides, load_experiment, merge_overrides, parse_assignment, parse_experiment,
     resolve_config_path, schema_error,
 )
 from .schema import GAIN_NAMES, ExperimentConfig, SuggestOptions
@@ -24,6 +24,6 @@ SUGGEST_OPTIONS = tuple(SuggestOptions.model_fields)
 
 __all__ = [
     "GAIN_NAMES", "SET_SOURCE", "SUGGEST_OPTIONS", "Experiment", "ExperimentConfig", "build_gains", "gain_size",
-    "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment", "resolve_config_path",
+    "command_overrides", "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment", "resolve_config_path",
     "schema_error", "sized", "vector_for_joints",
 ]

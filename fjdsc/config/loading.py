@@ -20,7 +20,7 @@ from ..model.rigid import RobotSpec
 from ..resources import configs_dir
 from ..run_paths import check_run_name
 from ..simulation import SimulationOptions
-from .schema import GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
+from .schema import DEFAULT_CONTROLLER_TYPE, GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
 from .yaml_file import parse_yaml, read_yaml
 
 #: Longest chain of ``extends``.
@@ -102,8 +102,9 @@ def load_experiment(path: str | Path, overrides: dict | None = None) -> Experime
         raise ConfigError("is read from config files only; write it in a file", source=SET_SOURCE, key="extends")
     origins: dict[str, str] = {}
     data = _load_layers(path, (), origins)
+    replaced = changes_controller_type(data, overrides)
     merge_overrides(data, copy.deepcopy(overrides))
-    _record(origins, overrides, SET_SOURCE)
+    _record(origins, overrides, SET_SOURCE, replaced)
     return parse_experiment(data, source=path, origins=origins)
 
 
@@ -139,13 +140,20 @@ def _load_layers(path: Path, chain: tuple[Path, ...], origins: dict[str, str]) -
     base = _load_layers(parent_path, chain + (resolved,), origins)
     base.pop("name", None)  # a name belongs to its own file
     origins.pop("name", None)
+    replaced = changes_controller_type(base, data)
     merge_overrides(base, data)
-    _record(origins, data, src)
+    _record(origins, data, src, replaced)
     return base
 
 
 def merge_overrides(data: dict, overrides: dict) -> None:
-    """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing."""
+    """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing.
+
+    A ``controller`` section that names another ``type`` than the one below replaces that section
+    whole: one controller's keys mean nothing to another.
+    """
+    if changes_controller_type(data, overrides):
+        data["controller"] = {}
     for key, value in overrides.items():
         if isinstance(value, dict) and isinstance(data.get(key), dict):
             merge_overrides(data[key], value)
@@ -153,8 +161,30 @@ def merge_overrides(data: dict, overrides: dict) -> None:
             data[key] = value
 
 
-def _record(origins: dict[str, str], layer: dict, source: str) -> None:
-    """Note that ``source`` wrote every value of ``layer`` (what it replaces below a key is forgotten)."""
+def command_overrides(assignments: list[str] | None, duration: float | None = None) -> dict:
+    """The last layer a command gives: its ``--set KEY=VALUE`` assignments and ``--duration``, as one mapping."""
+    overrides: dict = {}
+    for assignment in assignments or ():
+        merge_overrides(overrides, parse_assignment(assignment))
+    if duration is not None:
+        merge_overrides(overrides, {"simulation": {"duration": duration}})
+    return overrides
+
+
+def changes_controller_type(data: dict, layer: dict) -> bool:
+    """Whether ``layer`` names a controller type other than the one ``data`` has (default ``adaptive_dsc``)."""
+    below, above = data.get("controller"), layer.get("controller")
+    if not (isinstance(below, dict) and isinstance(above, dict) and "type" in above):
+        return False
+    return above["type"] != below.get("type", DEFAULT_CONTROLLER_TYPE)
+
+
+def _record(origins: dict[str, str], layer: dict, source: str, replaced: bool = False) -> None:
+    """Note that ``source`` wrote every value of ``layer`` (what it replaces below a key is forgotten;
+    ``replaced``: the layer replaced the controller section whole)."""
+    if replaced:
+        for below in [k for k in origins if k == "controller" or k.startswith("controller.")]:
+            del origins[below]
     for key in _dotted_keys(layer):
         for below in [k for k in origins if k.startswith(key + ".")]:
             del origins[below]

@@ -12,7 +12,7 @@ from __future__ import annotations
 import difflib
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, create_model, model_validator
 from pydantic_core import PydanticCustomError
 
 from ..errors import quoted
@@ -26,6 +26,8 @@ GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2",
 MAX_OUTPUT_SAMPLES = 1e6
 #: Most control samples of a sampled run.
 MAX_CONTROL_SAMPLES = 1e9
+#: The controller type of a config that names none (``fjdsc.controllers.registry.DEFAULT_TYPE``, a test holds them equal).
+DEFAULT_CONTROLLER_TYPE = "adaptive_dsc"
 #: Most RK4 substeps of the plant in one sample period (the compiled sampled mode unrolls them in its graph).
 MAX_SUBSTEPS = 200
 
@@ -302,7 +304,7 @@ class UnknownController(BaseModel):
 
 
 def _controller_form(value: Any) -> str:
-    kind = value.get("type", "adaptive_dsc") if isinstance(value, dict) else "adaptive_dsc"
+    kind = value.get("type", DEFAULT_CONTROLLER_TYPE) if isinstance(value, dict) else DEFAULT_CONTROLLER_TYPE
     return f"*{kind}" if isinstance(kind, str) and kind in CONTROLLER_SECTIONS else "*unknown"
 
 
@@ -312,6 +314,25 @@ AnyController = Annotated[
           + (Annotated[UnknownController, Tag("*unknown")],)],  # type: ignore[valid-type]
     Discriminator(_controller_form),
 ]
+
+
+def _compare_entry(kind: str, section: type[Section]) -> type[Section]:
+    """``compare.<kind>``: the section of controller ``kind`` with ``type`` implied."""
+    return create_model(f"Compare_{kind}", __base__=section, __doc__=f"``compare.{kind}``: {section.__doc__}",
+                        type=(Literal[kind], kind))  # type: ignore[call-overload]
+
+
+#: ``compare.controllers``: a list of known controller types.
+ControllerList = Annotated[list[Literal[tuple(CONTROLLER_SECTIONS)]], Field(min_length=1)]  # type: ignore[valid-type]
+
+#: ``compare``: which controllers ``fjdsc compare`` runs, and each one's section (its gains), by type.
+CompareSection = create_model(
+    "CompareSection", __base__=Section,
+    __doc__="``compare``: ``controllers`` (default: every type) and, per type, its ``controller`` section without "
+            "``type`` (e.g. ``pd_gravity: {gains: {bandwidth: 5}}``); a type left out takes its documented default.",
+    controllers=(ControllerList | None, None),
+    **{kind: (_compare_entry(kind, section) | None, None) for kind, section in CONTROLLER_SECTIONS.items()},
+)
 
 
 class SimulationSection(Section):
@@ -364,6 +385,16 @@ class ExperimentConfig(Section):
     disturbance: DisturbanceSection | None = None
     controller: AnyController
     simulation: SimulationSection = SimulationSection()
+    compare: CompareSection | None = None  # type: ignore[valid-type]
+
+    @model_validator(mode="after")
+    def _one_section_per_type(self) -> "ExperimentConfig":
+        own = self.controller.type
+        if self.compare is not None and getattr(self.compare, own) is not None:
+            raise PydanticCustomError(
+                "fjdsc", "compare.{kind}: the controller section already configures {kind}; give its settings there, "
+                "not twice", {"kind": own})
+        return self
 
 
 

@@ -107,3 +107,86 @@ def test_a_baseline_run_folder_reruns_and_plays(outcome, tmp_path):
     before = json.loads((folder / "metrics.json").read_text())
     np.testing.assert_allclose(again["max_abs_error"], before["max_abs_error"], rtol=1e-9)
     assert export_html(folder).is_file()
+
+
+def _with_compare(tmp_path, compare_section: str, name: str = "cmp.yaml"):
+    path = tmp_path / name
+    path.write_text(f"extends: paper/baseline\nsimulation: {{duration: 0.2}}\ncompare:\n{compare_section}")
+    return load_experiment(path)
+
+
+def test_the_compare_section_sets_the_controllers_and_their_gains(tmp_path):
+    """compare.controllers is the default list; compare.<type> is that controller's section in its run."""
+    exp = _with_compare(tmp_path, "  controllers: [pd_gravity, singular_perturbation]\n"
+                                  "  pd_gravity: {gains: {Kp: 7.0, Kd: 3.0}}\n")
+    got = compare(exp, None, tmp_path / "out", plots=False)
+    assert [r.controller for r in got.rows] == ["pd_gravity", "singular_perturbation"]
+    used = json.loads((tmp_path / "out" / "pd_gravity" / "metrics.json").read_text())
+    config = (tmp_path / "out" / "pd_gravity" / "config.yaml").read_text()
+    assert "Kp" in config and "7.0" in config, config
+    assert used["experiment"] == f"{exp.name}_pd_gravity"
+    default = compare_module.experiment_for(load_experiment("paper/baseline"), "pd_gravity")
+    assert default.config.controller.gains.Kp is None  # without the section: the rule's gains
+
+
+@pytest.mark.parametrize("section, key", [
+    ("  pd_gravity: {gains: {Kpp: 1}}\n", "compare.pd_gravity.gains.Kpp"),
+    ("  pd_gravity: {gains: {Kp: -1}}\n", "compare.pd_gravity.gains.Kp"),
+    ("  controllers: [pid]\n", "compare.controllers"),
+    ("  controllers: []\n", "compare.controllers"),
+    ("  adaptive_dsc: {gains: {suggest: {}}}\n", "compare.adaptive_dsc"),
+    ("  lqr: {}\n", "compare.lqr"),
+])
+def test_a_bad_compare_section_is_refused_naming_the_key(tmp_path, section, key):
+    """Unknown keys and types, bad values, an empty list, and the experiment's own type given twice."""
+    with pytest.raises(ConfigError) as info:
+        _with_compare(tmp_path, section)
+    assert key in str(info.value), str(info.value)
+
+
+def test_a_gain_of_the_wrong_length_stops_the_comparison_before_any_run(tmp_path):
+    """Sizes are checked when the arm is known: the error names compare.<type>.gains.<gain>, nothing is written."""
+    exp = _with_compare(tmp_path, "  pd_gravity: {gains: {Kp: [1.0, 2.0, 3.0]}}\n")
+    with pytest.raises(ConfigError, match=r"compare\.pd_gravity\.gains\.Kp.*2 entries"):
+        compare(exp, ["singular_perturbation", "pd_gravity"], tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_layer_that_changes_the_controller_type_replaces_the_section(tmp_path):
+    """extends or --set with another controller.type start that section afresh (the DSC's keys are not kept)."""
+    path = tmp_path / "pd.yaml"
+    path.write_text("extends: paper/baseline\ncontroller: {type: pd_gravity, gains: {bandwidth: 4.0}}\n")
+    exp = load_experiment(path)
+    assert exp.config.controller.type == "pd_gravity" and exp.config.controller.gains.bandwidth == 4.0
+    assert not any(k.startswith("controller.theta_hat0") for k in exp.origins)
+    assert exp.source_of("controller.gains.bandwidth") == str(path)
+    by_set = load_experiment("paper/baseline", {"controller": {"type": "singular_perturbation"}})
+    assert by_set.config.controller.type == "singular_perturbation"
+    same = load_experiment("paper/baseline", {"controller": {"type": "adaptive_dsc", "theta_hat0": {"fraction": 0.5}}})
+    assert same.config.controller.gains.Lambda1 is not None  # the same type merges as before
+
+
+def test_cost_figures_are_measured_for_every_law(outcome):
+    """Each row has graph operations, a graph evaluation, a numpy law call and a step, all positive."""
+    for row in outcome.rows:
+        assert row.state_size == 0 and row.graph_ops > 0, row
+        assert row.graph_eval_us > 0 and row.law_cpu_us > 0 and row.step_cpu_us > 0 and row.run_cpu_s > 0
+    md = (outcome.out_dir / "compare.md").read_text()
+    assert "| controller | x_c size | law graph ops |" in md
+
+
+def test_the_law_graph_evaluates_the_law(outcome):
+    """law_graph gives the same u as Controller.law at a run's sample (so its operation count is the law's)."""
+    from fjdsc.compare_cost import law_graph
+    from fjdsc.controllers import Measurement, ReferenceSample
+    from fjdsc.experiment import build
+
+    exp = load_experiment("paper/baseline", {"controller": {"type": "singular_perturbation"}})
+    setup = build(exp)
+    result = outcome.results["singular_perturbation"]
+    i = 123
+    y = (result.q[i], result.dq[i], result.q_m[i], result.dq_m[i])
+    ref = setup.reference.sample(float(result.t[i]))
+    u, _ = law_graph(setup.controller, setup.plant)(float(result.t[i]), np.zeros(0), *y, *ref)
+    expected = setup.controller.law(float(result.t[i]), np.zeros(0), Measurement(*y), ReferenceSample(*ref)).u
+    np.testing.assert_allclose(np.asarray(u).ravel(), expected, rtol=1e-12, atol=1e-9)

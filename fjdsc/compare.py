@@ -208,8 +208,8 @@ def _worst(values: list) -> str:
     return f"{max(finite):.3g}" if finite else "—"
 
 
-HEADERS = ("controller", "status", "max \\|e\\| [rad]", "steady max \\|e\\| [rad]", "RMS e [rad]", "peak \\|u\\| [N.m]",
-           "RMS u [N.m]", "peak \\|q_m − q\\| [rad]")
+HEADERS = ("controller", "status", "max |e| [rad]", "steady max |e| [rad]", "RMS e [rad]", "peak |u| [N.m]",
+           "RMS u [N.m]", "peak |q_m − q| [rad]")
 COST_HEADERS = ("controller", "x_c size", "law graph ops", "law eval [µs]", "law numpy [µs]", "step [µs]",
                 "run CPU [s]")
 
@@ -237,8 +237,11 @@ def cost_rows(rows: list[CompareRow]) -> list[tuple[str, ...]]:
              _number(r.law_cpu_us), _number(r.step_cpu_us), _number(r.run_cpu_s)) for r in rows]
 
 
-def _table(headers: tuple[str, ...], cells: list[tuple[str, ...]]) -> list[str]:
-    return ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)] + ["| " + " | ".join(c) + " |" for c in cells]
+def markdown_table(headers: tuple[str, ...], cells: list[tuple[str, ...]]) -> list[str]:
+    """The lines of a Markdown table (``|`` in a cell escaped)."""
+    def line(row) -> str:
+        return "| " + " | ".join(str(c).replace("|", "\\|") for c in row) + " |"
+    return [line(headers), "|" + "---|" * len(headers)] + [line(c) for c in cells]
 
 
 def markdown(exp: Experiment, rows: list[CompareRow]) -> str:
@@ -248,11 +251,11 @@ def markdown(exp: Experiment, rows: list[CompareRow]) -> str:
              f"Same arm, reference, disturbance and initial state; {opts.duration:g} s, {opts.mode} "
              f"({opts.engine}). Each figure is the largest over the joints (per joint in compare.json); "
              "steady = the last second.", ""]
-    lines += _table(HEADERS, table_rows(rows))
+    lines += markdown_table(HEADERS, table_rows(rows))
     lines += ["", "Cost, measured in this process: the law's graph operations and one evaluation in CasADi's "
               "virtual machine (the same evaluator for every law), one `Controller.law` call (numpy and Pinocchio), "
               "one `Controller.step` call (the adaptive DSC's runs compiled C), and the CPU time of the whole run.", ""]
-    lines += _table(COST_HEADERS, cost_rows(rows))
+    lines += markdown_table(COST_HEADERS, cost_rows(rows))
     notes = [f"- {r.controller}: {r.status}: {r.message}" for r in rows if r.message]
     return "\n".join(lines + ([""] + notes if notes else [])) + "\n"
 

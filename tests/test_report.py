@@ -109,7 +109,8 @@ def test_claims_table_lists_every_claim_with_a_verdict(short_report):
     # Runs of 0.3 s cannot decide claims about the last second or the first full period.
     for key in ("fig2_small", "beginning_15", "insignificant", "fig5_weak"):
         assert by_key[key] == Verdict.CANNOT_BE_CHECKED.value
-    for key in ("nn_comparison", "faster", "easier_gains", "less_error"):
+    # ... nor compare controllers (tests/test_comparison_claims.py judges them on given rows).
+    for key in ("nn_error", "nn_time", "abstract_faster", "faster", "less_error", "easier_gains"):
         assert by_key[key] == Verdict.CANNOT_BE_CHECKED.value
 
 

@@ -247,26 +247,6 @@ def simpler(ev: Evidence) -> Outcome:
     )
 
 
-def reference_only(ev: Evidence) -> str:
-    """fjdsc's own baseline error and time, shown beside a comparison it cannot make."""
-    b = ev.runs.get(c.BASELINE)
-    if b is None:
-        return "fjdsc has no baseline run"
-    return (
-        "fjdsc (for reference only): baseline max |e|/A over the run "
-        f"{per_link_pct(np.asarray(b.metrics['max_abs_error_ratio']))}, "
-        f"wall time {b.metrics['wall_time_s']:.3g} s for {b.duration:g} s simulated"
-    )
-
-
-def walls(ev: Evidence) -> str:
-    """Every run's wall time, shown beside a computing-time claim it cannot judge."""
-    return "wall time per run (compiled closed loop on CVODES unless the config says otherwise): " + "; ".join(
-        f"{r.name}: {r.metrics['wall_time_s']:.3g} s (CPU {r.computing_time_s:.3g} s) for {r.duration:g} s"
-        for r in ev.runs.values()
-    )
-
-
 def cannot_with(text: Callable[[Evidence], str]) -> Evaluate:
     """An evaluation that is always "cannot be checked", showing ``text(evidence)`` as measured."""
     return lambda ev: Outcome(Verdict.CANNOT_BE_CHECKED, text(ev))

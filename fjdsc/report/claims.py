@@ -11,13 +11,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from . import checks
+from . import checks, comparison
 from .checks import Evaluate
 from .criteria import Evidence, NotCheckable, Outcome, Verdict
 
 _SMALL = "7.5 % of A_j (the paper's own 5 % with ±50 % tolerance on 'about')"
 _STEADY = "steady max |e_j| = max over the last 1 s, t ≥ T − 1 s (needs T ≥ 2 s)"
 _BEGIN = "beginning phase = the first period of q_d = sin(2πt), 0 ≤ t ≤ 1 s (needs T ≥ 1 s)"
+_NN_NOTE = (
+    "The NN method is fjdsc's rbf_nn_backstepping, written from the method of [14] (Li, Cui et al. 2016, in "
+    "Chinese) and Yoo, Park and Choi (IEEE TNN 2008), with the documented default centres, widths and learning "
+    "rates; it is not [14]'s own design, so the verdict speaks for that design. Figures: the comparison table "
+    "in the section on other controllers."
+)
 _START_CAUSE = (
     "the peak comes in the first 0.1 s, from the start itself: q̇_d(0) = 2π rad/s while q̇(0) = 0, and with "
     "θ̂(0) = 0 the first virtual control ᾱ1 = q + diag(u_r) θ̂2 (eq. 18) equals q, so the motor only follows the "
@@ -216,25 +222,49 @@ CLAIMS: tuple[Claim, ...] = (
         if_not="one of the runs keeps errors above the paper's level at its end.",
     ),
     Claim(
-        "nn_comparison",
+        "nn_error",
         "§4, after Figure 5",
         "In literature [14] ... based on NN; the maximum tracking errors of links are more than 20% of input "
-        "amplitude, and time-consumption is at least twice what this paper suggests",
-        "Needs the NN adaptive backstepping controller of [14] run on the same arm and machine; fjdsc does not "
-        "implement it ([14] is in Chinese and not reproduced here).",
-        checks.cannot_with(checks.reference_only),
+        "amplitude",
+        f"fjdsc's NN method ({comparison.NN}, defaults) on the baseline experiment: max over the run and the links "
+        f"of |e_j| / A_j > {comparison.NN_ERROR_LEVEL:.0%} (or the run diverges).",
+        comparison.nn_error,
+        note=_NN_NOTE,
+        if_not="the NN method tracks better than [14] reports; its error depends on its centres, widths and "
+               "learning rates (controller.network), set by the documented rule, not tuned.",
+    ),
+    Claim(
+        "nn_time",
+        "§4, after Figure 5",
+        "time-consumption is at least twice what this paper suggests",
+        f"CPU time of the baseline's closed-loop run, {comparison.NN} over {comparison.DSC}, same compiled engine "
+        f"and process: ≥ {comparison.NN_TIME_FACTOR:g}.",
+        comparison.nn_time,
+        note=_NN_NOTE + " The run's time includes the integrator's steps, which the loop's stiffness sets.",
+        if_not="compiled, the networks' extra arithmetic costs less than the paper's Simulink runs suggested.",
+    ),
+    Claim(
+        "abstract_faster",
+        "Abstract",
+        "The used method does not need the aid of Neural Network (NN); it is simpler and calculates faster than "
+        "the other adaptive methods",
+        f"Against fjdsc's other adaptive method ({comparison.NN}) on the baseline experiment: fewer operations in "
+        "the law's graph, a faster law evaluation (the same CasADi evaluator for both) and less CPU time for the run.",
+        comparison.simpler_faster,
+        note=_NN_NOTE,
+        if_not="one of the three costs is not lower for the DSC.",
     ),
     Claim(
         "less_error",
         "Conclusions, 1",
         "Less tracking error, better tracking performance and robustness against model uncertainties",
-        "'Less' and 'better' compare with other controllers on the same arm; fjdsc runs only this DSC.",
-        checks.cannot_with(
-            lambda ev: (
-                "the robustness part is judged in rows initial_arbitrary, fig3_decrease, "
-                "fig4_small, fig5_slight and insignificant"
-            )
-        ),
+        f"Against the other adaptive method ({comparison.NN}) on the baseline experiment: lower max, steady and RMS "
+        "|e_j| on every link, the DSC not diverging. The controllers given the true model are shown for scale "
+        "only; the robustness part is judged in rows initial_arbitrary, fig3_decrease, fig4_small, fig5_slight "
+        "and insignificant.",
+        comparison.less_error,
+        note=_NN_NOTE,
+        if_not="the NN method tracks at least as well on some link or figure.",
     ),
     Claim(
         "simpler",
@@ -243,7 +273,7 @@ CLAIMS: tuple[Claim, ...] = (
         "Counted on one evaluation of the control law: exactly one regressor evaluation Y(q, q̇, v1, a1) (a call of "
         "a RigidModel method named regressor*) and no "
         "call of D(q), C(q, q̇), G(q), forward or inverse dynamics; α̇1, α̇2 come from the filters (eqs. 12, 21). "
-        "The verdict covers this structure; 'simpler' than other methods is a comparison fjdsc cannot make.",
+        "The comparison with the other adaptive method is row abstract_faster.",
         checks.simpler,
         if_not="the law calls the rigid model more than once per evaluation.",
     ),
@@ -251,9 +281,10 @@ CLAIMS: tuple[Claim, ...] = (
         "faster",
         "Conclusions, 3",
         "Shorter computation time to respond",
-        "'Shorter' compares with other methods (the NN method of [14]) on the same machine; fjdsc runs only this "
-        "DSC, as a compiled closed loop on a stiff integrator (CVODES) rather than in Simulink.",
-        checks.cannot_with(checks.walls),
+        f"As row abstract_faster's cost part: a faster law evaluation and less CPU time per run than {comparison.NN}.",
+        comparison.faster,
+        note=_NN_NOTE,
+        if_not="the NN method's law or run costs no more than the DSC's.",
     ),
     Claim(
         "easier_gains",

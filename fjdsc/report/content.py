@@ -11,6 +11,7 @@ import numpy as np
 from . import criteria as c
 from . import figures
 from .claims import ClaimResult
+from .comparison import Comparison, comparison_section
 from .criteria import ConvergenceCheck, Verdict, per_link
 from .document import BulletList, Document, Paragraph, Section, Table
 from .parameters import initial_table, parameter_table
@@ -20,7 +21,7 @@ from .render import css_class
 from .signals import signals_section
 
 #: Section keys, in order (tests check that each is present).
-SECTION_KEYS = ("summary", "runs", "figures", "signals", "claims", "parameters", "reproducibility")
+SECTION_KEYS = ("summary", "runs", "figures", "signals", "controllers", "claims", "parameters", "reproducibility")
 #: Figure keys the paper's figures get.
 PAPER_FIGURES = ("fig2", "fig3", "fig4", "fig5")
 #: The paper's title, as its text gives it.
@@ -43,6 +44,7 @@ class ReportInputs:
     Attributes:
         records: the finished runs, in the paper's order.
         claims: the claims' verdicts.
+        comparison: every controller on the baseline experiment, or None.
         command: the command line that made the report.
         versions: package versions.
         source: the git state of fjdsc.
@@ -53,6 +55,7 @@ class ReportInputs:
 
     records: Sequence[RunRecord]
     claims: Sequence[ClaimResult]
+    comparison: Comparison | None
     command: str
     versions: dict[str, str]
     source: SourceState
@@ -69,6 +72,7 @@ def build_document(inp: ReportInputs) -> Document:
         _runs(inp),
         _paper_figures(inp),
         signals_section(inp.records),
+        comparison_section(inp.comparison, _report_dir(inp)),
         _claims(inp),
         _parameters(inp),
         _reproducibility(inp),

@@ -10,10 +10,14 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import Enum
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .records import RunRecord, window_max_abs
+
+if TYPE_CHECKING:
+    from .comparison import Comparison
 
 #: The paper's "about 5 %" error level of Figure 2 [fraction of A_j].
 PAPER_LEVEL = 0.05
@@ -108,11 +112,13 @@ class Evidence:
         runs: finished paper runs by experiment name.
         law_count: model calls in one law evaluation, or None when not measured.
         convergence: the tolerance check of the baseline, or None.
+        comparison: every controller on the baseline experiment (``comparison.Comparison``), or None.
     """
 
     runs: Mapping[str, RunRecord]
     law_count: LawCount | None = None
     convergence: ConvergenceCheck | None = None
+    comparison: "Comparison | None" = None
 
 
 class NotCheckable(Exception):

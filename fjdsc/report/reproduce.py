@@ -32,6 +32,7 @@ from ..run_files import write_run
 from ..run_folder import check_run_name, prepare_output, write_file_atomic, write_marker
 from ..simulation import Progress
 from .claims import ClaimResult, evaluate_claims
+from .comparison import compare_baseline
 from .commands import DEFAULT_OUT
 from .content import ReportInputs, build_document
 from .criteria import BASELINE, ConvergenceCheck, Evidence, LawCount, Verdict
@@ -229,13 +230,17 @@ def write_report(
     if status is not None:
         status(f"checking claims (with a tolerance check of {main.name})")
     regressor, model = count_law_calls(main.setup, main.result)
-    evidence = Evidence(
-        by_name, LawCount(regressor, model), convergence_check(main) if not main.result.diverged else None
-    )
+    convergence = convergence_check(main) if not main.result.diverged else None
+    if status is not None:
+        status(f"comparing every controller on {main.name}")
+    final_dir = main.run_dir.parent if main.run_dir is not None else out_dir  # where out_dir is swapped in
+    comparison = compare_baseline(main, out_dir / "compare", duration, shown_dir=final_dir / "compare")
+    evidence = Evidence(by_name, LawCount(regressor, model), convergence, comparison)
     claims = evaluate_claims(evidence)
     inputs = ReportInputs(
         records,
         claims,
+        comparison,
         command,
         package_versions(),
         source_state(),

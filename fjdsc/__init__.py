@@ -52,7 +52,8 @@ _EXPORTS: dict[str, str] = {
     "SinusoidDisturbance": ".reference",
     "SinusoidReference": ".reference",
     "Result": ".result",
-    "compute_metrics": ".result",
+    "Metrics": ".metrics",
+    "compute_metrics": ".metrics",
     "Constant": ".schedule",
     "Sinusoidal": ".schedule",
     "SimulationOptions": ".simulation",
@@ -84,6 +85,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerl
     from .model.rigid import RigidModel, RobotSpec, load_robot
     from .plant import FlexibleJointPlant
     from .reference import Reference, SinusoidDisturbance, SinusoidReference
-    from .result import Result, compute_metrics
+    from .metrics import Metrics, compute_metrics
+    from .result import Result
     from .schedule import Constant, Sinusoidal
     from .simulation import SimulationOptions, simulate

@@ -32,6 +32,7 @@ from .config.loading import parse_experiment
 from .controllers import CONTROLLER_TYPES, DEFAULT_TYPE, controller_class
 from .errors import FjdscError, RunFolderError
 from .experiment import Setup, build, run
+from .metrics import Metrics
 from .result import Result
 from .run_files import write_run
 from .run_folder import prepare_output, write_file_atomic, write_marker
@@ -101,14 +102,14 @@ def step_cost(setup: Setup, result: Result, samples: int = STEP_SAMPLES) -> floa
         ctrl.reset()
 
 
-def _row(kind: str, setup: Setup, result: Result, metrics: dict, run_dir: str) -> CompareRow:
+def _row(kind: str, setup: Setup, result: Result, metrics: Metrics, run_dir: str) -> CompareRow:
     status = "diverged" if result.diverged else "ok"
     cost = step_cost(setup, result)
     return CompareRow(
         controller=kind, status=status, message=result.message if result.diverged else "",
-        max_abs_error=metrics["max_abs_error"], steady_max_abs_error=metrics["steady_max_abs_error"],
-        rms_error=metrics["rms_error"], max_abs_torque=metrics["max_abs_torque"],
-        rms_torque=np.sqrt(np.mean(result.u**2, axis=0)).tolist(), max_abs_deflection=metrics["max_abs_deflection"],
+        max_abs_error=metrics.max_abs_error, steady_max_abs_error=metrics.steady_max_abs_error,
+        rms_error=metrics.rms_error, max_abs_torque=metrics.max_abs_torque,
+        rms_torque=np.sqrt(np.mean(result.u**2, axis=0)).tolist(), max_abs_deflection=metrics.max_abs_deflection,
         step_cpu_us=None if cost is None else 1e6 * cost, run_dir=run_dir,
     )
 

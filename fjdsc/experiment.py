@@ -12,11 +12,12 @@ from .config import Experiment, build_gains, vector_for_joints
 from .config.schema import InitialStateSection, SuggestedGains
 from .controllers import AdaptiveDSC, Controller, ThetaHat, controller_class
 from .errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
+from .metrics import Metrics, compute_metrics
 from .model.base_parameters import BaseParameters, compute_base_parameters
 from .model.rigid import RigidModel, load_robot
 from .plant import FlexibleJointPlant
 from .reference import SinusoidDisturbance, SinusoidReference
-from .result import Result, compute_metrics
+from .result import Result
 from .simulation import Progress, simulate
 
 
@@ -212,7 +213,7 @@ def _exact(value, size: int, src: str, key: str, what: str) -> np.ndarray:
     return arr
 
 
-def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
+def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, Metrics]:
     """Simulate the experiment and compute its metrics (and the Lyapunov function V(t)).
 
     Returns:
@@ -224,15 +225,10 @@ def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
     )
     y = np.hstack([result.q, result.dq, result.q_m, result.dq_m])
     result.diagnostics = setup.controller.diagnostics(setup.plant, setup.reference, result.t, y, result.controller_state)
-    metrics = compute_metrics(result, setup.reference.amplitude_per_joint())
-    metrics["experiment"] = setup.experiment.name
-    metrics["base_parameter_count"] = setup.base.count
-    metrics["nominal_theta"] = setup.nominal.stacked().tolist()
-    metrics["initial_theta_hat"] = setup.controller.initial_estimates().tolist()
-    limits = setup.rigid.effort_limits()  # NaN where the URDF states none
-    stated = np.isfinite(limits)
-    metrics["effort_limit"] = [float(v) if ok else None for v, ok in zip(limits, stated)]
-    metrics["max_abs_torque_to_limit"] = [
-        float(u / v) if ok else None for u, v, ok in zip(result.peak_abs_torque, limits, stated)
-    ]
+    metrics = compute_metrics(
+        result, setup.reference.amplitude_per_joint(), experiment=setup.experiment.name,
+        base_parameter_count=setup.base.count, nominal_theta=setup.nominal.stacked(),
+        initial_theta_hat=setup.controller.initial_estimates(),
+        effort_limit=setup.rigid.effort_limits(),  # NaN where the URDF states none
+    )
     return result, metrics

@@ -1,4 +1,4 @@
-"""What a closed-loop run produced: time series, solver statistics, and the metrics derived from them."""
+"""What a closed-loop run produced: time series and solver statistics (its metrics: ``fjdsc.metrics``)."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .controllers.base import StateBlock, block_slices
+from .metrics import Metrics, compute_metrics  # noqa: F401 - compute_metrics re-exported where it used to be
 
 
 @dataclass
@@ -124,61 +125,7 @@ class Result:
         return float(self.t[-1] - self.t[0]) if len(self.t) else 0.0
 
 
-def _ratios(values: np.ndarray, scale: np.ndarray) -> list[float | None]:
-    """values / scale per joint, None where the scale is 0 (a joint held still has no relative error)."""
-    return [float(v / s) if s > 0 else None for v, s in zip(values, scale)]
-
-
-def compute_metrics(result: Result, amplitude: np.ndarray, steady_window: float = 1.0) -> dict:
-    """Per-joint tracking and effort figures of a run, as plain lists and floats (for JSON).
-
-    Args:
-        result: the run.
-        amplitude: reference amplitude per joint [rad], for relative errors.
-        steady_window: the final window [s] over which ``steady_*`` figures are taken.
-
-    Returns:
-        ``max_abs_error``, ``steady_max_abs_error``, ``rms_error`` [rad], their ratios to the
-        amplitude (None for a joint whose amplitude is 0), ``max_abs_torque`` [N.m], ``max_abs_deflection`` [rad], ``final_theta_hat``,
-        ``sim_time_s``, ``wall_time_s``, solver statistics and ``diverged``.
-    """
-    e = result.error
-    steady = result.t >= result.t[-1] - steady_window
-    max_abs = np.max(np.abs(e), axis=0)
-    steady_max = np.max(np.abs(e[steady]), axis=0)
-    rms = np.sqrt(np.mean(e**2, axis=0))
-    amplitude = np.asarray(amplitude, dtype=float)
-    s = result.stats
-    return {
-        "joint_names": list(result.joint_names),
-        "max_abs_error": max_abs.tolist(),
-        "steady_max_abs_error": steady_max.tolist(),
-        "rms_error": rms.tolist(),
-        "reference_amplitude": amplitude.tolist(),
-        "max_abs_error_ratio": _ratios(max_abs, amplitude),
-        "steady_max_abs_error_ratio": _ratios(steady_max, amplitude),
-        "steady_window_s": steady_window,
-        "max_abs_torque": result.peak_abs_torque.tolist(),
-        "steady_max_abs_torque": np.max(np.abs(result.u[steady]), axis=0).tolist(),
-        "max_abs_deflection": np.max(np.abs(result.q_m - result.q), axis=0).tolist(),
-        "final_theta_hat": result.theta_hat[-1].tolist(),
-        "sim_time_s": result.sim_time_s,
-        "wall_time_s": s.wall_time_s,
-        "cpu_time_s": s.cpu_time_s,
-        "solver": {
-            "method": s.method,
-            "steps": s.steps,
-            "nfev": s.nfev,
-            "njev": s.njev,
-            "nlu": s.nlu,
-            "message": s.message,
-        },
-        "diverged": result.diverged,
-        "message": result.message,
-    }
-
-
-def summary_line(name: str, metrics: dict, units, out) -> str:
+def summary_line(name: str, metrics: Metrics, units, out) -> str:
     """One line: the errors, the peak torque (and its share of the URDF effort limit) and the cost.
 
     Args:
@@ -192,11 +139,12 @@ def summary_line(name: str, metrics: dict, units, out) -> str:
         text = ", ".join(f"{v:.4g}" + ("" if same else f" {u[unit_index]}") for v, u in zip(values, units))
         return f"[{text}]" + (f" {units[0][unit_index]}" if same and units else "")
 
-    parts = [f"max |e| = {joined(metrics['max_abs_error'], 0)}",
-             f"last-second max |e| = {joined(metrics['steady_max_abs_error'], 0)}",
-             f"peak |u| = {joined(metrics['max_abs_torque'], 1)}"]
-    ratios = [r for r in metrics.get("max_abs_torque_to_limit") or [] if r is not None]
+    parts = [f"max |e| = {joined(metrics.max_abs_error, 0)}",
+             f"last-second max |e| = {joined(metrics.steady_max_abs_error, 0)}",
+             f"peak |u| = {joined(metrics.max_abs_torque, 1)}"]
+    ratios = [r for r in metrics.max_abs_torque_to_limit if r is not None]
     if ratios:
         parts.append(f"{max(ratios):.2g} x effort limit at most" + (" (OVER)" if max(ratios) > 1 else ""))
-    parts.append(f"wall {metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:.3g} s simulated")
+    parts.append(f"wall {metrics.wall_time_s:.2f} s for {metrics.sim_time_s:.3g} s simulated")
     return f"{name}: " + ", ".join(parts) + f" -> {out}"
+

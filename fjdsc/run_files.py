@@ -12,7 +12,6 @@ j = 1..n a column ``<quantity>_<j>``: ``q_d``, ``q``, ``dq``, ``q_m``, ``dq_m``
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -21,6 +20,7 @@ import yaml
 
 from .errors import RunFolderError, quoted
 from .resources import urdf_dir
+from .metrics import Metrics
 from .result import Result
 from .run_folder import OutputFolder, prepare_output
 from .run_paths import shown
@@ -73,7 +73,7 @@ def resolved_config(setup) -> dict:
     return raw
 
 
-def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict, plots: bool = True) -> Path:
+def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: Metrics, plots: bool = True) -> Path:
     """Write a run into a folder, replacing an earlier fjdsc run there, all at once.
 
     The files are written into a temporary sibling and swapped in by rename (see ``fjdsc.run_folder``):
@@ -98,7 +98,7 @@ def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict
         tmp = folder.new_dir()
         names, table = timeseries_columns(result)
         np.savetxt(tmp / "timeseries.csv", table, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-        (tmp / "metrics.json").write_text(json.dumps(_plain(metrics, finite=True), indent=2, allow_nan=False) + "\n",
+        (tmp / "metrics.json").write_text(json.dumps(metrics.to_json(), indent=2, allow_nan=False) + "\n",
                                           encoding="utf-8")
         (tmp / "config.yaml").write_text(yaml.safe_dump(_plain(resolved_config(setup)), sort_keys=False),
                                          encoding="utf-8")
@@ -114,18 +114,16 @@ def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: dict
         folder.discard()
 
 
-def _plain(value, finite: bool = False):
-    """Plain Python data for JSON/YAML; with ``finite``, NaN and infinities become None (JSON has neither)."""
+def _plain(value):
+    """Plain Python data for YAML (numpy arrays and scalars as lists and Python numbers)."""
     if isinstance(value, dict):
-        return {str(k): _plain(v, finite) for k, v in value.items()}
+        return {str(k): _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v, finite) for v in value]
+        return [_plain(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _plain(value.tolist(), finite)
+        return _plain(value.tolist())
     if isinstance(value, np.generic):
-        value = value.item()
-    if finite and isinstance(value, float) and not math.isfinite(value):
-        return None
+        return value.item()
     return value
 
 
@@ -136,19 +134,19 @@ class RunData:
     Attributes:
         path: the run folder.
         config: the resolved config (a dict).
-        metrics: metrics.json.
+        metrics: metrics.json, read back.
         series: every column of timeseries.csv by name.
     """
 
     path: Path
     config: dict
-    metrics: dict
+    metrics: Metrics
     series: dict[str, np.ndarray]
 
     @property
     def n(self) -> int:
         """Number of joints."""
-        return len(self.metrics["joint_names"])
+        return len(self.metrics.joint_names)
 
     def joint_matrix(self, key: str) -> np.ndarray:
         """One quantity for every joint, shape (N, n), e.g. ``joint_matrix("q")``."""
@@ -169,7 +167,7 @@ def read_run(path: str | Path) -> RunData:
     for name, f in files.items():
         if not f.is_file():
             raise RunFolderError(f"{shown(path)} has no {name}: not a run folder written by 'fjdsc run'", path=str(f))
-    metrics = _read_metrics(files["metrics.json"])
+    metrics = Metrics.from_json(_read_mapping(files["metrics.json"]), files["metrics.json"])
     config = _read_mapping(files["config.yaml"])
     header, table = read_table(files["timeseries.csv"])
     return RunData(path, config, metrics, {name: table[:, i] for i, name in enumerate(header)})
@@ -197,15 +195,6 @@ def _read_mapping(file: Path) -> dict:
         raise RunFolderError(f"{shown(file)}: expected a {'JSON object' if is_json else 'mapping of config sections'}, "
                              f"got {type(data).__name__}", path=str(file))
     return data
-
-
-def _read_metrics(file: Path) -> dict:
-    metrics = _read_mapping(file)
-    names = metrics.get("joint_names")
-    if not (isinstance(names, list) and names and all(isinstance(n, str) for n in names)):
-        raise RunFolderError(f"{shown(file)}: key joint_names: expected a list of joint names, got {quoted(names)}",
-                             path=str(file))
-    return metrics
 
 
 def read_table(file: Path) -> tuple[list[str], np.ndarray]:

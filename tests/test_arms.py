@@ -32,7 +32,7 @@ def short_run(request):
 def test_short_run_tracks(short_run):
     """Over 0.3 s from wrong estimates the run stays bounded and every joint within 5 % of its amplitude."""
     setup, result, metrics = short_run
-    assert not metrics["diverged"]
+    assert not metrics.diverged
     assert np.all(np.abs(result.error) <= 0.05 * setup.reference.amplitude)
 
 
@@ -48,7 +48,7 @@ def test_short_run_stiffness_inverse_estimate_moves_to_truth(short_run):
 def test_short_run_torques_within_effort_limits(short_run):
     """The motor torques stay within the URDF's effort limits."""
     setup, _, metrics = short_run
-    assert np.all(np.asarray(metrics["max_abs_torque"]) <= setup.rigid.effort_limits())
+    assert np.all(np.asarray(metrics.max_abs_torque) <= setup.rigid.effort_limits())
 
 
 def _rigid_with_motor_inertia(rigid, J, u):
@@ -180,7 +180,7 @@ def test_suggested_gains_keep_xarm7_bounded_with_motor_inertia_estimates_positiv
     setup = build(load_experiment("arms/xarm7_fj", {"simulation": {"duration": 1.0, "max_wall_time": 30.0}}))
     result, metrics = run(setup)
     n, p = setup.rigid.n, setup.base.count
-    assert not metrics["diverged"]
+    assert not metrics.diverged
     assert np.all(result.theta_hat[:, p + 2 * n :] > 0)
     assert np.all(np.abs(result.error) <= 0.05 * setup.reference.amplitude)
 

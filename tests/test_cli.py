@@ -55,8 +55,8 @@ def test_timeseries_columns_and_consistency(short_run):
     assert "theta_hat1_6" in run.series and "theta_hat4_2" in run.series and "V1" in run.series
     np.testing.assert_allclose(run.joint_matrix("e"), run.joint_matrix("q") - run.joint_matrix("q_d"), atol=1e-9)
     np.testing.assert_allclose(run.series["q_d_1"], np.sin(2 * np.pi * run.series["t"]), atol=1e-9)
-    np.testing.assert_allclose(np.abs(run.joint_matrix("e")).max(axis=0), run.metrics["max_abs_error"], rtol=1e-8)
-    assert np.all(np.abs(run.joint_matrix("u")).max(axis=0) <= np.array(run.metrics["max_abs_torque"]) * (1 + 1e-9))
+    np.testing.assert_allclose(np.abs(run.joint_matrix("e")).max(axis=0), run.metrics.max_abs_error, rtol=1e-8)
+    assert np.all(np.abs(run.joint_matrix("u")).max(axis=0) <= np.array(run.metrics.max_abs_torque) * (1 + 1e-9))
 
 
 def test_resolved_config_runs_again(short_run):

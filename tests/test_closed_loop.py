@@ -26,7 +26,7 @@ def test_tracking_error_decreases(baseline_run):
 def test_signals_stay_bounded(baseline_run):
     """All states and estimates stay finite and the run does not diverge."""
     result, metrics = baseline_run
-    assert not metrics["diverged"]
+    assert not metrics.diverged
     assert np.all(np.isfinite(result.controller_state)) and np.all(np.isfinite(result.q_m))
 
 
@@ -88,4 +88,4 @@ def test_wall_time_budget_stops_a_run():
     for engine in ("cvodes", "scipy"):
         options = {"duration": 5.0, "max_wall_time": 1e-6, "engine": engine}
         result, metrics = run(build(load_experiment("paper/baseline", {"simulation": options})))
-        assert metrics["diverged"] and "wall time" in metrics["message"] and result.t[-1] < 5.0, engine
+        assert metrics.diverged and "wall time" in metrics.message and result.t[-1] < 5.0, engine

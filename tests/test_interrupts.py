@@ -114,7 +114,7 @@ def test_interrupt_inside_the_swap_completes_the_new_run(sig, earlier):
     assert not out.exists()  # the old run is aside, the new not yet in: the window
     finish(proc, sig)
     run = read_run(out)
-    assert run.metrics["sim_time_s"] == pytest.approx(NEW_S)
+    assert run.metrics.sim_time_s == pytest.approx(NEW_S)
     assert files(out) != before
     assert set(read_marker(out)["files"]) == {p.name for p in out.iterdir()} - {MARKER}
     assert_clean(out)

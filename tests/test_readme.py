@@ -41,7 +41,7 @@ def test_own_arm_config_builds_and_runs(tmp_path):
     setup = build(load_experiment(path, {"simulation": {"duration": 0.2}}))
     assert setup.rigid.n == 7
     _, metrics = run(setup)
-    assert not metrics["diverged"] and max(metrics["max_abs_error_ratio"]) < 0.05
+    assert not metrics.diverged and max(metrics.max_abs_error_ratio) < 0.05
 
 
 def _table_rows(marker: str) -> list[list[str]]:
@@ -69,7 +69,7 @@ def test_paper_table_is_what_the_runs_give():
         _, metrics = run(build(load_experiment(f"paper/{name}")))
         for cell, key in zip(cells, ("max_abs_error", "steady_max_abs_error", "max_abs_torque")):
             printed = [v.strip() for v in cell.split(",")]
-            assert all(_agrees(p, v) for p, v in zip(printed, metrics[key])), (name, key, printed, metrics[key])
+            assert all(_agrees(p, v) for p, v in zip(printed, getattr(metrics, key))), (name, key, printed, getattr(metrics, key))
 
 
 def test_speed_tables_are_rendered_from_the_benchmark_data():

@@ -346,7 +346,7 @@ def test_equal_computing_times_count_rhs_evaluations_within_20_percent(baseline_
     runs = {}
     for name, count in zip(c.INITIAL_RUNS, nfev):
         record = _record(baseline_setup, name, _pulse(0.1, 0.01))
-        record.metrics["solver"]["nfev"] = count
+        record.metrics.solver.nfev = count
         runs[name] = record
     assert evaluate_claim(_claim("fig3_times"), Evidence(runs)).verdict is expected
 

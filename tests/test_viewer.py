@@ -110,7 +110,7 @@ def assert_draws_arm(shown: np.ndarray, hidden: np.ndarray) -> None:
 
 
 def last_joint(run: Path) -> str:
-    return read_run(run).metrics["joint_names"][-1]
+    return read_run(run).metrics.joint_names[-1]
 
 
 # -- scene -------------------------------------------------------------------------
@@ -136,9 +136,9 @@ def test_scene_poses_follow_the_run(runs, arm):
         poses = dict(scene.poses_at(t))
         for config, folder in ((q, "arm"), (q_d, "desired")):
             pin.forwardKinematics(scene.model, data, config)
-            for j, name in enumerate(run.metrics["joint_names"], start=1):
+            for j, name in enumerate(run.metrics.joint_names, start=1):
                 np.testing.assert_allclose(poses[(folder, name)], data.oMi[j].homogeneous, atol=1e-9)
-        for j, name in enumerate(run.metrics["joint_names"]):
+        for j, name in enumerate(run.metrics.joint_names):
             relative = np.linalg.inv(poses[("deflection", name, "link")]) @ poses[("deflection", name, "motor")]
             angle = pin.log3(relative[:3, :3])
             np.testing.assert_allclose(np.linalg.norm(angle), abs(scale * (q_m[j] - q[j])), atol=1e-9)

@@ -145,9 +145,9 @@ def _within(x: np.ndarray, tolerance: float) -> bool:
 def fig3_times(ev: Evidence) -> Outcome:
     """The integrator's RHS evaluations of the 0/50/80 % runs each within ±20 % of their mean ("equal almost")."""
     runs = need(ev, *c.INITIAL_RUNS)
-    nfev = np.array([r.metrics["solver"]["nfev"] for r in runs], dtype=float)
+    nfev = np.array([r.metrics.solver.nfev for r in runs], dtype=float)
     cpu = np.array([r.computing_time_s for r in runs])
-    walls = np.array([r.metrics["wall_time_s"] for r in runs])
+    walls = np.array([r.metrics.wall_time_s for r in runs])
     text = "; ".join(
         f"{r.name}: {int(f)} RHS evaluations ({100 * (f / nfev.mean() - 1):+.0f} % of the mean), "
         f"integrator wall {w:.3g} s, CPU {t:.3g} s"
@@ -254,15 +254,15 @@ def reference_only(ev: Evidence) -> str:
         return "fjdsc has no baseline run"
     return (
         "fjdsc (for reference only): baseline max |e|/A over the run "
-        f"{per_link_pct(np.asarray(b.metrics['max_abs_error_ratio']))}, "
-        f"wall time {b.metrics['wall_time_s']:.3g} s for {b.duration:g} s simulated"
+        f"{per_link_pct(np.asarray(b.metrics.max_abs_error_ratio))}, "
+        f"wall time {b.metrics.wall_time_s:.3g} s for {b.duration:g} s simulated"
     )
 
 
 def walls(ev: Evidence) -> str:
     """Every run's wall time, shown beside a computing-time claim it cannot judge."""
     return "wall time per run (compiled closed loop on CVODES unless the config says otherwise): " + "; ".join(
-        f"{r.name}: {r.metrics['wall_time_s']:.3g} s (CPU {r.computing_time_s:.3g} s) for {r.duration:g} s"
+        f"{r.name}: {r.metrics.wall_time_s:.3g} s (CPU {r.computing_time_s:.3g} s) for {r.duration:g} s"
         for r in ev.runs.values()
     )
 

@@ -120,9 +120,9 @@ def _summary(inp: ReportInputs) -> Section:
         t_peak = peak_time(r.result, r.result.error)
         status = "DIVERGED: " + r.result.message if r.result.diverged else f"{r.duration:g} s simulated"
         items.append(
-            f"`{r.name}` ({r.label}; {status}): max |e| {per_link(m['max_abs_error'], unit='rad')} "
+            f"`{r.name}` ({r.label}; {status}): max |e| {per_link(m.max_abs_error, unit='rad')} "
             f"(at t = {', '.join(f'{x:.3f}' for x in t_peak)} s); last-second max |e| "
-            f"{per_link(m['steady_max_abs_error'], unit='rad')}; peak |u| {per_link(m['max_abs_torque'], unit='N·m')}."
+            f"{per_link(m.steady_max_abs_error, unit='rad')}; peak |u| {per_link(m.max_abs_torque, unit='N·m')}."
         )
     s.add(BulletList(tuple(items)))
     return s
@@ -139,10 +139,10 @@ def _runs(inp: ReportInputs) -> Section:
                 r.label,
                 f"{r.duration:g}",
                 "yes" if r.result.diverged else "no",
-                _pair(m["max_abs_error"]),
-                _pair_pct(m["max_abs_error_ratio"]),
+                _pair(m.max_abs_error),
+                _pair_pct(m.max_abs_error_ratio),
                 _pair(c.beginning_max(r) * r.amplitude),
-                _pair(m["steady_max_abs_error"]),
+                _pair(m.steady_max_abs_error),
                 _pair(rms(r.result.error)),
             )
         )
@@ -165,19 +165,19 @@ def _runs(inp: ReportInputs) -> Section:
     )
     rows = []
     for r in inp.records:
-        m, st = r.metrics, r.metrics["solver"]
+        m, st = r.metrics, r.metrics.solver
         rows.append(
             (
                 r.name,
-                _pair(m["max_abs_torque"], "{:.3g}"),
+                _pair(m.max_abs_torque, "{:.3g}"),
                 _pair(peak_time(r.result, r.result.u), "{:.3f}"),
-                _pair(m["steady_max_abs_torque"], "{:.3g}"),
+                _pair(m.steady_max_abs_torque, "{:.3g}"),
                 _pair(np.max(np.abs(r.result.spring_torque), axis=0), "{:.3g}"),
-                _pair(m["max_abs_deflection"], "{:.3g}"),
-                f"{m['wall_time_s']:.2f}",
+                _pair(m.max_abs_deflection, "{:.3g}"),
+                f"{m.wall_time_s:.2f}",
                 "—" if r.cpu_time_s is None else f"{r.cpu_time_s:.2f}",
-                f"{m['wall_time_s'] / max(r.duration, 1e-12):.2f}",
-                (f"{st['method']}: {st['steps']} steps, {st['nfev']} RHS evaluations, {st['nlu']} LU"),
+                f"{m.wall_time_s / max(r.duration, 1e-12):.2f}",
+                f"{st.method}: {st.steps} steps, {st.nfev} RHS evaluations, {st.nlu} LU",
             )
         )
     s.add(

@@ -128,7 +128,7 @@ def torque_figure(run: RunRecord) -> Figure:
     """Motor torque u and spring torque K(q_m − q) per joint, whole run and first ``ZOOM_S`` s, peak marked."""
     r, n = run.result, run.result.n
     fig, axes = _panels(2, n, height=3.0)
-    peak = np.asarray(run.metrics["max_abs_torque"])
+    peak = np.asarray(run.metrics.max_abs_torque)
     for j in range(n):
         i = int(np.argmax(np.abs(r.u[:, j])))
         for row, mask in ((0, np.ones_like(r.t, dtype=bool)), (1, _zoom(r.t))):

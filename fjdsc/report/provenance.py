@@ -12,6 +12,8 @@ import sysconfig
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..metrics import Metrics
+
 #: The fjdsc package folder (``.../fjdsc``).
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
@@ -24,22 +26,22 @@ def sha256_file(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def metrics_digest(metrics: dict) -> str:
+def metrics_digest(metrics: Metrics) -> str:
     """SHA-256 of a run's metrics without its wall times (equal for two runs of the same inputs).
 
     Args:
-        metrics: the metrics dict of ``experiment.run``.
+        metrics: the metrics of ``experiment.run``.
     """
-    return hashlib.sha256(json.dumps(deterministic_metrics(metrics), sort_keys=True).encode()).hexdigest()
+    return hashlib.sha256(json.dumps(deterministic_metrics(metrics.to_json()), sort_keys=True).encode()).hexdigest()
 
 
 def deterministic_metrics(metrics: dict) -> dict:
-    """The metrics without the entries that depend on the machine (wall and CPU times)."""
+    """The JSON of metrics (``Metrics.to_json``) without the entries that depend on the machine (wall and CPU times)."""
     return {k: v for k, v in metrics.items() if k not in MACHINE_DEPENDENT_METRICS}
 
 
 #: Metrics that measure the machine rather than the run.
-MACHINE_DEPENDENT_METRICS = ("wall_time_s", "cpu_time_s")
+MACHINE_DEPENDENT_METRICS = Metrics.machine_dependent_keys()
 
 
 def package_versions() -> dict[str, str]:

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..controllers.base import Measurement, ReferenceSample
 from ..experiment import Setup
+from ..metrics import Metrics
 from ..result import Result
 
 
@@ -34,19 +35,19 @@ class RunRecord:
     config_path: Path
     setup: Setup
     result: Result
-    metrics: dict
+    metrics: Metrics
     run_dir: Path | None = None
     cpu_time_s: float | None = None
 
     @property
     def computing_time_s(self) -> float:
         """CPU time of the run when measured, else the integrator's wall time [s]."""
-        return self.cpu_time_s if self.cpu_time_s is not None else float(self.metrics["wall_time_s"])
+        return self.cpu_time_s if self.cpu_time_s is not None else self.metrics.wall_time_s
 
     @property
     def amplitude(self) -> np.ndarray:
         """Reference amplitude per joint [rad]."""
-        return np.asarray(self.metrics["reference_amplitude"], dtype=float)
+        return np.asarray(self.metrics.reference_amplitude, dtype=float)
 
     @property
     def duration(self) -> float:

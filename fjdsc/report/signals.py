@@ -46,11 +46,11 @@ def block(record: RunRecord, b: int) -> slice:
 def observations(records: Sequence[RunRecord]) -> list[str]:
     """Facts across the runs that the paper does not mention: peak torque, deflection, estimate motion, V3."""
     peaks = [
-        (float(np.max(r.metrics["max_abs_torque"])), int(np.argmax(r.metrics["max_abs_torque"])), r) for r in records
+        (float(np.max(r.metrics.max_abs_torque)), int(np.argmax(r.metrics.max_abs_torque)), r) for r in records
     ]
     u, j, worst = max(peaks, key=lambda x: x[0])
-    steady_u = max(float(np.max(r.metrics["steady_max_abs_torque"])) for r in records)
-    defl = max(records, key=lambda r: float(np.max(r.metrics["max_abs_deflection"])))
+    steady_u = max(float(np.max(r.metrics.steady_max_abs_torque)) for r in records)
+    defl = max(records, key=lambda r: float(np.max(r.metrics.max_abs_deflection)))
     per_run = "; ".join(f"{r.name} {p:.3g}" for p, _, r in peaks)
     out = [
         (
@@ -58,7 +58,7 @@ def observations(records: Sequence[RunRecord]) -> list[str]:
             f"the last second of any run is {steady_u:.3g} N·m. Peak |u| per run: {per_run} N·m."
         ),
         (
-            f"Largest spring deflection |q_m − q|: {np.max(defl.metrics['max_abs_deflection']):.3g} rad "
+            f"Largest spring deflection |q_m − q|: {np.max(defl.metrics.max_abs_deflection):.3g} rad "
             f"(run {defl.name}), a spring torque of {np.max(np.abs(defl.result.spring_torque)):.3g} N·m."
         ),
     ]

@@ -332,7 +332,7 @@ def load_scene(run_dir: str | Path, *, deflection_scale: float = 1.0) -> ArmScen
     run = read_run(run_dir)
     experiment = parse_experiment(run.config, source=Path(run_dir) / "config.yaml")
     rigid = load_robot(experiment.robot)
-    names = list(run.metrics.get("joint_names", []))
+    names = list(run.metrics.joint_names)
     if names != list(rigid.joint_names):
         raise ViewerError(f"{run_dir}: the run's joints {names} are not the robot's {list(rigid.joint_names)} "
                           f"({experiment.robot.urdf_path()}): was the URDF changed after the run?")
@@ -345,4 +345,4 @@ def load_scene(run_dir: str | Path, *, deflection_scale: float = 1.0) -> ArmScen
         raise ViewerError(f"{experiment.robot.urdf_path()}: the URDF has no <visual> geometry to draw")
     return ArmScene(name=str(run.config.get("name", Path(run_dir).name)), model=rigid.model, visuals=visuals,
                     motion=motion, gravity=tuple(experiment.robot.gravity), deflection_scale=deflection_scale,
-                    diverged=bool(run.metrics.get("diverged", False)) or motion.dropped_rows > 0)
+                    diverged=run.metrics.diverged or motion.dropped_rows > 0)

@@ -95,9 +95,9 @@ def main() -> None:
                                  ("ur5_fj", ARMS["ur5 (6 DoF)"], 4.0), ("panda_fj", ARMS["panda (7 DoF)"], 4.0)):
         setup = build(load_experiment(path, {"simulation": {"duration": duration}}))
         _, metrics = run(setup)
-        print(f"  {name:15s} {metrics['wall_time_s'] / metrics['sim_time_s']:.2f} s per s "
-              f"({metrics['wall_time_s']:.2f} s for {metrics['sim_time_s']:g} s, {metrics['solver']['nfev']} law+plant "
-              f"evaluations, {metrics['solver']['njev']} Jacobians)")
+        print(f"  {name:15s} {metrics.wall_time_s / metrics.sim_time_s:.2f} s per s "
+              f"({metrics.wall_time_s:.2f} s for {metrics.sim_time_s:g} s, {metrics.solver.nfev} law+plant "
+              f"evaluations, {metrics.solver.njev} Jacobians)")
 
 
 if __name__ == "__main__":

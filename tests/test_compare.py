@@ -105,5 +105,5 @@ def test_a_baseline_run_folder_reruns_and_plays(outcome, tmp_path):
     folder = outcome.out_dir / "singular_perturbation"
     again = run(build(load_experiment(folder / "config.yaml")))[1]
     before = json.loads((folder / "metrics.json").read_text())
-    np.testing.assert_allclose(again["max_abs_error"], before["max_abs_error"], rtol=1e-9)
+    np.testing.assert_allclose(again.max_abs_error, before["max_abs_error"], rtol=1e-9)
     assert export_html(folder).is_file()

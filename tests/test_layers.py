@@ -6,7 +6,7 @@ Every module of ``fjdsc`` is parsed (``ast``) and each ``import`` and ``from ...
 0. shared helpers any layer may use: errors, checks, reference, schedule, native, progress,
    resources, run_paths, run_folder, joint_model;
 1. model; 2. plant; 3. controllers (and the DSC's gain procedure, tuning);
-4. simulation and engine (with ``result``, the ``Result`` a simulation returns);
+4. simulation and engine (with ``result``, the ``Result`` a simulation returns, and ``metrics``, its figures);
 5. experiment (and config, which turns a file into its objects);
 6. results: plots, run_files, report, viewer, and the command modules of those layers;
 7. cli.
@@ -32,7 +32,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("fjdsc.model",),
     ("fjdsc.plant",),
     ("fjdsc.controllers", "fjdsc.tuning"),
-    ("fjdsc.simulation", "fjdsc.engine", "fjdsc.result"),
+    ("fjdsc.simulation", "fjdsc.engine", "fjdsc.result", "fjdsc.metrics"),
     ("fjdsc.experiment", "fjdsc.config"),
     ("fjdsc.plots", "fjdsc.run_files", "fjdsc.report", "fjdsc.viewer", "fjdsc.tuning_commands",
      "fjdsc.compare_commands", "fjdsc.compare", "fjdsc.compare_figures"),

@@ -145,21 +145,22 @@ class Metrics:
             data: the parsed JSON.
             file: the file it came from, for messages.
 
+        Keys the class does not have are ignored (a file of a later fjdsc version reads).
+
         Raises:
             RunFolderError: ``data`` is not an object, lacks a key, holds a value of the wrong type, or a
                 per-joint list whose length is not the number of joints (naming the file and the key).
         """
-        where = shown(file) if file is not None else "metrics"
-        metrics = _decode(data, cls, where, "", str(file) if file is not None else None)
+        where, path = ("metrics", None) if file is None else (shown(file), str(file))
+        metrics = _decode(data, cls, where, "", path)
         n = len(metrics.joint_names)
         if n == 0:
-            raise RunFolderError(f"{where}: key joint_names: expected a list of joint names, got []",
-                                 path=None if file is None else str(file))
+            raise RunFolderError(f"{where}: key joint_names: expected a list of joint names, got []", path=path)
         for f in fields(cls):
-            if f.metadata.get("per_joint") and len(getattr(metrics, f.name)) != n:
-                raise RunFolderError(
-                    f"{where}: key {f.name}: expected {n} values (one per joint of joint_names), "
-                    f"got {len(getattr(metrics, f.name))}", path=None if file is None else str(file))
+            size = len(getattr(metrics, f.name)) if f.metadata.get("per_joint") else n
+            if size != n:
+                raise RunFolderError(f"{where}: key {f.name}: expected {n} values (one per joint of joint_names), "
+                                     f"got {size}", path=path)
         return metrics
 
 
@@ -202,8 +203,9 @@ def _decode(value: Any, hint: Any, where: str, key: str, path: str | None) -> An
             raise refuse(f"a list of {_words(typing.get_args(hint)[0])}")
         (item,) = typing.get_args(hint)
         return [_decode(v, item, where, f"{key}[{i}]", path) for i, v in enumerate(value)]
-    if origin in (typing.Union, types.UnionType):  # float | None: a ratio that may be missing
-        return None if value is None else _decode(value, float, where, key, path)
+    if origin in (typing.Union, types.UnionType):  # X | None: e.g. a ratio that may be missing
+        (inner,) = (a for a in typing.get_args(hint) if a is not type(None))
+        return None if value is None else _decode(value, inner, where, key, path)
     if hint is float:
         if value is None:
             return math.nan  # written for a non-finite number
@@ -216,6 +218,8 @@ def _decode(value: Any, hint: Any, where: str, key: str, path: str | None) -> An
         raise refuse("true or false")
     if hint is str and not isinstance(value, str):
         raise refuse("a string")
+    if hint not in (int, bool, str):
+        raise TypeError(f"metrics key {key}: no reader for its type {hint!r} (add one to fjdsc.metrics._decode)")
     return value
 
 

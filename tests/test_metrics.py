@@ -1,4 +1,4 @@
-"""Metrics: metrics.json holds exactly the documented fields, reads back to the same object, and a bad file is refused."""
+"""Metrics: metrics.json holds exactly the documented fields, reads back the same, and a bad file is refused."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import dataclasses
 import json
 import math
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -80,8 +81,6 @@ def test_a_file_missing_a_key_is_refused_naming_it(written, tmp_path, key):
 
 def test_read_run_refuses_a_metrics_file_missing_a_key(run_folder, tmp_path):
     """A run folder whose metrics.json lacks a key does not read back; the error names file and key."""
-    import shutil
-
     run = shutil.copytree(run_folder, tmp_path / "run")
     data = json.loads((run / "metrics.json").read_text())
     del data["rms_error"]
@@ -132,3 +131,18 @@ def test_digest_leaves_out_exactly_the_machine_dependent_fields(written):
     assert metrics_digest(dataclasses.replace(metrics, wall_time_s=99.0, cpu_time_s=98.0)) == digest
     assert metrics_digest(dataclasses.replace(metrics, sim_time_s=metrics.sim_time_s + 1)) != digest
     assert set(deterministic_metrics(written)) == set(Metrics.keys()) - set(MACHINE_DEPENDENT_METRICS)
+
+
+def test_the_object_a_run_returns_is_the_one_its_folder_reads_back(tmp_path):
+    """experiment.run's Metrics, written by write_run and read by read_run, come back equal (every field typed)."""
+    from fjdsc.config import load_experiment
+    from fjdsc.experiment import build, run
+    from fjdsc.run_files import write_run
+
+    setup = build(load_experiment("paper/initial_50", {"simulation": {"duration": 0.05}}))
+    result, metrics = run(setup)
+    assert isinstance(metrics, Metrics) and metrics.experiment == "initial_50"
+    back = read_run(write_run(tmp_path / "run", setup, result, metrics, plots=False)).metrics
+    assert back == metrics
+    for f in dataclasses.fields(Metrics):
+        assert type(getattr(back, f.name)) is type(getattr(metrics, f.name)), f.name

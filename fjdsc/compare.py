@@ -36,6 +36,7 @@ from .controllers import CONTROLLER_TYPES, DEFAULT_TYPE, controller_class
 from .errors import ConfigError, FjdscError, RunFolderError
 from .experiment import Setup, build, run
 from .compare_cost import law_cost
+from .metrics import Metrics
 from .result import Result
 from .run_files import write_run
 from .run_folder import prepare_output, write_file_atomic, write_marker
@@ -120,13 +121,13 @@ def in_compare_section(error: ConfigError, exp: Experiment, kind: str) -> Config
                        expected=error.expected, got=error.got)
 
 
-def _row(kind: str, setup: Setup, result: Result, metrics: dict, run_dir: str) -> CompareRow:
+def _row(kind: str, setup: Setup, result: Result, metrics: Metrics, run_dir: str) -> CompareRow:
     cost = law_cost(setup, result)
     return CompareRow(
         controller=kind, status="diverged" if result.diverged else "ok", message=result.message if result.diverged else "",
-        max_abs_error=metrics["max_abs_error"], steady_max_abs_error=metrics["steady_max_abs_error"],
-        rms_error=metrics["rms_error"], max_abs_torque=metrics["max_abs_torque"],
-        rms_torque=np.sqrt(np.mean(result.u**2, axis=0)).tolist(), max_abs_deflection=metrics["max_abs_deflection"],
+        max_abs_error=metrics.max_abs_error, steady_max_abs_error=metrics.steady_max_abs_error,
+        rms_error=metrics.rms_error, max_abs_torque=metrics.max_abs_torque,
+        rms_torque=np.sqrt(np.mean(result.u**2, axis=0)).tolist(), max_abs_deflection=metrics.max_abs_deflection,
         state_size=cost.state_size, graph_ops=cost.graph_ops, graph_eval_us=cost.graph_eval_us,
         law_cpu_us=cost.law_cpu_us, step_cpu_us=cost.step_cpu_us, run_cpu_s=result.stats.cpu_time_s, run_dir=run_dir,
     )

@@ -145,9 +145,9 @@ def _within(x: np.ndarray, tolerance: float) -> bool:
 def fig3_times(ev: Evidence) -> Outcome:
     """The integrator's RHS evaluations of the 0/50/80 % runs each within ±20 % of their mean ("equal almost")."""
     runs = need(ev, *c.INITIAL_RUNS)
-    nfev = np.array([r.metrics["solver"]["nfev"] for r in runs], dtype=float)
+    nfev = np.array([r.metrics.solver.nfev for r in runs], dtype=float)
     cpu = np.array([r.computing_time_s for r in runs])
-    walls = np.array([r.metrics["wall_time_s"] for r in runs])
+    walls = np.array([r.metrics.wall_time_s for r in runs])
     text = "; ".join(
         f"{r.name}: {int(f)} RHS evaluations ({100 * (f / nfev.mean() - 1):+.0f} % of the mean), "
         f"integrator wall {w:.3g} s, CPU {t:.3g} s"

@@ -93,6 +93,8 @@ def build(exp: Experiment) -> Setup:
     section = cfg.controller
     if section.type in ("adaptive_dsc", "dsc_known"):
         controller, gains_section = _dsc(exp, section, rigid, base, plant, reference, nominal)
+    elif section.type == "rbf_nn_backstepping":
+        controller, gains_section = _rbf(exp, section, rigid, base, plant, reference)
     else:  # a baseline: its gains from its rule, overridden by the section's keys
         try:
             controller = controller_class(section.type).for_arm(rigid, plant, reference, **section.gains.given())
@@ -109,16 +111,7 @@ def _dsc(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plan
     src, n = exp.source_of, rigid.n
     gains_cfg = section.gains
     if isinstance(gains_cfg, SuggestedGains):
-        from .tuning import suggest_gains
-
-        options = gains_cfg.options()
-        bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
-        sampled = exp.options.mode == "sampled"
-        suggestion = suggest_gains(rigid, plant.stiffness, plant.motor_inertia, reference, bandwidth, base=base,
-                                   sample_rate=exp.options.sample_rate if sampled else None, **options)
-        for note in suggestion.notes:
-            warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=3)
-        gains_section = suggestion.gains
+        gains_section = _suggested(exp, gains_cfg, rigid, base, plant, reference)
         gains = build_gains(gains_section, n, base.count, src("controller.gains"))
     else:
         gains_section = exp.raw["controller"]["gains"]
@@ -140,6 +133,37 @@ def _dsc(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plan
         raise
     except FjdscError as e:
         raise ConfigError(str(e), source=src("controller.gains"), key="controller.gains") from e
+
+
+def _suggested(exp: Experiment, gains_cfg: SuggestedGains, rigid: RigidModel, base: BaseParameters,
+               plant: FlexibleJointPlant, reference: SinusoidReference) -> dict:
+    """The DSC gains of ``fjdsc gains`` for this arm and mode (its notes issued as warnings)."""
+    from .tuning import suggest_gains
+
+    options = gains_cfg.options()
+    bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
+    sampled = exp.options.mode == "sampled"
+    suggestion = suggest_gains(rigid, plant.stiffness, plant.motor_inertia, reference, bandwidth, base=base,
+                               sample_rate=exp.options.sample_rate if sampled else None, **options)
+    for note in suggestion.notes:
+        warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=4)
+    return suggestion.gains
+
+
+def _rbf(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plant: FlexibleJointPlant,
+         reference: SinusoidReference) -> tuple[Controller, dict]:
+    """The RBF-NN baseline: the DSC's Λ, τ, Γ2, η2 (given or suggested), its networks from the section."""
+    gains_cfg = section.gains
+    gains = _suggested(exp, gains_cfg, rigid, base, plant, reference) if isinstance(gains_cfg, SuggestedGains) \
+        else gains_cfg.model_dump()
+    network = section.network.model_dump(exclude_none=True)
+    try:
+        controller = controller_class("rbf_nn_backstepping").for_arm(rigid, plant, reference, gains, network,
+                                                                     section.theta_hat0.fraction)
+    except FjdscError as e:
+        key = getattr(e, "key", None) or "controller.gains"
+        raise ConfigError(str(e), source=exp.source_of(key), key=key) from e
+    return controller, controller.gains_used()
 
 
 def _load_arm(exp: Experiment) -> RigidModel:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import difflib
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, model_validator
 from pydantic_core import PydanticCustomError
 
 from ..errors import quoted
@@ -284,6 +284,77 @@ class SingularPerturbationSection(Section):
     gains: CompositeGains = CompositeGains()
 
 
+def _node_count(most: int):
+    """A validator of a whole number of nodes in [1, most]."""
+    def check(value: Any) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= most:
+            raise PydanticCustomError("fjdsc", "expected a whole number of nodes in [1, {most}], got {got}",
+                                      {"most": most, "got": quoted(value)})
+        return value
+    return BeforeValidator(check)
+
+
+class RBFGainsSection(Section):
+    """``rbf_nn_backstepping`` gains given value by value: the DSC's Λ1..Λ4, τ1, τ2 and θ̂2's Γ2, η2."""
+
+    Lambda1: PositiveVector
+    Lambda2: PositiveVector
+    Lambda3: PositiveVector
+    Lambda4: PositiveVector
+    tau1: PositiveVector
+    tau2: PositiveVector
+    Gamma2: PositiveVector
+    eta2: PositiveVector
+
+
+RBFGains = Annotated[
+    Union[Annotated[SuggestedGains, Tag("*suggest")], Annotated[RBFGainsSection, Tag("*explicit")]],
+    Discriminator(_gains_form),
+]
+
+
+class LinkNetworkSection(Section):
+    """``controller.network.link``: l1 nodes on the diagonal; range and width per signal (q, q̇, v1, a1)."""
+
+    nodes: Annotated[int, _node_count(200)] | None = None
+    range: PositiveVector | None = None
+    width: PositiveVector | None = None
+
+
+class MotorNetworkSection(Section):
+    """``controller.network.motor``: a grid of nodes_per_input² centres; range and width per input (δ, α̇2)."""
+
+    nodes_per_input: Annotated[int, _node_count(30)] | None = None
+    range: PositiveVector | None = None
+    width: PositiveVector | None = None
+
+
+class NetworkSection(Section):
+    """``controller.network``: the two RBF nets and their weight laws; left out, the rules of ``rbf_nn``."""
+
+    link: LinkNetworkSection = LinkNetworkSection()
+    motor: MotorNetworkSection = MotorNetworkSection()
+    Gamma_W1: PositiveVector | None = None
+    Gamma_W2: PositiveVector | None = None
+    sigma1: PositiveVector | None = None
+    sigma2: PositiveVector | None = None
+
+
+class FractionSection(Section):
+    """``controller.theta_hat0`` of the NN baseline: θ̂2(0) = fraction × K⁻¹ (the weights start at 0)."""
+
+    fraction: NonNegativeNumber = 0.0
+
+
+class RBFNNSection(Section):
+    """``controller`` of type ``rbf_nn_backstepping``: the DSC with RBF networks for the model (``rbf_nn``)."""
+
+    type: Literal["rbf_nn_backstepping"]
+    gains: RBFGains = SuggestedGains()
+    network: NetworkSection = NetworkSection()
+    theta_hat0: FractionSection = FractionSection()
+
+
 #: The section of each controller type (``fjdsc.controllers.registry`` holds the same names, a test checks).
 CONTROLLER_SECTIONS: dict[str, type[Section]] = {
     "adaptive_dsc": ControllerSection,
@@ -291,6 +362,7 @@ CONTROLLER_SECTIONS: dict[str, type[Section]] = {
     "computed_torque_rigid": ComputedTorqueSection,
     "pd_gravity": PDGravitySection,
     "singular_perturbation": SingularPerturbationSection,
+    "rbf_nn_backstepping": RBFNNSection,
 }
 
 

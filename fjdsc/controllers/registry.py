@@ -19,6 +19,7 @@ CONTROLLER_TYPES: dict[str, tuple[str, str]] = {
     "computed_torque_rigid": ("computed_torque_rigid", "ComputedTorqueRigid"),
     "pd_gravity": ("pd_gravity", "PDGravity"),
     "singular_perturbation": ("singular_perturbation", "SingularPerturbation"),
+    "rbf_nn_backstepping": ("rbf_nn", "RBFNNBackstepping"),
 }
 #: the type of a config that names none
 DEFAULT_TYPE = "adaptive_dsc"

@@ -154,8 +154,10 @@ def _rbf(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plan
          reference: SinusoidReference) -> tuple[Controller, dict]:
     """The RBF-NN baseline: the DSC's Λ, τ, Γ2, η2 (given or suggested), its networks from the section."""
     gains_cfg = section.gains
-    gains = _suggested(exp, gains_cfg, rigid, base, plant, reference) if isinstance(gains_cfg, SuggestedGains) \
-        else gains_cfg.model_dump()
+    if isinstance(gains_cfg, SuggestedGains):  # the DSC's suggestion; η2 by the baseline's own rule
+        gains = {**_suggested(exp, gains_cfg, rigid, base, plant, reference), "eta2": None}
+    else:
+        gains = gains_cfg.model_dump()
     network = section.network.model_dump(exclude_none=True)
     try:
         controller = controller_class("rbf_nn_backstepping").for_arm(rigid, plant, reference, gains, network,

@@ -32,13 +32,22 @@ Choices the sources leave open (each a documented rule, not tuned to a plot):
 - Widths: b_k = range_k √m (m inputs of the net), so the exponent is the mean squared distance
   to the centre in units of the ranges: the nets' coverage does not shrink as n grows.
 - Nodes: l1 = 11, nodes_per_input = 5 (l2 = 25). Initial weights 0.
-- Weight gains: Γ_W1 = Λ1 Λ2 and Γ_W2 = Λ3 Λ4 per joint, so that a weight error with |S| ≈ 1 decays
-  (quasi-statically, r1 ≈ W̃ᵀS / Λ2) at the rate of the loop it serves: 1/Λ1, 1/Λ3.
+- Weight gains: Γ_W1 = Λ1 Λ2 / l1 and Γ_W2 = Λ3 Λ4 / l2 per joint. Quasi-statically (r1 ≈ W̃ᵀS / Λ2)
+  a weight error decays at the rate Γ_W1 |S1|² / Λ2, and |S|² ≤ l: so no input makes the weights
+  adapt faster than the loop they serve (rates Λ1, Λ3). (Γ = Λ1 Λ2, the same for |S| ≈ 1, diverged
+  on the paper arm within 1 s: the weight and θ̂2 laws are bilinear and the fast one ran away.)
 - Leakage: σ1 = σ2 = ε A_i Λ1,i / F_i, ε = 0.005 (the gain procedure's error budget), A_i the
   amplitude (at least 1e-3 rad), F_i = max |τ_i| of the ideal motion (at least 1 % of the largest
   and 1e-6): the steady error the leakage causes, ≈ σ F / Λ1, is about ε A.
 - θ̂2(0) = fraction × K⁻¹, fraction 0 by default (as ``adaptive_dsc``'s ``theta_hat0``).
-- Λ1..Λ4, τ1, τ2, Γ2, η2: given, or the suggested gains of the DSC (``fjdsc gains``), as ``dsc_known``.
+- Λ1..Λ4, τ1, τ2, Γ2: given, or the suggested gains of the DSC (``fjdsc gains``), as ``dsc_known``.
+- η2 (θ̂2's leakage), when not given, is not the DSC's suggestion: with τ_d = f̂1 − Λ2 r1 the θ̂2
+  law contains +Γ2 Λ2 r1², which pumps θ̂2 up as long as r1 ≠ 0, and a network leaves a larger r1
+  than the DSC's exact regressor. With the DSC's η2 (30 on the paper arm) K θ̂2 climbed past the
+  loops' spacing ρ and the paper arm diverged at about 3 s, with or without the networks. The rule:
+  the leakage balances that pumping at θ̂2 = K⁻¹ when the error is e_p = 5 % of the amplitude
+  (r1 ≈ Λ1 e_p): η2,i = K_i Λ2,i (Λ1,i e_p,i)², per joint (K is the nominal stiffness, which
+  fjdsc's configs give; the law itself does not use it).
 """
 
 from __future__ import annotations
@@ -65,6 +74,8 @@ DEFAULT_MOTOR_NODES = 5
 #: ε of the leakage rule (module docstring): the steady error σ-modification may cause, / amplitude.
 LEAKAGE_ERROR_BUDGET = 0.005
 RANGE_FLOOR = 1e-3
+#: e_p of the η2 rule (module docstring), as a fraction of the amplitude.
+THETA2_PUMPING_ERROR = 0.05
 
 
 @dataclass(frozen=True)
@@ -217,16 +228,21 @@ class RBFNNBackstepping(Controller):
             GainError, ConfigError: a value of the wrong size or sign, naming its key.
         """
         n, network = rigid.n, dict(network or {})
+        amplitude = np.maximum(np.abs(reference.amplitude_per_joint()), RANGE_FLOOR)
+        gains = dict(gains)
+        if gains.get("eta2") is None:  # the pumping rule (module docstring)
+            L1, L2 = (gain_vector(_scalar_if_single(gains[k]), n, k, "") for k in ("Lambda1", "Lambda2"))
+            gains["eta2"] = plant.stiffness * L2 * (L1 * THETA2_PUMPING_ERROR * amplitude) ** 2
         g = {k: gain_vector(_scalar_if_single(gains[k]), n, k, "") for k in RBF_GAIN_NAMES}
         ideal = _ideal_motion(rigid, reference)
         link_cfg, motor_cfg = dict(network.get("link") or {}), dict(network.get("motor") or {})
         link = _basis(link_cfg, "link", LINK_SIGNALS, ideal.link_ranges, n, DEFAULT_LINK_NODES, diagonal_centres)
         motor = _basis(motor_cfg, "motor", MOTOR_SIGNALS, ideal.motor_ranges(plant.stiffness), 1, DEFAULT_MOTOR_NODES,
                        grid_centres)
-        budget = LEAKAGE_ERROR_BUDGET * np.maximum(np.abs(reference.amplitude_per_joint()), RANGE_FLOOR)
+        budget = LEAKAGE_ERROR_BUDGET * amplitude
         F = np.maximum(ideal.torque, max(0.01 * float(np.max(ideal.torque)), 1e-6))
         sigma = budget * g["Lambda1"] / F
-        defaults = {"Gamma_W1": g["Lambda1"] * g["Lambda2"], "Gamma_W2": g["Lambda3"] * g["Lambda4"],
+        defaults = {"Gamma_W1": g["Lambda1"] * g["Lambda2"] / link.size, "Gamma_W2": g["Lambda3"] * g["Lambda4"] / motor.size,
                     "sigma1": sigma, "sigma2": sigma}
         for k, default in defaults.items():
             value = network.get(k)

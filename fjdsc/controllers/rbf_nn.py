@@ -52,13 +52,14 @@ Choices the sources leave open (each a documented rule, not tuned to a plot):
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..checks import per_joint
-from ..errors import ConfigError, GainError
+from ..errors import ConfigError, FjdscWarning, GainError
 from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from .dsc_law import NUMPY, ArrayOps, casadi_ops
 from .rbf_basis import GaussianBasis, diagonal_centres, grid_centres
@@ -210,6 +211,7 @@ class RBFNNBackstepping(Controller):
         self.state_size = 3 * n + (link.size + motor.size) * n
         self._tau = np.concatenate([gains.tau1, gains.tau2])
         self._advance_h: float | None = None
+        self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
         super().__init__(reference)
 
     @classmethod
@@ -270,6 +272,33 @@ class RBFNNBackstepping(Controller):
         """The same law on CasADi SX (the model is not used: the networks replace it)."""
         return rbf_law(casadi_ops(), self.link, self.motor, self.gains, x, y, ref, self.n)
 
+    def compile_step(self) -> bool:
+        """Build the C form of the same law for ``step`` (as the DSC's ``compile_step``; else at the first step).
+
+        Returns:
+            True when ``step`` runs the compiled law; False when it falls back to numpy (no C compiler).
+        """
+        if self._compiled is None:
+            self._compiled = _compiled_law(self) or False
+            if self._compiled:
+                (inputs,) = self._compiled.inputs
+                self._compiled_x, self._stack_buffer = inputs[: self.state_size], inputs[self.state_size :]
+        return bool(self._compiled)
+
+    def _law_stacked(self, t: float, x: np.ndarray, s: np.ndarray) -> LawOutput:
+        """The law for ``step``'s checked inputs s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d): compiled when it can be."""
+        if self._compiled is None:
+            self.compile_step()
+        law = self._compiled
+        if not law:
+            return super()._law_stacked(t, x, s)
+        self._compiled_x[:] = x
+        if s is not self._stack_buffer:
+            self._stack_buffer[:] = s
+        law()
+        out = law.outputs[0].copy()
+        return LawOutput(out[: self.n], out[self.n :])
+
     # -- sampled use ----------------------------------------------------------------
     def initial_state(self, t: float, y: Measurement, ref: ReferenceSample) -> np.ndarray:
         """x_c(t0): α1(0) = ᾱ1(0), α2(0) = ᾱ2(0), θ̂2(0) = fraction K⁻¹, weights 0."""
@@ -317,6 +346,25 @@ class _Ideal(NamedTuple):
     def motor_ranges(self, stiffness) -> np.ndarray:
         """max |τ_i / K_i| [rad] and max |q̈_d| [rad/s^2] (α̇2 ≈ q̈_m ≈ q̈_d), each at least RANGE_FLOOR."""
         return np.maximum([float(np.max(self.torque / np.asarray(stiffness, dtype=float))), self.ddq], RANGE_FLOOR)
+
+
+def _compiled_law(ctrl: RBFNNBackstepping):
+    """The law as native code, input (x_c, q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d), output (u, ẋ_c); None without a compiler."""
+    import casadi as ca
+
+    from ..native import NativeError, native
+
+    n = ctrl.n
+    xc, stack = ca.SX.sym("x_c", ctrl.state_size), ca.SX.sym("s", 7 * n)
+    parts = [stack[i * n : (i + 1) * n] for i in range(7)]
+    sig = rbf_law(casadi_ops(), ctrl.link, ctrl.motor, ctrl.gains, xc, Measurement(*parts[:4]),
+                  ReferenceSample(*parts[4:]), n)
+    try:
+        return native(ca.Function("fjdsc_rbf_law", [ca.vertcat(xc, stack)], [ca.vertcat(sig.u, sig.dx)]))
+    except NativeError as e:
+        warnings.warn(f"rbf_nn_backstepping: Controller.step uses the numpy evaluation of the law: {e}", FjdscWarning,
+                      stacklevel=4)
+        return None
 
 
 def _network_gain(value, n: int, name: str) -> np.ndarray:

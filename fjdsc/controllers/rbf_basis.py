@@ -6,6 +6,7 @@
 with centres c_j (rows of an (l, m) array) and one width b_k per input. The sum is
 expanded as Σ w Z² − 2 (c w) Z + Σ w c² (w = 1/b²), so it is a product with constant
 matrices: the same lines serve numpy vectors and SX columns (``ArrayOps``).
+``ideal_motion`` gives the extremes of the ideal motion q = q_d that size the default ranges.
 """
 
 from __future__ import annotations
@@ -15,6 +16,10 @@ from typing import NamedTuple
 import numpy as np
 
 from .dsc_law import NUMPY, Array, ArrayOps
+
+
+#: The smallest range of an input signal (its unit) when the ideal motion leaves it still.
+RANGE_FLOOR = 1e-3
 
 
 def exp_of(ops: ArrayOps):
@@ -63,3 +68,26 @@ def grid_centres(nodes_per_input: int, ranges: np.ndarray) -> np.ndarray:
     axes = [xi * r for r in np.asarray(ranges, dtype=float)]
     mesh = np.meshgrid(*axes, indexing="ij")
     return np.stack([m.ravel() for m in mesh], axis=1)
+
+
+class IdealMotion(NamedTuple):
+    """Extremes of the ideal motion q = q_d over one period of the slowest joint."""
+
+    link_ranges: np.ndarray  # max |q_d|, |q̇_d|, |q̇_d|, |q̈_d| over the joints
+    torque: np.ndarray  # max |τ_i| per joint, τ = D q̈_d + C q̇_d + G [N.m]
+    ddq: float  # max |q̈_d| [rad/s^2]
+
+    def motor_ranges(self, stiffness) -> np.ndarray:
+        """max |τ_i / K_i| [rad] and max |q̈_d| [rad/s^2] (α̇2 ≈ q̈_m ≈ q̈_d), each at least RANGE_FLOOR."""
+        return np.maximum([float(np.max(self.torque / np.asarray(stiffness, dtype=float))), self.ddq], RANGE_FLOOR)
+
+
+def ideal_motion(rigid, reference, samples: int = 200) -> IdealMotion:
+    """The extremes of q = q_d (``reference``, a sinusoid) on the rigid arm, from which the default ranges come."""
+    period = 1.0 / float(np.min(np.asarray(reference.frequency, dtype=float)))
+    qs, dqs, ddqs = (np.array(v) for v in zip(*(reference.sample(t) for t in np.linspace(0.0, period, samples))))
+    tau = np.array([rigid.inverse_dynamics(q, dq, ddq) for q, dq, ddq in zip(qs, dqs, ddqs)])
+    peaks = np.max(np.abs(tau), axis=0)
+    dq_max = float(np.max(np.abs(dqs)))
+    ranges = np.maximum([float(np.max(np.abs(qs))), dq_max, dq_max, float(np.max(np.abs(ddqs)))], RANGE_FLOOR)
+    return IdealMotion(ranges, peaks, float(np.max(np.abs(ddqs))))

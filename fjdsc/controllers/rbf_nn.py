@@ -62,7 +62,7 @@ from ..checks import per_joint
 from ..errors import ConfigError, FjdscWarning, GainError
 from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from .dsc_law import NUMPY, ArrayOps, casadi_ops
-from .rbf_basis import GaussianBasis, diagonal_centres, grid_centres
+from .rbf_basis import RANGE_FLOOR, GaussianBasis, diagonal_centres, grid_centres, ideal_motion
 from .stateless import gain_vector
 
 #: The DSC gains this law keeps (``controller.gains``), per joint.
@@ -74,7 +74,6 @@ DEFAULT_LINK_NODES = 11
 DEFAULT_MOTOR_NODES = 5
 #: ε of the leakage rule (module docstring): the steady error σ-modification may cause, / amplitude.
 LEAKAGE_ERROR_BUDGET = 0.005
-RANGE_FLOOR = 1e-3
 #: e_p of the η2 rule (module docstring), as a fraction of the amplitude.
 THETA2_PUMPING_ERROR = 0.05
 
@@ -236,7 +235,7 @@ class RBFNNBackstepping(Controller):
             L1, L2 = (gain_vector(_scalar_if_single(gains[k]), n, k, "") for k in ("Lambda1", "Lambda2"))
             gains["eta2"] = plant.stiffness * L2 * (L1 * THETA2_PUMPING_ERROR * amplitude) ** 2
         g = {k: gain_vector(_scalar_if_single(gains[k]), n, k, "") for k in RBF_GAIN_NAMES}
-        ideal = _ideal_motion(rigid, reference)
+        ideal = ideal_motion(rigid, reference)
         link_cfg, motor_cfg = dict(network.get("link") or {}), dict(network.get("motor") or {})
         link = _basis(link_cfg, "link", LINK_SIGNALS, ideal.link_ranges, n, DEFAULT_LINK_NODES, diagonal_centres)
         motor = _basis(motor_cfg, "motor", MOTOR_SIGNALS, ideal.motor_ranges(plant.stiffness), 1, DEFAULT_MOTOR_NODES,
@@ -336,18 +335,6 @@ class RBFNNBackstepping(Controller):
         return np.concatenate([self.theta2_0, np.zeros((self.link.size + self.motor.size) * self.n)])
 
 
-class _Ideal(NamedTuple):
-    """Extremes of the ideal motion q = q_d over one period of the slowest joint."""
-
-    link_ranges: np.ndarray  # max |q_d|, |q̇_d|, |q̇_d|, |q̈_d| over the joints
-    torque: np.ndarray  # max |τ_i| per joint, τ = D q̈_d + C q̇_d + G [N.m]
-    ddq: float  # max |q̈_d| [rad/s^2]
-
-    def motor_ranges(self, stiffness) -> np.ndarray:
-        """max |τ_i / K_i| [rad] and max |q̈_d| [rad/s^2] (α̇2 ≈ q̈_m ≈ q̈_d), each at least RANGE_FLOOR."""
-        return np.maximum([float(np.max(self.torque / np.asarray(stiffness, dtype=float))), self.ddq], RANGE_FLOOR)
-
-
 def _compiled_law(ctrl: RBFNNBackstepping):
     """The law as native code, input (x_c, q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d), output (u, ẋ_c); None without a compiler."""
     import casadi as ca
@@ -379,16 +366,6 @@ def _scalar_if_single(value):
     """A one-entry list as its number (the gain procedure writes η2 as [η2])."""
     arr = np.asarray(value, dtype=float) if isinstance(value, (list, tuple, np.ndarray)) else None
     return float(arr.ravel()[0]) if arr is not None and arr.size == 1 else value
-
-
-def _ideal_motion(rigid, reference, samples: int = 200) -> _Ideal:
-    period = 1.0 / float(np.min(np.asarray(reference.frequency, dtype=float)))
-    qs, dqs, ddqs = (np.array(v) for v in zip(*(reference.sample(t) for t in np.linspace(0.0, period, samples))))
-    tau = np.array([rigid.inverse_dynamics(q, dq, ddq) for q, dq, ddq in zip(qs, dqs, ddqs)])
-    peaks = np.max(np.abs(tau), axis=0)
-    dq_max = float(np.max(np.abs(dqs)))
-    ranges = np.maximum([float(np.max(np.abs(qs))), dq_max, dq_max, float(np.max(np.abs(ddqs)))], RANGE_FLOOR)
-    return _Ideal(ranges, peaks, float(np.max(np.abs(ddqs))))
 
 
 def _basis(cfg: dict, net: str, names: tuple[str, ...], default_ranges: np.ndarray, repeat: int, default_nodes: int,

@@ -25,7 +25,10 @@ Choices the sources leave open (each a documented rule, not tuned to a plot):
 
 - Centres: the link net's l1 centres lie on the diagonal of its input box (c_j,k = ξ_j range_k,
   ξ_j evenly spaced in [−1, 1]): a grid in 4n dimensions is not feasible and diagonal centres are
-  what this literature uses. The motor net (2 inputs) has a full grid of nodes_per_input² centres.
+  what this literature uses. Its cost: with z the inputs in units of their ranges, every s_j
+  depends on z only through ‖z‖² and the mean of z, so f̂1 can only be a function of those two
+  numbers, and the residual is left to −Λ2 r1 (the link error stays near 10 % of the amplitude
+  on the paper arm). The motor net (2 inputs) has a full grid of nodes_per_input² centres.
 - Ranges per input signal (link: q, q̇, v1, a1; motor: δ = q_m − q, α̇2), default from the ideal
   motion q = q_d: max |q_d|, max |q̇_d|, max |q̇_d|, max |q̈_d|; max |τ_i / K_i| with
   τ = D q̈_d + C q̇_d + G along q_d; max |q̈_d| (α̇2 ≈ q̈_m ≈ q̈_d). Each at least 1e-3.

@@ -156,7 +156,7 @@ def test_default_runs_stay_bounded_on_each_arm(config):
     result, metrics = run(setup)
     assert not result.diverged, result.message
     amplitude = setup.reference.amplitude_per_joint()
-    assert np.all(np.asarray(metrics["max_abs_error"]) < amplitude)
+    assert np.all(np.asarray(metrics.max_abs_error) < amplitude)
     assert np.any(setup.controller.block(result.controller_state[-1], "W_hat1") != 0.0)
 
 

@@ -7,6 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 
@@ -77,3 +80,32 @@ def test_speed_tables_are_rendered_from_the_benchmark_data():
     proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "speed_tables.py"), "--check"],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
+
+
+def test_comparison_tables_are_rendered_from_saved_compare_data():
+    """The README's controller tables are what benchmarks/compare_tables.py renders from the saved compare.json."""
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "compare_tables.py"), "--check"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+
+
+@pytest.mark.parametrize("name", ["paper", "ur5"])
+def test_saved_comparisons_are_what_fjdsc_compare_gives_now(name, tmp_path):
+    """The saved data list every controller type, and rerunning cheap rows gives their figures again."""
+    import json
+
+    from fjdsc.compare import compare
+    from fjdsc.config import load_experiment
+    from fjdsc.controllers import CONTROLLER_TYPES
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from compare_tables import CONFIGS, results_path
+
+    saved = {r["controller"]: r for r in json.loads(results_path(name).read_text())["controllers"]}
+    assert list(saved) == list(CONTROLLER_TYPES)
+    kinds = ["singular_perturbation", "pd_gravity"]
+    again = compare(load_experiment(ROOT / CONFIGS[name]), kinds, tmp_path / "c", plots=False)
+    for row in again.rows:
+        for key in ("max_abs_error", "steady_max_abs_error", "rms_error", "max_abs_torque"):
+            np.testing.assert_allclose(getattr(row, key), saved[row.controller][key], rtol=1e-6,
+                                       err_msg=f"{name} {row.controller} {key}")

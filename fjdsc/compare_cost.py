@@ -93,17 +93,22 @@ def _graph_cost(setup, result: Result, rows: list[tuple]) -> tuple[int | None, f
 
 
 def _python_cost(ctrl, rows: list[tuple], call) -> float | None:
+    """Mean CPU time of ``call`` over the rows after the first [µs]; the calls before a refusal count (a
+    law replayed open-loop at the output rate may blow up), None when fewer than 10 were made."""
     ctrl.reset()
+    made, start = 0, None
     try:
         call(0, rows[0])
         start = time.process_time()
         for i, row in enumerate(rows[1:], start=1):
             call(i, row)
-        return 1e6 * (time.process_time() - start) / (len(rows) - 1)
+            made += 1
     except FjdscError:
-        return None
+        pass
     finally:
+        spent = time.process_time() - start if start is not None else 0.0
         ctrl.reset()
+    return 1e6 * spent / made if made >= 10 else None
 
 
 def law_cost(setup, result: Result, samples: int = SAMPLES) -> LawCost:

@@ -20,9 +20,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from readme_block import write_or_check
+
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results"
-README = ROOT / "README.md"
 START, END = "<!-- compare-tables:start (benchmarks/compare_tables.py) -->", "<!-- compare-tables:end -->"
 #: The configs compared, by the name of their saved data.
 CONFIGS = {"paper": "configs/paper/baseline.yaml", "ur5": "configs/ur5_fj.yaml"}
@@ -80,15 +81,6 @@ def render(tables: dict[str, dict]) -> str:
     return "\n".join(lines).rstrip()
 
 
-def readme_with_tables(readme: str, tables: str) -> str:
-    """README text with the block between the markers replaced by ``tables``."""
-    head, start, rest = readme.partition(START)
-    _, end, tail = rest.partition(END)
-    if not start or not end:
-        raise SystemExit(f"README.md has no {START} ... {END} block")
-    return f"{head}{START}\n{tables}\n{END}{tail}"
-
-
 def saved() -> dict[str, dict]:
     """The saved data of every config."""
     return {name: json.loads(results_path(name).read_text()) for name in CONFIGS}
@@ -103,16 +95,9 @@ def main() -> int:
         for name in CONFIGS:
             print(f"fjdsc compare {CONFIGS[name]} ...", flush=True)
             results_path(name).write_text(json.dumps(run(name), indent=2) + "\n")
-    readme = README.read_text()
-    wanted = readme_with_tables(readme, render(saved()))
-    if args.check:
-        if wanted != readme:
-            print("README.md's comparison tables differ from benchmarks/results/compare_*.json; "
-                  "run python benchmarks/compare_tables.py", file=sys.stderr)
-            return 1
-        return 0
-    README.write_text(wanted)
-    return 0
+    return write_or_check(START, END, render(saved()), args.check,
+                          "README.md's comparison tables differ from benchmarks/results/compare_*.json; "
+                          "run python benchmarks/compare_tables.py")
 
 
 if __name__ == "__main__":

@@ -14,9 +14,10 @@ import json
 import sys
 from pathlib import Path
 
+from readme_block import write_or_check
+
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results" / "bench_loop.json"
-README = ROOT / "README.md"
 START, END = "<!-- speed-tables:start (benchmarks/speed_tables.py) -->", "<!-- speed-tables:end -->"
 
 
@@ -58,29 +59,13 @@ def render(results: dict) -> str:
     return "\n".join(lines)
 
 
-def readme_with_tables(readme: str, tables: str) -> str:
-    """README text with the block between the markers replaced by ``tables``."""
-    head, start, rest = readme.partition(START)
-    _, end, tail = rest.partition(END)
-    if not start or not end:
-        raise SystemExit(f"README.md has no {START} ... {END} block")
-    return f"{head}{START}\n{tables}\n{END}{tail}"
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="fail when README.md differs from the data")
     args = parser.parse_args()
-    readme = README.read_text()
-    wanted = readme_with_tables(readme, render(json.loads(RESULTS.read_text())))
-    if args.check:
-        if wanted != readme:
-            print("README.md's speed tables differ from benchmarks/results/bench_loop.json; "
-                  "run python benchmarks/speed_tables.py", file=sys.stderr)
-            return 1
-        return 0
-    README.write_text(wanted)
-    return 0
+    return write_or_check(START, END, render(json.loads(RESULTS.read_text())), args.check,
+                          "README.md's speed tables differ from benchmarks/results/bench_loop.json; "
+                          "run python benchmarks/speed_tables.py")
 
 
 if __name__ == "__main__":

@@ -38,13 +38,25 @@ def test_own_arm_config_builds_and_runs(tmp_path):
     from fjdsc.config import load_experiment
     from fjdsc.experiment import build, run
 
-    (config,) = _blocks("yaml")
+    (config,) = [b for b in _blocks("yaml") if "robot:" in b]
     path = tmp_path / "arm.yaml"
     path.write_text(config)
     setup = build(load_experiment(path, {"simulation": {"duration": 0.2}}))
     assert setup.rigid.n == 7
     _, metrics = run(setup)
     assert not metrics.diverged and max(metrics.max_abs_error_ratio) < 0.05
+
+
+def test_compare_section_example_is_a_valid_section(tmp_path):
+    """The README's `compare:` example, laid over the paper's baseline, loads and names the controllers it lists."""
+    from fjdsc.compare import compared_kinds
+    from fjdsc.config import load_experiment
+
+    (section,) = [b for b in _blocks("yaml") if b.startswith("compare:")]
+    path = tmp_path / "cmp.yaml"
+    path.write_text("extends: paper/baseline\n" + section)
+    exp = load_experiment(path)
+    assert compared_kinds(exp) == ["adaptive_dsc", "singular_perturbation", "rbf_nn_backstepping"]
 
 
 def _table_rows(marker: str) -> list[list[str]]:

@@ -9,9 +9,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import Experiment, build_gains, vector_for_joints
+from .config.loop_effects import loop_parts
 from .config.schema import InitialStateSection, SuggestedGains
 from .controllers import AdaptiveDSC, Controller, ThetaHat, controller_class
 from .errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
+from .loop import LoopEffects
+from .loop.metrics import loop_metrics
 from .model.base_parameters import BaseParameters, compute_base_parameters
 from .model.rigid import RigidModel, load_robot
 from .plant import FlexibleJointPlant
@@ -33,8 +36,10 @@ class Setup:
         reference: the desired trajectory.
         disturbance: the link-side torque, or None.
         x0: initial plant state (q, q̇, q_m, q̇_m).
-        nominal: the true θ1..θ4 (β, K⁻¹, K, J).
+        nominal: the nominal θ1..θ4 (β, K⁻¹, K, J): the true ones unless ``mismatch`` makes the plant differ.
         gains_section: the ``controller.gains`` values used (the suggested ones when asked for).
+        nominal_plant: the plant the controller was sized from (``plant`` itself without ``mismatch``).
+        effects: the loop effects between law and plant (``fjdsc.loop``), all off by default.
     """
 
     experiment: Experiment
@@ -47,6 +52,8 @@ class Setup:
     x0: np.ndarray
     nominal: ThetaHat
     gains_section: dict
+    nominal_plant: FlexibleJointPlant | None = None
+    effects: LoopEffects | None = None
 
 
 #: Link bandwidth [rad/s] of ``gains: {suggest: {}}`` when none is given (as ``fjdsc gains``).
@@ -86,8 +93,9 @@ def build(exp: Experiment) -> Setup:
             for k in ("amplitude", "frequency", "phase")
         })
 
-    x0 = initial_state(cfg.initial_state, plant, reference, src)
-    _warn_initial_outside_limits(rigid, plant.split(x0)[0], exp)
+    true_plant, effects = loop_parts(exp, plant)  # loop effects: the true plant (mismatch, friction), the loop's
+    x0 = initial_state(cfg.initial_state, true_plant, reference, src)
+    _warn_initial_outside_limits(rigid, true_plant.split(x0)[0], exp)
 
     nominal = ThetaHat(base.nominal, *plant.nominal_theta())
     section = cfg.controller
@@ -100,7 +108,8 @@ def build(exp: Experiment) -> Setup:
             key = getattr(e, "key", None) or "controller.gains"
             raise ConfigError(str(e), source=src(key), key=key) from e
         gains_section = controller.gains_used()
-    return Setup(exp, rigid, base, plant, controller, reference, disturbance, x0, nominal, gains_section)
+    return Setup(exp, rigid, base, true_plant, controller, reference, disturbance, x0, nominal, gains_section,
+                 nominal_plant=plant, effects=effects)
 
 
 def _dsc(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plant: FlexibleJointPlant,
@@ -220,7 +229,7 @@ def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
     """
     result = simulate(
         setup.plant, setup.controller, setup.reference, setup.x0,
-        setup.experiment.options, setup.disturbance, progress,
+        setup.experiment.options, setup.disturbance, progress, setup.effects,
     )
     y = np.hstack([result.q, result.dq, result.q_m, result.dq_m])
     result.diagnostics = setup.controller.diagnostics(setup.plant, setup.reference, result.t, y, result.controller_state)
@@ -235,4 +244,5 @@ def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
     metrics["max_abs_torque_to_limit"] = [
         float(u / v) if ok else None for u, v, ok in zip(result.peak_abs_torque, limits, stated)
     ]
+    metrics.update(loop_metrics(setup, result))  # the loop effects' metrics (none when all are off)
     return result, metrics

@@ -12,6 +12,7 @@ link-side torque (the paper's joint disturbances).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -27,11 +28,13 @@ class FlexibleJointPlant:
         rigid: the link-side rigid model.
         stiffness: K, the joint stiffness per joint [N.m/rad].
         motor_inertia: J, the motor inertia per joint, reflected to the joint [kg.m^2].
+        friction: joint friction (``fjdsc.loop.Friction``), or None: the plant's only; no controller knows it.
     """
 
     rigid: RigidModel
     stiffness: np.ndarray
     motor_inertia: np.ndarray
+    friction: Any = None
 
     def __post_init__(self) -> None:
         n = self.rigid.n
@@ -62,8 +65,12 @@ class FlexibleJointPlant:
         q, dq, q_m, dq_m = self.split(x)
         spring = self.stiffness * (q_m - q)
         tau = spring if tau_ext is None else spring + tau_ext
+        motor = u - spring
+        if self.friction is not None:  # loop effect: friction (fjdsc.loop.friction)
+            tau = tau - self.friction.link_torque(dq)
+            motor = motor - self.friction.motor_torque(dq_m)
         ddq = self.rigid.forward_dynamics(q, dq, tau)  # eq. (1)
-        ddq_m = (u - spring) / self.motor_inertia  # eq. (2)
+        ddq_m = motor / self.motor_inertia  # eq. (2)
         return np.concatenate((dq, ddq, dq_m, ddq_m))
 
     def energy(self, x: np.ndarray) -> float:

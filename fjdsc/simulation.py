@@ -30,6 +30,7 @@ import numpy as np
 
 from .controllers.base import Controller, Measurement, ReferenceSample
 from .errors import FjdscError, SimulationError
+from .loop import DelayLine, LoopEffects, Sensors
 from .plant import FlexibleJointPlant
 from .reference import Reference
 from .result import Result, SolverStats
@@ -93,14 +94,20 @@ Progress = Callable[[float], None]
 class _Loop:
     """The closed loop's pieces, with the right-hand side of the co-simulation."""
 
-    def __init__(self, plant, controller, reference, disturbance):
+    def __init__(self, plant, controller, reference, disturbance, effects=None):
         self.plant, self.controller, self.reference, self.disturbance = plant, controller, reference, disturbance
+        self.effects = effects if effects is not None else LoopEffects()  # loop effects (fjdsc.loop), off by default
         self.k = plant.state_size
         self.zero = np.zeros(plant.n)
         self.evaluations = 0  # right-hand sides, the finite-difference Jacobian's columns included
 
     def inputs(self, t: float, x: np.ndarray) -> tuple[Measurement, ReferenceSample]:
         return Measurement(*self.plant.split(x)), ReferenceSample(*self.reference.sample(t))
+
+    @property
+    def effects_or_none(self) -> LoopEffects | None:
+        """The loop effects when any is on, else None (the engines then build the ideal loop)."""
+        return self.effects if self.effects.active else None
 
     def tau_ext(self, t: float) -> np.ndarray:
         return self.zero if self.disturbance is None else np.asarray(self.disturbance(t), dtype=float)
@@ -109,7 +116,8 @@ class _Loop:
         self.evaluations += 1
         x, xc = y[: self.k], y[self.k :]
         out = self.controller.law(t, xc, *self.inputs(t, x))
-        return np.concatenate((self.plant.derivative(x, out.u, self.tau_ext(t)), out.dx))
+        u = self.effects.applied(out.u) if self.effects.active else out.u
+        return np.concatenate((self.plant.derivative(x, u, self.tau_ext(t)), out.dx))
 
     def exceeded(self, x: np.ndarray, limit: float) -> bool:
         return not np.all(np.isfinite(x)) or bool(np.max(np.abs(x)) > limit)
@@ -123,6 +131,7 @@ def simulate(
     options: SimulationOptions = SimulationOptions(),
     disturbance: Disturbance | None = None,
     progress: Progress | None = None,
+    effects: LoopEffects | None = None,
 ) -> Result:
     """Run the closed loop from plant state x0 = (q, q̇, q_m, q̇_m) at t = 0.
 
@@ -134,14 +143,21 @@ def simulate(
         options: integration and recording options.
         disturbance: link-side torque τ_ext(t) [N.m], or None.
         progress: called with the fraction of the run done, for progress bars.
+        effects: torque limit, sensors and delay between law and plant (``fjdsc.loop.LoopEffects``),
+            or None; sensors and delay need sampled mode. ``Result.u`` is then the applied torque.
 
     Returns:
         The run on the output grid; ``diverged`` is set when it stopped early.
+
+    Raises:
+        SimulationError: sensors or delay in continuous mode.
     """
     x0 = np.asarray(x0, dtype=float)
     if x0.shape != (plant.state_size,):
         raise SimulationError(f"initial state must have {plant.state_size} entries (q, dq, q_m, dq_m), got {x0.shape}")
-    loop = _Loop(plant, controller, reference, disturbance)
+    if effects is not None and effects.per_sample and options.mode != "sampled":
+        raise SimulationError("sensors and delay act per sample: use simulation mode 'sampled'")
+    loop = _Loop(plant, controller, reference, disturbance, effects)
     if options.engine == "scipy":
         run = _run_sampled if options.mode == "sampled" else _run_continuous
         return run(loop, x0, options, progress)
@@ -215,7 +231,8 @@ def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progre
     dt = h / substeps
     stride = max(1, int(round(options.sample_rate / options.output_rate)))
     x = x0.copy()
-    ts, ys = [], []
+    ts, ys, applied = [], [], []
+    sensors, line = _sampled_effects(loop.effects, plant.n)
     diverged, message = False, ""
     start, cpu_start = time.perf_counter(), time.process_time()
     nfev = 0
@@ -223,10 +240,14 @@ def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progre
         for k in range(n_samples + 1):
             t = k * h
             try:
-                u = controller.step(t, *plant.split(x), reference=loop.reference.sample(t))
+                measured = plant.split(x) if sensors is None else sensors.measure(x, k)
+                u = controller.step(t, *measured, reference=loop.reference.sample(t))
             except FjdscError as e:
                 diverged, message = True, f"controller failed at t={t:.6g} s: {e}"
                 break
+            if loop.effects.active:  # loop effects (fjdsc.loop): delay line, then saturation
+                u = loop.effects.applied(u if line is None else line.push(u))
+                applied.append(u)
             ts.append(t)
             ys.append(np.concatenate([x, controller.state]))
             if k == n_samples:
@@ -262,7 +283,16 @@ def _run_sampled(loop: _Loop, x0: np.ndarray, options: SimulationOptions, progre
     )
     step_t, step_y = np.array(ts), np.array(ys)
     keep = np.arange(0, len(ts), stride)
-    return _result(loop, step_t[keep], step_y[keep], step_t, step_y, stats, diverged, message)
+    u_all = np.array(applied).reshape(len(ts), plant.n) if loop.effects.active else None
+    return _result(loop, step_t[keep], step_y[keep], step_t, step_y, stats, diverged, message,
+                   u=None if u_all is None else u_all[keep], u_steps=u_all)
+
+
+def _sampled_effects(effects: LoopEffects, n: int) -> tuple[Sensors | None, DelayLine | None]:
+    """The sensors (reset) and a fresh delay line of a sampled run's effects (None where off)."""
+    if effects.sensors is not None:
+        effects.sensors.reset()
+    return effects.sensors, DelayLine(effects.delay, n) if effects.delay else None
 
 
 def output_grid(t_end: float, rate: float) -> np.ndarray:
@@ -276,7 +306,8 @@ def output_grid(t_end: float, rate: float) -> np.ndarray:
 
 def _torques(loop: _Loop, t: np.ndarray, y: np.ndarray) -> np.ndarray:
     k = loop.k
-    return np.array([loop.controller.law(ti, yi[k:], *loop.inputs(ti, yi[:k])).u for ti, yi in zip(t, y)])
+    u = np.array([loop.controller.law(ti, yi[k:], *loop.inputs(ti, yi[:k])).u for ti, yi in zip(t, y)])
+    return loop.effects.applied(u) if loop.effects.active else u
 
 
 def _result(loop, grid, y_grid, step_t, step_y, stats, diverged, message, u=None, u_steps=None) -> Result:

@@ -5,7 +5,7 @@ Every module of ``fjdsc`` is parsed (``ast``) and each ``import`` and ``from ...
 
 0. shared helpers any layer may use: errors, checks, reference, schedule, native, progress,
    resources, run_paths, run_folder, joint_model;
-1. model; 2. plant; 3. controllers (and the DSC's gain procedure, tuning);
+1. model; 2. plant (and loop, the effects between law and plant); 3. controllers (and the DSC's gain procedure, tuning);
 4. simulation and engine (with ``result``, the ``Result`` a simulation returns);
 5. experiment (and config, which turns a file into its objects);
 6. results: plots, run_files, report, viewer, and the command modules of those layers;
@@ -30,7 +30,7 @@ SHARED = ("errors", "checks", "arguments", "reference", "schedule", "native", "p
 LAYERS: tuple[tuple[str, ...], ...] = (
     tuple(f"fjdsc.{m}" for m in SHARED),
     ("fjdsc.model",),
-    ("fjdsc.plant",),
+    ("fjdsc.plant", "fjdsc.loop"),
     ("fjdsc.controllers", "fjdsc.tuning"),
     ("fjdsc.simulation", "fjdsc.engine", "fjdsc.result"),
     ("fjdsc.experiment", "fjdsc.config"),

@@ -9,13 +9,14 @@ format in one place. See ``configs/paper/baseline.yaml`` for a commented file.
 
 from __future__ import annotations
 
-import difflib
 from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
 from pydantic_core import PydanticCustomError
 
 from ..errors import quoted
+from .loop_schema import ActuatorSection, DelaySection, FrictionSection, MismatchSection, SensorsSection
+from .section import Section
 from .values import (
     Gravity, NameList, RobotName, NonNegativeNumber, NumberList, RunName, Number, PositiveNumber, PositiveOrInf, PositiveVector, Text, Vector,
 )
@@ -28,29 +29,6 @@ MAX_OUTPUT_SAMPLES = 1e6
 MAX_CONTROL_SAMPLES = 1e9
 #: Most RK4 substeps of the plant in one sample period (the compiled sampled mode unrolls them in its graph).
 MAX_SUBSTEPS = 200
-
-
-class Section(BaseModel):
-    """A mapping whose keys are all known: an unknown key is named with the keys that exist."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _known_keys(cls, data: Any) -> Any:
-        if not isinstance(data, dict):
-            raise PydanticCustomError("fjdsc", "expected a mapping of keys ({keys}), got {got}",
-                                      {"keys": ", ".join(cls.model_fields), "got": quoted(data)})
-        for key in data:
-            if not isinstance(key, str) or key not in cls.model_fields:
-                close = difflib.get_close_matches(str(key), list(cls.model_fields), n=1) if isinstance(key, str) else []
-                hint = f" (did you mean '{close[0]}'?)" if close else ""
-                raise PydanticCustomError(
-                    "unknown_key", "unknown key{hint}; expected one of {keys}",
-                    {"key": key[:80] if isinstance(key, str) and key.isprintable() else quoted(key), "hint": hint,
-                     "keys": ", ".join(cls.model_fields)},
-                )
-        return data
 
 
 class RobotSection(Section):
@@ -364,6 +342,12 @@ class ExperimentConfig(Section):
     disturbance: DisturbanceSection | None = None
     controller: AnyController
     simulation: SimulationSection = SimulationSection()
+    # loop effects (fjdsc.loop), each off when left out
+    actuator: ActuatorSection | None = None
+    sensors: SensorsSection | None = None
+    delay: DelaySection | None = None
+    friction: FrictionSection | None = None
+    mismatch: MismatchSection | None = None
 
 
 

@@ -63,7 +63,7 @@ def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.
 
 def run_cvodes(loop, x0: np.ndarray, options, progress):
     """The continuous-mode run on CVODES; returns (grid, states on it, u on it, stats, diverged, message)."""
-    functions = loop_functions(loop.plant, loop.controller, loop.reference, loop.disturbance)
+    functions = loop_functions(loop.plant, loop.controller, loop.reference, loop.disturbance, loop.effects_or_none)
     single_threaded_lapack()
     y0 = np.concatenate([x0, loop.controller.initial_state(0.0, *loop.inputs(0.0, x0))])
     dt = 1.0 / options.output_rate

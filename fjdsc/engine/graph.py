@@ -50,13 +50,17 @@ def symbolic_disturbance(disturbance, t, n: int):
     return ca.DM(disturbance.amplitude) * ca.sin(w * t + ca.DM(disturbance.phase))
 
 
-def plant_derivative(sym: SymbolicRigidModel, K, J, x, u, tau_ext):
-    """ẋ of the flexible-joint plant, eqs. (1)-(2), for state x = (q, q̇, q_m, q̇_m) (SX)."""
+def plant_derivative(sym: SymbolicRigidModel, K, J, x, u, tau_ext, friction=None):
+    """ẋ of the flexible-joint plant, eqs. (1)-(2), for state x = (q, q̇, q_m, q̇_m) (SX), with the plant's
+    friction (``fjdsc.loop.Friction``) when given."""
     n = sym.n
     q, dq, q_m, dq_m = x[:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 4 * n]
     spring = ca.DM(K) * (q_m - q)
-    ddq = sym.forward_dynamics(q, dq, spring + tau_ext)  # eq. (1)
-    ddq_m = (u - spring) / ca.DM(J)  # eq. (2)
+    tau, motor = spring + tau_ext, u - spring
+    if friction is not None:  # loop effect: friction (fjdsc.loop.friction)
+        tau, motor = tau - friction.link_torque(dq, ca), motor - friction.motor_torque(dq_m, ca)
+    ddq = sym.forward_dynamics(q, dq, tau)  # eq. (1)
+    ddq_m = motor / ca.DM(J)  # eq. (2)
     return ca.vertcat(dq, ddq, dq_m, ddq_m)
 
 
@@ -87,14 +91,17 @@ class LoopFunctions:
 _CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
-def loop_functions(plant, controller, reference, disturbance) -> LoopFunctions:
+def loop_functions(plant, controller, reference, disturbance, effects=None) -> LoopFunctions:
     """The closed loop's functions, built on first use and kept with the controller.
+
+    With ``effects`` (``fjdsc.loop.LoopEffects``), ``rhs`` and ``torque`` give the plant the saturated
+    torque; ``law`` stays the law's own command (a sampled loop applies the effects itself).
 
     Raises:
         SimulationError: a controller without a symbolic form, or a reference or
             disturbance the graph does not know.
     """
-    key = (id(plant), id(reference), id(disturbance))
+    key = (id(plant), id(reference), id(disturbance), id(effects))
     kept = _CACHE.get(controller)
     if kept is not None and kept[0] == key:
         return kept[1]
@@ -108,15 +115,18 @@ def loop_functions(plant, controller, reference, disturbance) -> LoopFunctions:
     meas = Measurement(x[:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 4 * n])
     sig = controller.symbolic_signals(t, xc, meas, symbolic_reference(reference, t), sym)
     tau_ext = symbolic_disturbance(disturbance, t, n)
-    xdot = plant_derivative(sym, plant.stiffness, plant.motor_inertia, x, sig.u, tau_ext)
+    friction = getattr(plant, "friction", None)
+    u = sig.u if effects is None else effects.applied_symbolic(sig.u)  # loop effect: saturation
+    xdot = plant_derivative(sym, plant.stiffness, plant.motor_inertia, x, u, tau_ext, friction)
     u_held = ca.SX.sym("u", n)
     x_plant = ca.SX.sym("x", k)
     functions = LoopFunctions(
         rhs=ca.Function("closed_loop", [t, y], [ca.vertcat(xdot, sig.dx)]),
-        torque=ca.Function("torque", [t, y], [sig.u]),
+        torque=ca.Function("torque", [t, y], [u]),
         law=ca.Function("law", [t, y], [sig.u, sig.dx]),
         plant=ca.Function("plant", [t, x_plant, u_held],
-                          [plant_derivative(sym, plant.stiffness, plant.motor_inertia, x_plant, u_held, tau_ext)]),
+                          [plant_derivative(sym, plant.stiffness, plant.motor_inertia, x_plant, u_held, tau_ext,
+                                            friction)]),
         t=t, y=y, signals=sig, sym=sym,
     )
     _CACHE[controller] = (key, functions)

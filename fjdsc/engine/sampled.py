@@ -25,6 +25,7 @@ import warnings
 import casadi as ca
 import numpy as np
 
+from ..controllers.base import Measurement
 from ..errors import FjdscWarning
 from ..native import NativeError, native
 from ..result import SolverStats
@@ -37,15 +38,19 @@ CHUNK = 2000
 _NOTICE_GIVEN = False
 
 
-def sample_period_function(functions, controller, n: int, k: int, h: float, substeps: int, sym=ca.SX) -> ca.Function:
+def sample_period_function(functions, controller, n: int, k: int, h: float, substeps: int, sym=ca.SX,
+                           effects=None) -> ca.Function:
     """z_(k+1) from z_k = (x, x_c, ẋ_c, u) and the sample time t_k [s].
 
     With ``sym=ca.MX`` the plant and the law stay calls (their code appears once in generated C);
-    with ``ca.SX`` they are inlined (faster in CasADi's virtual machine).
+    with ``ca.SX`` they are inlined (faster in CasADi's virtual machine). With loop ``effects``
+    (``fjdsc.loop.LoopEffects``), z also carries the delay line and the velocity estimator, u is the
+    applied torque, and with sensors the function takes the next sample's noise as a third input.
     """
     s = controller.state_size
-    z, t = sym.sym("z", k + 2 * s + n), sym.sym("t")
-    x, xc, dxc, u = z[:k], z[k : k + s], z[k + s : k + 2 * s], z[k + 2 * s :]
+    c = effects.carried_size(n) if effects is not None else 0
+    z, t = sym.sym("z", k + 2 * s + n + c), sym.sym("t")
+    x, xc, dxc, u = z[:k], z[k : k + s], z[k + s : k + 2 * s], z[k + 2 * s : k + 2 * s + n]
     dt = h / substeps
     for i in range(substeps):  # RK4 on the plant, u held
         ti = t + i * dt
@@ -55,27 +60,42 @@ def sample_period_function(functions, controller, n: int, k: int, h: float, subs
         k4 = functions.plant(ti + dt, x + dt * k3, u)
         x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
     xc = xc + ca.DM(controller.advance_factors(h)) * dxc  # Controller.advance
-    u_next, dxc_next = functions.law(t + h, ca.vertcat(x, xc))
-    return ca.Function("fjdsc_period", [z, t], [ca.vertcat(x, xc, dxc_next, u_next)])
+    if effects is None:
+        u_next, dxc_next = functions.law(t + h, ca.vertcat(x, xc))
+        return ca.Function("fjdsc_period", [z, t], [ca.vertcat(x, xc, dxc_next, u_next)])
+    # loop effects (fjdsc.loop): measured state -> law -> delay line -> saturation
+    carried = z[k + 2 * s + n :]
+    line, est = carried[: effects.delay * n], carried[effects.delay * n :]
+    inputs, measured = [z, t], x
+    if effects.sensors is not None:
+        noise = sym.sym("noise", 4 * n)
+        meas, est = effects.sensors.step(x, noise, est, ca)
+        inputs, measured = [z, t, noise], ca.vertcat(*meas)
+    command, dxc_next = functions.law(t + h, ca.vertcat(measured, xc))
+    u_next, line = effects.delayed_symbolic(line, command, n)
+    return ca.Function("fjdsc_period", inputs, [ca.vertcat(x, xc, dxc_next, u_next, line, est)])
 
 
-def chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int):
-    """A function (z_0, times of CHUNK sample starts) -> z after each of them, shape (CHUNK, len(z)): native or not."""
+def chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int, effects=None):
+    """A function (z_0, times of CHUNK sample starts[, their next samples' noise, shape (CHUNK, 4 n)]) -> z after
+    each of them, shape (CHUNK, len(z)): native or not."""
     global _NOTICE_GIVEN
-    period = sample_period_function(functions, controller, n, k, h, substeps, ca.MX)
+    period = sample_period_function(functions, controller, n, k, h, substeps, ca.MX, effects)
     try:
         fn = native(period.mapaccum("fjdsc_samples", CHUNK), ("-O1",))
     except NativeError as e:
         if not _NOTICE_GIVEN:
             warnings.warn(f"sampled mode runs in CasADi's virtual machine (slower): {e}", FjdscWarning, stacklevel=4)
             _NOTICE_GIVEN = True
-        vm = sample_period_function(functions, controller, n, k, h, substeps).mapaccum("fjdsc_samples", CHUNK)
-        return lambda z0, times: np.array(vm(z0, times[None, :])).T
-    z_in, times_in = fn.inputs
+        vm = sample_period_function(functions, controller, n, k, h, substeps, ca.SX, effects).mapaccum("fjdsc_samples", CHUNK)
+        return lambda z0, times, *noise: np.array(vm(z0, times[None, :], *(rows.T for rows in noise))).T
+    z_in, times_in, *noise_in = fn.inputs
     (z_out,) = fn.outputs
 
-    def run(z0: np.ndarray, times: np.ndarray) -> np.ndarray:
+    def run(z0: np.ndarray, times: np.ndarray, *noise: np.ndarray) -> np.ndarray:
         z_in[:], times_in[:] = z0, times
+        for buffer, rows in zip(noise_in, noise):
+            buffer[:] = rows.ravel()  # column j of the (4 n, CHUNK) input: sample j's noise
         fn()
         return z_out.reshape(CHUNK, len(z0)).copy()
 
@@ -86,19 +106,24 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
     """The sampled-mode run, compiled; returns (kept times, states, u there, u at every sample, stats, diverged, message)."""
     controller, plant = loop.controller, loop.plant
     n, k, s = plant.n, plant.state_size, controller.state_size
-    functions = loop_functions(plant, controller, loop.reference, loop.disturbance)
+    effects = loop.effects_or_none
+    functions = loop_functions(plant, controller, loop.reference, loop.disturbance, effects)
     h = 1.0 / options.sample_rate
     n_samples = int(round(options.duration * options.sample_rate))
     substeps = max(1, int(np.ceil(h / options.plant_substep - 1e-9)))
     stride = max(1, int(round(options.sample_rate / options.output_rate)))
-    run_chunk = chunk_runner(functions, controller, n, k, h, substeps)
+    run_chunk = chunk_runner(functions, controller, n, k, h, substeps, effects)
+    sensors = effects.sensors if effects is not None else None
 
     start, cpu_start = time.perf_counter(), time.process_time()
-    xc0 = controller.initial_state(0.0, *loop.inputs(0.0, x0))
-    u0, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([x0, xc0])))
-    last = np.concatenate([x0, xc0, dxc0, u0])  # z = (x, x_c, ẋ_c, u) at the newest sample
+    if effects is None:
+        xc0 = controller.initial_state(0.0, *loop.inputs(0.0, x0))
+        u0, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([x0, xc0])))
+        last = np.concatenate([x0, xc0, dxc0, u0])  # z = (x, x_c, ẋ_c, u) at the newest sample
+    else:
+        last = _first_sample(loop, functions, effects, x0)  # z = (x, x_c, ẋ_c, u, delay line, estimator)
     kept = [last[None, :]]  # z at the output samples (every `stride`-th), a block per chunk
-    peak = np.abs(u0)  # |u| over every sample, not only the kept ones
+    peak = np.abs(last[k + 2 * s : k + 2 * s + n])  # |u| over every sample, not only the kept ones
     diverged, message = False, ""
     done = 0  # samples computed after the first
     with np.errstate(all="ignore"):
@@ -109,7 +134,8 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
                            "raise simulation.max_wall_time to go on")
                 break
             times = (done + np.arange(CHUNK)) * h  # t_k of each period's start; the last chunk runs past the end
-            out = run_chunk(last, times)[: n_samples - done]
+            noise = () if sensors is None else (sensors.noise_rows(done + 1, CHUNK),)  # samples done+1 ...
+            out = run_chunk(last, times, *noise)[: n_samples - done]
             x_part = out[:, :k]
             left = ~np.all(np.isfinite(x_part), axis=1) | (np.max(np.abs(x_part), axis=1) > options.divergence_limit)
             failed = ~np.all(np.isfinite(out[:, k:]), axis=1) & ~left
@@ -125,7 +151,7 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
                 out = out[:first]
             if len(out):
                 kept.append(out[(-(done + 1)) % stride :: stride])  # global sample index done+1+j
-                peak = np.fmax(peak, np.nanmax(np.abs(out[:, k + 2 * s :]), axis=0))
+                peak = np.fmax(peak, np.nanmax(np.abs(out[:, k + 2 * s : k + 2 * s + n]), axis=0))
                 last = out[-1]
             done += len(out)
             if progress is not None:
@@ -135,4 +161,21 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
     stats = SolverStats(method=f"sampled-rk4, compiled ({options.sample_rate:g} Hz, {substeps} substeps)",
                         steps=done + 1, nfev=4 * substeps * done, wall_time_s=wall, cpu_time_s=cpu,
                         message=message or "reached the end of the run")
-    return np.arange(len(z)) * stride * h, z[:, : k + s], z[:, k + 2 * s :], peak[None, :], stats, diverged, message
+    return (np.arange(len(z)) * stride * h, z[:, : k + s], z[:, k + 2 * s : k + 2 * s + n], peak[None, :], stats,
+            diverged, message)
+
+
+def _first_sample(loop, functions, effects, x0: np.ndarray) -> np.ndarray:
+    """z at sample 0 under loop effects: the first measurement, the law on it, the delay line filled with its command."""
+    n = loop.plant.n
+    sensors = effects.sensors
+    if sensors is None:
+        measured, est = x0, np.zeros(0)
+    else:
+        meas, est = sensors.start(x0, sensors.noise(0))
+        measured = np.concatenate(meas)
+    _, ref = loop.inputs(0.0, x0)
+    xc0 = loop.controller.initial_state(0.0, Measurement(*np.split(measured, 4)), ref)
+    command, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([measured, xc0])))
+    line = np.tile(command, effects.delay)
+    return np.concatenate([x0, xc0, dxc0, effects.applied(command), line, est])

@@ -1,0 +1,66 @@
+"""Actuator saturation: the motor torque clipped at a limit per joint.
+
+.. math::  u_{applied} = \\min(\\max(u, -u_{max}), u_{max})
+
+The same clip serves numpy arrays (the scipy engine, a user's loop) and CasADi
+expressions (the compiled engines); NaN passes through the numpy clip, so a
+diverging law is still seen as such.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..checks import per_joint
+
+
+def saturate(u: np.ndarray, limit: np.ndarray | None) -> np.ndarray:
+    """u [N.m] clipped to [−limit, limit] per joint; u itself when ``limit`` is None.
+
+    Args:
+        u: motor torques, length n [N.m], or rows of them, shape (N, n).
+        limit: the largest |u| per joint, length n [N.m], or None (no limit).
+    """
+    return u if limit is None else np.clip(u, -limit, limit)
+
+
+def saturate_symbolic(u: Any, limit: np.ndarray | None) -> Any:
+    """``saturate`` on a CasADi column vector u (SX or MX)."""
+    if limit is None:
+        return u
+    import casadi as ca
+
+    bound = ca.DM(limit)
+    return ca.fmin(ca.fmax(u, -bound), bound)
+
+
+def torque_limits(value: Any, n: int, urdf_limits: np.ndarray) -> np.ndarray:
+    """The limit per joint [N.m]: ``"urdf"`` (the URDF's effort limits) or a number / n numbers.
+
+    Args:
+        value: ``"urdf"``, one positive number (every joint) or n positive numbers [N.m].
+        n: number of joints.
+        urdf_limits: the URDF's effort limit per joint, NaN where it states none.
+
+    Raises:
+        ConfigError: ``"urdf"`` on an arm whose URDF states no limit for a joint (the message names
+            the joints), or values that are not n positive numbers.
+    """
+    from ..errors import ConfigError
+
+    if isinstance(value, str):
+        missing = np.flatnonzero(~np.isfinite(urdf_limits))
+        if len(missing):
+            raise ConfigError(f"torque_limit 'urdf': the URDF states no effort limit for joint(s) "
+                              f"{', '.join(str(int(j) + 1) for j in missing)}; give the limits [N.m] instead")
+        return np.asarray(urdf_limits, dtype=float).copy()
+    return per_joint(value, n, "torque limit", "N.m", positive=True)
+
+
+def saturated_fraction(u: np.ndarray, limit: np.ndarray, rtol: float = 1e-9) -> np.ndarray:
+    """Fraction of the rows of u (shape (N, n)) at the limit, per joint: |u| ≥ limit (1 − rtol)."""
+    if len(u) == 0:
+        return np.zeros(len(limit))
+    return np.mean(np.abs(u) >= limit * (1.0 - rtol), axis=0)

@@ -13,7 +13,7 @@ import yaml
 from fjdsc.config import merge_overrides, parse_experiment
 from fjdsc.controllers import Measurement, ReferenceSample
 from fjdsc.engine.graph import plant_derivative
-from fjdsc.errors import ConfigError
+from fjdsc.errors import ConfigError, MeasurementError
 from fjdsc.experiment import build, run
 from fjdsc.loop import DelayLine, Friction, LoopEffects, Sensors, saturate, torque_limits
 from fjdsc.model.symbolic import SymbolicRigidModel
@@ -92,6 +92,17 @@ def test_quantised_values_lie_on_the_grid(rng):
             assert np.all(np.abs(value - true) <= step / 2 + 1e-12)
         symbolic, _ = sensors.start(ca.DM(x), ca.DM.zeros(4 * n), ca)
         np.testing.assert_array_equal(np.array(ca.vertcat(*symbolic)).ravel(), np.concatenate([q, x[n:2 * n], q_m, x[3 * n:]]))
+
+
+def test_measurements_in_order():
+    """A user's loop measures sample 0 first, then each next one; anything else is a MeasurementError naming k."""
+    sensors = Sensors(1, 1e-3, velocity="backward_difference")
+    with pytest.raises(MeasurementError, match="first measurement must be at sample 0"):
+        sensors.measure(np.zeros(4), 3)
+    sensors.measure(np.zeros(4), 0)
+    with pytest.raises(MeasurementError, match="expected sample 1, got 2") as info:
+        sensors.measure(np.zeros(4), 2)
+    assert info.value.name == "k"
 
 
 def test_velocity_estimates():

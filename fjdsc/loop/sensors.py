@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from ..checks import per_joint
-from ..errors import ConfigError
+from ..errors import ConfigError, MeasurementError
 
 VELOCITY_MODES = ("measured", "backward_difference", "filtered")
 #: Samples of noise drawn per generator.
@@ -159,15 +159,15 @@ class Sensors:
         """(q, q̇, q_m, q̇_m) as measured at sample k from the plant state x; call with k = 0, 1, 2, ...
 
         Raises:
-            ConfigError: k is not the sample after the last one measured (the estimator needs them in order).
+            MeasurementError: k is not the sample after the last one measured (the estimator needs them in order).
         """
         x = np.asarray(x, dtype=float)
         if k == 0 or self._k is None:
             if k != 0:
-                raise ConfigError(f"the first measurement must be at sample 0, got {k}")
+                raise MeasurementError(f"the first measurement must be at sample 0, got {k}", name="k")
             meas, self._est = self.start(x, self.noise(0))
         elif k != self._k + 1:
-            raise ConfigError(f"measure samples in order: expected sample {self._k + 1}, got {k}")
+            raise MeasurementError(f"measure samples in order: expected sample {self._k + 1}, got {k}", name="k")
         else:
             meas, self._est = self.step(x, self.noise(k), self._est)
         self._k = k

@@ -231,6 +231,17 @@ def test_sampled_engines_agree_under_each_effect(effect):
     assert np.max(np.abs(a.u - ideal.u)) > 1e-6  # the effect changes the run
 
 
+def test_continuous_engines_agree_under_plant_effects():
+    """In continuous mode CVODES and scipy's BDF agree with a torque limit, friction and mismatch together."""
+    sections = {k: ALL[k] for k in ("actuator", "friction", "mismatch")}
+    sim = {"mode": "continuous", "rtol": 1e-9, "atol": 1e-11}
+    _, a, _ = _run(simulation={**sim, "engine": "cvodes"}, **sections)
+    _, b, _ = _run(simulation={**sim, "engine": "scipy"}, **sections)
+    _, ideal, _ = _run(simulation={**sim, "engine": "cvodes"})
+    np.testing.assert_allclose(a.q, b.q, rtol=0, atol=1e-6)
+    assert np.max(np.abs(a.q - ideal.q)) > 1e-4
+
+
 @pytest.mark.parametrize("controller", ["dsc_known", "computed_torque_rigid", "pd_gravity", "singular_perturbation"])
 def test_every_controller_accepts_the_effects(controller):
     """Every controller type runs under all effects together, the two sampled engines agreeing."""

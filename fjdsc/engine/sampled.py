@@ -167,7 +167,6 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
 
 def _first_sample(loop, functions, effects, x0: np.ndarray) -> np.ndarray:
     """z at sample 0 under loop effects: the first measurement, the law on it, the delay line filled with its command."""
-    n = loop.plant.n
     sensors = effects.sensors
     if sensors is None:
         measured, est = x0, np.zeros(0)

@@ -314,7 +314,8 @@ def test_effects_off_by_default():
     ({"mismatch": {"payload": {"frame": "gripper", "mass": 1.0}}}, "mismatch.payload.frame"),
     ({"mismatch": {"payload": {"frame": "tip", "mass": 0}}}, "mismatch.payload.mass"),
     ({"mismatch": {"stiffness_scale": 0}}, "mismatch.stiffness_scale"),
-    ({"mismatch": {"link_mass_scale": [1.0, 1.0, 1.0]}}, "mismatch"),
+    ({"mismatch": {"link_mass_scale": [1.0, 1.0, 1.0]}}, "mismatch.link_mass_scale"),
+    ({"friction": {"motor_coulomb": [0.1, 0.2, 0.3]}}, "friction.motor_coulomb"),
     ({"sensors": {"noise": {"q": 1e-3}}, "simulation": {"mode": "continuous"}}, "sensors"),
     ({"delay": {"samples": 1}, "simulation": {"mode": "continuous"}}, "delay"),
 ])

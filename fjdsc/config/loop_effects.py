@@ -8,9 +8,12 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
+
 from ..errors import ConfigError
 from ..loop import Friction, LoopEffects, Sensors, torque_limits, true_plant
 from ..plant import FlexibleJointPlant
+from .sizing import vector_for_joints
 
 #: The sections that act per sample, refused in continuous mode.
 PER_SAMPLE = ("sensors", "delay")
@@ -38,20 +41,27 @@ def loop_parts(exp, nominal: FlexibleJointPlant) -> tuple[FlexibleJointPlant, Lo
             effort limits, an unknown payload frame, or a value of the wrong size.
     """
     cfg, n = exp.config, nominal.n
+
+    def joints(section: str, name: str) -> np.ndarray:
+        key = f"{section}.{name}"
+        return vector_for_joints(getattr(getattr(cfg, section), name), n, exp.source_of(key), key)
+
     for key in PER_SAMPLE:
         if getattr(cfg, key) is not None and exp.options.mode != "sampled":
             raise ConfigError("acts per control sample: use simulation.mode: sampled", source=exp.source_of(key), key=key)
     plant = nominal
     if (m := cfg.mismatch) is not None:
         payload = None if m.payload is None else m.payload.model_dump()
-        plant = _keyed(exp, "mismatch", lambda: true_plant(nominal, payload, m.link_mass_scale, m.stiffness_scale,
-                                                          m.motor_inertia_scale))
+        scales = [joints("mismatch", k) for k in ("link_mass_scale", "stiffness_scale", "motor_inertia_scale")]
+        plant = _keyed(exp, "mismatch", lambda: true_plant(nominal, payload, *scales))
     if (f := cfg.friction) is not None:
-        friction = _keyed(exp, "friction", lambda: Friction.per_joint(n, f.motor_viscous, f.motor_coulomb,
-                                                                       f.coulomb_width, f.link_viscous))
+        values = [joints("friction", k) for k in ("motor_viscous", "motor_coulomb", "coulomb_width", "link_viscous")]
+        friction = _keyed(exp, "friction", lambda: Friction.per_joint(n, *values))
         plant = dataclasses.replace(plant, friction=friction)
     effects = LoopEffects()
     if (a := cfg.actuator) is not None:
+        if a.torque_limit != "urdf":
+            joints("actuator", "torque_limit")
         effects.torque_limit = _keyed(exp, "actuator.torque_limit",
                                       lambda: torque_limits(a.torque_limit, n, nominal.rigid.effort_limits()))
     if (s := cfg.sensors) is not None:

@@ -27,8 +27,8 @@ if __name__ == "__main__":
 
     # What sits between the law and the arm: 17-bit link encoders, 17-bit motor encoders behind a 100:1
     # gear (so 2^17 * 100 counts per joint revolution of q_m), velocities by backward difference, one
-    # sample of delay, and a 60 N.m limit. (A 200 Hz velocity filter adds about one more sample of lag:
-    # with the delay this loop then goes unstable, as with a delay of 2 samples.)
+    # sample of delay, and a 60 N.m limit. (With velocities through a 200 Hz filter instead, this loop
+    # loses the arm: the filter's lag adds to the delay's.)
     sensors = Sensors(n, h, link_counts=2**17, motor_counts=2**17 * 100, velocity="backward_difference", seed=1)
     line = DelayLine(1, n)
     limit = np.full(n, 60.0)  # [N.m]

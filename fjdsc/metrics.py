@@ -30,6 +30,11 @@ def per_joint() -> Any:
     return field(metadata={"per_joint": True})
 
 
+def optional() -> Any:
+    """A field that only some runs have: None when they do not, then left out of the file (and read as None)."""
+    return field(default=None, metadata={"optional": True})
+
+
 def machine_dependent() -> Any:
     """A field that measures the machine rather than the run (left out of the metrics digest)."""
     return field(metadata={"machine": True})
@@ -54,6 +59,47 @@ class SolverMetrics:
     njev: int
     nlu: int
     message: str
+
+
+@dataclass
+class EstimateErrors:
+    """Final relative error ‖θ̂_i(T) − θ_i‖ / ‖θ_i‖ of each estimate group of the adaptive DSC [-].
+
+    Attributes:
+        theta1: the base inertial parameters β.
+        theta2: K⁻¹.
+        theta3: K.
+        theta4: J.
+    """
+
+    theta1: float
+    theta2: float
+    theta3: float
+    theta4: float
+
+
+@dataclass
+class LoopMetrics:
+    """The figures of a run's loop effects (``fjdsc.loop``; key ``loop``, present only when an effect is on).
+
+    Attributes:
+        torque_limit: the motor torque limit per joint [N.m], with ``actuator``.
+        saturated_fraction: fraction of recorded samples at the limit, per joint [-], with ``actuator``.
+        estimate_error: against the true plant, for a controller that estimates θ1..θ4.
+        estimate_error_nominal: against the nominal plant the controller was sized from, with ``mismatch``.
+        true_theta: the true θ1..θ4 stacked, with ``mismatch``.
+    """
+
+    torque_limit: list[float] | None = optional()
+    saturated_fraction: list[float] | None = optional()
+    estimate_error: EstimateErrors | None = optional()
+    estimate_error_nominal: EstimateErrors | None = optional()
+    true_theta: list[float] | None = optional()
+
+    @classmethod
+    def from_values(cls, values: dict) -> "LoopMetrics | None":
+        """The figures that ``fjdsc.loop.metrics.loop_metrics`` computed (None when it gave none)."""
+        return _decode(values, cls, "loop metrics", "", None) if values else None
 
 
 @dataclass
@@ -96,6 +142,8 @@ class Metrics:
         initial_theta_hat: the controller's estimates at t = 0.
         effort_limit: the URDF's effort limit per joint [N.m]; None where the URDF states none.
         max_abs_torque_to_limit: ``max_abs_torque`` / ``effort_limit`` per joint [-]; None where there is no limit.
+        loop: the loop effects' figures (``LoopMetrics``); only with an effect on (``optional()``: absent from
+            the file otherwise, so ideal runs keep their keys).
     """
 
     joint_names: list[str]
@@ -122,11 +170,12 @@ class Metrics:
     initial_theta_hat: list[float] = field()
     effort_limit: list[float | None] = per_joint()
     max_abs_torque_to_limit: list[float | None] = per_joint()
+    loop: LoopMetrics | None = optional()
 
     @classmethod
     def keys(cls) -> tuple[str, ...]:
-        """The keys of ``metrics.json``, in order (the field names)."""
-        return tuple(f.name for f in fields(cls))
+        """The keys every ``metrics.json`` has, in order (the field names, ``optional()`` ones left out)."""
+        return tuple(f.name for f in fields(cls) if not f.metadata.get("optional"))
 
     @classmethod
     def machine_dependent_keys(cls) -> tuple[str, ...]:
@@ -167,7 +216,8 @@ class Metrics:
 def _encode(value: Any) -> Any:
     """Plain JSON data of a metrics value (dataclasses by field, numpy as Python, non-finite floats as None)."""
     if is_dataclass(value):
-        return {f.name: _encode(getattr(value, f.name)) for f in fields(value)}
+        return {f.name: _encode(getattr(value, f.name)) for f in fields(value)
+                if not (f.metadata.get("optional") and getattr(value, f.name) is None)}
     if isinstance(value, (list, tuple, np.ndarray)):
         return [_encode(v) for v in value]
     if isinstance(value, np.generic):
@@ -191,6 +241,8 @@ def _decode(value: Any, hint: Any, where: str, key: str, path: str | None) -> An
         out = {}
         for f in fields(hint):
             name = f"{key}.{f.name}" if key else f.name
+            if f.name not in value and f.metadata.get("optional"):
+                continue
             if f.name not in value:
                 raise RunFolderError(f"{where}: key {name} is missing: expected every key of fjdsc's "
                                      f"{hint.__name__} (a file written by another fjdsc version, or edited?)",

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import Experiment, build_gains, vector_for_joints
+from .config.sizing import build_projection
 from .config.schema import InitialStateSection, SuggestedGains
 from .controllers import AdaptiveDSC, Controller, ThetaHat, controller_class
 from .errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
@@ -135,7 +136,8 @@ def _dsc(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plan
                 _exact(est.theta1, base.count, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
                 *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
             )
-        return AdaptiveDSC(rigid, base, gains, theta_hat0, reference), gains_section
+        projection = build_projection(section.projection, nominal, n, base.count, src)
+        return AdaptiveDSC(rigid, base, gains, theta_hat0, reference, projection), gains_section
     except ConfigError:
         raise
     except FjdscError as e:

@@ -8,7 +8,7 @@ Every module of ``fjdsc`` is parsed (``ast``) and each ``import`` and ``from ...
 1. model; 2. plant; 3. controllers (and the DSC's gain procedure, tuning);
 4. simulation and engine (with ``result``, the ``Result`` a simulation returns);
 5. experiment (and config, which turns a file into its objects);
-6. results: plots, run_files, report, viewer, and the command modules of those layers;
+6. results: plots, run_files, report, analysis, viewer, and the command modules of those layers;
 7. cli.
 
 A module may import its own layer and those below it, never one above; nothing imports
@@ -34,7 +34,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("fjdsc.controllers", "fjdsc.tuning"),
     ("fjdsc.simulation", "fjdsc.engine", "fjdsc.result"),
     ("fjdsc.experiment", "fjdsc.config"),
-    ("fjdsc.plots", "fjdsc.run_files", "fjdsc.report", "fjdsc.viewer", "fjdsc.tuning_commands",
+    ("fjdsc.plots", "fjdsc.run_files", "fjdsc.report", "fjdsc.analysis", "fjdsc.viewer", "fjdsc.tuning_commands",
      "fjdsc.compare_commands", "fjdsc.compare", "fjdsc.compare_figures"),
     ("fjdsc.cli",),
 )

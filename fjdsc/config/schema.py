@@ -12,6 +12,8 @@ from __future__ import annotations
 import difflib
 from typing import Annotated, Any, Literal, Union
 
+import numpy as np
+
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
 from pydantic_core import PydanticCustomError
 
@@ -215,12 +217,58 @@ class ThetaHat0(Section):
         return self
 
 
+class EstimateBounds(Section):
+    """One estimate's interval: ``lower``/``upper`` (a number or one per entry; a side left out is
+    unbounded), or ``lower_fraction``/``upper_fraction`` of the nominal value (both required)."""
+
+    lower: Vector | None = None
+    upper: Vector | None = None
+    lower_fraction: NonNegativeNumber | None = None
+    upper_fraction: NonNegativeNumber | None = None
+
+    @model_validator(mode="after")
+    def _one_form(self) -> "EstimateBounds":
+        values = self.lower is not None or self.upper is not None
+        fractions = self.lower_fraction is not None or self.upper_fraction is not None
+        if values == fractions:
+            raise PydanticCustomError("fjdsc", "give 'lower' and/or 'upper', or 'lower_fraction' and 'upper_fraction'"
+                                      " (of the nominal value), one form only")
+        if fractions and (self.lower_fraction is None or self.upper_fraction is None):
+            raise PydanticCustomError("fjdsc", "give both 'lower_fraction' and 'upper_fraction'")
+        if fractions and self.lower_fraction > self.upper_fraction:
+            raise PydanticCustomError("fjdsc", "lower_fraction {lo} > upper_fraction {hi}: expected lower <= upper",
+                                      {"lo": self.lower_fraction, "hi": self.upper_fraction})
+        if self.lower is not None and self.upper is not None:
+            lo, hi = np.atleast_1d(self.lower), np.atleast_1d(self.upper)
+            if lo.size == 1 or hi.size == 1 or lo.size == hi.size:  # other sizes are refused against the arm
+                lo, hi = np.broadcast_arrays(lo, hi)
+                bad = np.flatnonzero(lo > hi)
+                if bad.size:
+                    i = int(bad[0])
+                    raise PydanticCustomError("fjdsc", "lower > upper at entry {i} ({lo} > {hi}): expected lower <= upper",
+                                              {"i": i + 1, "lo": float(lo[i]), "hi": float(hi[i])})
+        return self
+
+
+class ProjectionSection(Section):
+    """``controller.projection``: intervals to project θ̂1 (β̂), θ̂2 (K̂⁻¹), θ̂3 (K̂), θ̂4 (Ĵ) onto.
+
+    Off by default (eq. 38 as printed); an estimate left out is not projected.
+    """
+
+    theta1: EstimateBounds | None = None
+    theta2: EstimateBounds | None = None
+    theta3: EstimateBounds | None = None
+    theta4: EstimateBounds | None = None
+
+
 class ControllerSection(Section):
-    """``controller`` of type ``adaptive_dsc`` (the default): the law, its gains and θ̂(0)."""
+    """``controller`` of type ``adaptive_dsc`` (the default): the law, its gains, θ̂(0) and an optional projection."""
 
     type: Literal["adaptive_dsc"] = "adaptive_dsc"
     gains: Gains
     theta_hat0: ThetaHat0 = ThetaHat0(fraction=0.0)
+    projection: ProjectionSection | None = None
 
 
 class DSCKnownSection(Section):

@@ -82,3 +82,43 @@ def build_gains(gains: dict | ExplicitGains, n: int, p: int, src: str | None = "
         else:
             out[name] = Constant(sized(value, size, key, where, what))
     return DSCGains(**out)
+
+
+def build_projection(section, nominal, n: int, p: int, source_of=None) -> tuple[np.ndarray, np.ndarray] | None:
+    """``controller.projection`` as (lower, upper) of θ̂1..θ̂4 stacked (±inf where unbounded), or None when not given.
+
+    Args:
+        section: the checked ``ProjectionSection`` or None.
+        nominal: the true θ1..θ4 (``ThetaHat``), for ``lower_fraction``/``upper_fraction``.
+        n: number of joints.
+        p: number of base parameters.
+        source_of: optional ``key -> source`` for errors.
+
+    Raises:
+        ConfigError: a bound of the wrong size, or lower > upper, naming the key.
+    """
+    if section is None:
+        return None
+    lower, upper = [], []
+    for name, size in (("theta1", p), ("theta2", n), ("theta3", n), ("theta4", n)):
+        key = f"controller.projection.{name}"
+        where = source_of(key) if source_of else "<config>"
+        bounds = getattr(section, name)
+        if bounds is None:
+            lo, hi = np.full(size, -np.inf), np.full(size, np.inf)
+        elif bounds.lower_fraction is not None:  # of nominal; a negative nominal entry swaps the ends
+            value = np.asarray(getattr(nominal, name), dtype=float)
+            a, b = bounds.lower_fraction * value, bounds.upper_fraction * value
+            lo, hi = np.minimum(a, b), np.maximum(a, b)
+        else:
+            what = "base parameter" if name == "theta1" else "joint"
+            lo = np.full(size, -np.inf) if bounds.lower is None else sized(bounds.lower, size, f"{key}.lower", where, what)
+            hi = np.full(size, np.inf) if bounds.upper is None else sized(bounds.upper, size, f"{key}.upper", where, what)
+            bad = np.flatnonzero(lo > hi)
+            if bad.size:
+                i = int(bad[0])
+                raise ConfigError(f"lower > upper at entry {i + 1} ({lo[i]:g} > {hi[i]:g}): expected lower <= upper",
+                                  source=where, key=key)
+        lower.append(lo)
+        upper.append(hi)
+    return np.concatenate(lower), np.concatenate(upper)

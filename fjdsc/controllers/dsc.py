@@ -10,17 +10,18 @@ engines (``fjdsc.engine``).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import fields
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, FjdscWarning
 from ..model.base_parameters import BaseParameters
 from ..model.rigid import RigidModel
 from ..reference import Reference
 from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from .dsc_gains import DSCGains, ThetaHat
-from .dsc_law import NUMPY, ArrayOps, DSCSignals, GainValues, casadi_ops, dsc_law, schedule_value
+from .dsc_law import NUMPY, ArrayOps, DSCSignals, GainValues, Projection, casadi_ops, dsc_law, schedule_value
 
 __all__ = ["AdaptiveDSC", "DSCSignals"]
 
@@ -42,6 +43,9 @@ class AdaptiveDSC(Controller):
         gains: Λ1..Λ4, τ1, τ2, Γ1..Γ4, η1..η4.
         theta_hat0: initial estimates θ̂1(0)..θ̂4(0).
         reference: the desired trajectory used when ``step`` is given none.
+        projection: intervals (lower, upper) to project θ̂ onto (θ̂1..θ̂4 stacked, ±inf where unbounded), or None
+            for the laws of eq. (38) as printed. A θ̂(0) outside them starts clipped into them
+            (with an ``FjdscWarning``): the projection keeps θ̂ in an interval it starts in.
     """
 
     def __init__(
@@ -51,6 +55,7 @@ class AdaptiveDSC(Controller):
         gains: DSCGains,
         theta_hat0: ThetaHat,
         reference: Reference | None = None,
+        projection: Projection | None = None,
     ) -> None:
         self.rigid = rigid
         self.base = base
@@ -58,10 +63,11 @@ class AdaptiveDSC(Controller):
         self.p = p = base.count
         self._check_gains(gains, n, p)
         self.gains = gains
-        self.theta_hat0 = theta_hat0
         x0 = theta_hat0.stacked()
         if x0.shape != (p + 3 * n,):
             raise ConfigError(f"theta_hat0 must stack to {p + 3 * n} entries (p={p}, 3n={3 * n}), got {x0.shape[0]}")
+        self.projection = projection = None if projection is None else Projection(*map(np.asarray, projection))
+        self.theta_hat0 = theta_hat0 if projection is None else self._inside(projection, theta_hat0, n, p)
         self.state_size = 2 * n + p + 3 * n
         self._columns = np.asarray(base.columns)
         self._tau = np.concatenate([gains.tau1, gains.tau2])
@@ -69,6 +75,21 @@ class AdaptiveDSC(Controller):
         self._advance_h: float | None = None
         self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
         super().__init__(reference)
+
+    @staticmethod
+    def _inside(projection: Projection, theta_hat0: ThetaHat, n: int, p: int) -> ThetaHat:
+        """θ̂(0) clipped into the projection's intervals, with a warning naming what was moved."""
+        x0 = theta_hat0.stacked()
+        if projection.lower.shape != x0.shape or projection.upper.shape != x0.shape:
+            raise ConfigError(f"projection bounds must have {x0.size} entries (θ̂1..θ̂4 stacked), "
+                              f"got {projection.lower.size} and {projection.upper.size}")
+        outside = np.flatnonzero(~projection.contains(x0))
+        if outside.size == 0:
+            return theta_hat0
+        warnings.warn(f"theta_hat0 entries {outside.tolist()} (θ̂1..θ̂4 stacked) lie outside the projection "
+                      "intervals: they start clipped into them", FjdscWarning, stacklevel=4)
+        th = projection.clip(x0)
+        return ThetaHat(th[:p], th[p : p + n], th[p + n : p + 2 * n], th[p + 2 * n :])
 
     def _check_gains(self, gains: DSCGains, n: int, p: int) -> None:
         """Sizes and signs of the gains (``DSCGains.check``)."""
@@ -85,7 +106,8 @@ class AdaptiveDSC(Controller):
 
     def signals(self, t: float, x: np.ndarray, y: Measurement, ref: ReferenceSample) -> DSCSignals:
         """Eqs. (9)-(38) at time t [s], with every intermediate (new arrays)."""
-        return dsc_law(NUMPY, self._regressor, self.gains_at(t), np.asarray(x, dtype=float), y, ref, self.n, self.p)
+        return dsc_law(NUMPY, self._regressor, self.gains_at(t), np.asarray(x, dtype=float), y, ref, self.n, self.p,
+                       self.projection)
 
     def law(self, t: float, x: np.ndarray, y: Measurement, ref: ReferenceSample) -> LawOutput:
         s = self.signals(t, x, y, ref)
@@ -140,7 +162,7 @@ class AdaptiveDSC(Controller):
         def regressor(q, dq, v, a):  # Y as a linear map: Y @ β and Y.T @ r without forming Y
             return symbolic_model.base_regressor_map(q, dq, v, a, columns)
 
-        return dsc_law(casadi_ops(), regressor, self.symbolic_gains(t), x, y, ref, self.n, self.p)
+        return dsc_law(casadi_ops(), regressor, self.symbolic_gains(t), x, y, ref, self.n, self.p, self.projection)
 
     # -- sampled use ------------------------------------------------------------------
     def initial_state(self, t: float, y: Measurement, ref: ReferenceSample) -> np.ndarray:
@@ -164,7 +186,21 @@ class AdaptiveDSC(Controller):
         if self._advance_h is None or abs(h - self._advance_h) > 1e-9 * self._advance_h:
             self._advance_scale = self.advance_factors(h)
             self._advance_h = h
-        return x + self._advance_scale * out.dx
+        return self.clipped(x + self._advance_scale * out.dx)
+
+    def clipped(self, x, ops: ArrayOps = NUMPY):
+        """x_c with the estimates clipped into the projection's intervals (x_c itself without projection).
+
+        The sampled advance's Euler step may cross a bound within one period; the clip keeps θ̂ in.
+        """
+        if self.projection is None:
+            return x
+        n = 2 * self.n
+        return ops.concat([x[:n], self.projection.clip(x[n:], ops)])
+
+    def symbolic_clipped(self, x):
+        """``clipped`` on CasADi SX/MX (the compiled sampled engine's advance)."""
+        return self.clipped(x, casadi_ops())
 
     # -- views of the state ------------------------------------------------------
     def state_blocks(self) -> tuple[StateBlock, ...]:

@@ -54,7 +54,8 @@ def compile_law(controller) -> NativeFunction | None:
     def regressor(q, dq, v, a):
         return sym.base_regressor_map(q, dq, v, a, columns)
 
-    sig = dsc_law(casadi_ops(), regressor, g, xc, Measurement(*parts[:4]), ReferenceSample(*parts[4:]), n, p)
+    sig = dsc_law(casadi_ops(), regressor, g, xc, Measurement(*parts[:4]), ReferenceSample(*parts[4:]), n, p,
+                  getattr(controller, "projection", None))
     try:
         return native(ca.Function("fjdsc_law", [ca.vertcat(xc, stack, gains)], [ca.vertcat(sig.u, sig.dx)]))
     except NativeError as e:

@@ -8,7 +8,19 @@ the symbolic graph that the compiled engines integrate. Diagonal gain matrices
 are stored as their diagonals: Λ r is ``Lambda * r``, diag(u_r) θ̂2 is
 ``u_r * theta2``.
 
-Sign convention (as in the paper's analysis): q̃ = q − q_d, r1 = q̇ − v1, θ̃ = θ − θ̂.
+Sign convention: q̃ = q − q_d, r1 = q̇ − v1, θ̃ = θ̂ − θ. The paper defines
+(·̃) = (·) − (·̂) under eq. (17), but eq. (17) itself (from eq. 15,
+K (K̂⁻¹ − K⁻¹) u_r = K diag(u_r) θ̃2), eq. (29) ((K̂ − K)(x1 − q) = diag(x1 − q) θ̃3),
+eqs. (39) and (42), and the inequality (44) (2 θ̃ᵀθ̂ ≥ θ̃ᵀθ̃ − θᵀθ, true for
+θ̃ = θ̂ − θ and false in general for θ − θ̂) all use θ̃ = θ̂ − θ: the slip is in
+that one definition. With θ̃ = θ̂ − θ, θ̃̇ = θ̂̇ and the laws of eq. (38) as
+printed cancel the cross terms r1ᵀY θ̃1, r1ᵀK diag(u_r) θ̃2, z2ᵀdiag(x1 − q) θ̃3
+and z2ᵀdiag(α̇2) θ̃4 of V̇: eq. (38) is right as printed and is kept.
+
+Optional projection (``Projection``): the standard parameter projection onto
+an interval per estimate (Ioannou & Sun, Robust Adaptive Control, sec. 4.4):
+θ̂̇_i = 0 when θ̂_i is at a bound and θ̂̇_i points out of the interval, θ̂̇_i
+of eq. (38) otherwise.
 """
 
 from __future__ import annotations
@@ -29,16 +41,18 @@ class ArrayOps(NamedTuple):
     concat: Callable[[list], Array]
     sin: Callable[[Array], Array]
     const: Callable[[np.ndarray], Array]
+    where: Callable[[Array, Array, Array], Array]  # elementwise: a where cond is true (nonzero), b elsewhere
 
 
-NUMPY = ArrayOps(concat=np.concatenate, sin=np.sin, const=np.asarray)
+NUMPY = ArrayOps(concat=np.concatenate, sin=np.sin, const=np.asarray, where=np.where)
 
 
 def casadi_ops() -> ArrayOps:
     """The same operations on CasADi SX (imported on first use)."""
     import casadi as ca
 
-    return ArrayOps(concat=lambda parts: ca.vertcat(*parts), sin=ca.sin, const=lambda v: ca.DM(np.asarray(v, dtype=float)))
+    return ArrayOps(concat=lambda parts: ca.vertcat(*parts), sin=ca.sin, const=lambda v: ca.DM(np.asarray(v, dtype=float)),
+                    where=ca.if_else)
 
 
 class GainValues(NamedTuple):
@@ -67,6 +81,32 @@ def schedule_value(schedule: Schedule, t, ops: ArrayOps) -> Array:
     return ops.const(schedule(0.0))
 
 
+class Projection(NamedTuple):
+    """Intervals [lower, upper] of the estimates θ̂1..θ̂4, stacked as in x_c after α1, α2 (length p + 3n).
+
+    An unbounded side is ±inf. ``lower <= upper`` entry by entry (checked where it is built).
+    """
+
+    lower: np.ndarray
+    upper: np.ndarray
+
+    def clip(self, theta: Array, ops: ArrayOps = NUMPY) -> Array:
+        """θ̂ clipped into the intervals (numeric or symbolic, in the namespace ``ops``)."""
+        lower, upper = ops.const(self.lower), ops.const(self.upper)
+        return ops.where(theta > upper, upper + 0.0 * theta, ops.where(theta < lower, lower + 0.0 * theta, theta))
+
+    def contains(self, theta: np.ndarray) -> np.ndarray:
+        """Per entry: whether θ̂ lies in its interval."""
+        return (theta >= self.lower) & (theta <= self.upper)
+
+
+def projected(ops: ArrayOps, theta: Array, dtheta: Array, bounds: Projection) -> Array:
+    """θ̂̇ with the standard projection: 0 where θ̂ is at (or past) a bound and θ̂̇ points out, θ̂̇ elsewhere."""
+    lower, upper = ops.const(bounds.lower), ops.const(bounds.upper)
+    outward = (theta >= upper) * (dtheta > 0) + (theta <= lower) * (dtheta < 0)  # either: logical or
+    return ops.where(outward, 0.0 * dtheta, dtheta)
+
+
 class DSCSignals(NamedTuple):
     """Every intermediate of the law at one instant (for analysis, plots and V(t))."""
 
@@ -92,7 +132,8 @@ class DSCSignals(NamedTuple):
 Regressor = Callable[[Array, Array, Array, Array], Array]
 
 
-def dsc_law(ops: ArrayOps, regressor: Regressor, g: GainValues, x: Array, y, ref, n: int, p: int) -> DSCSignals:
+def dsc_law(ops: ArrayOps, regressor: Regressor, g: GainValues, x: Array, y, ref, n: int, p: int,
+            bounds: Projection | None = None) -> DSCSignals:
     """u and ẋ_c of the adaptive DSC, with every intermediate.
 
     Args:
@@ -104,6 +145,7 @@ def dsc_law(ops: ArrayOps, regressor: Regressor, g: GainValues, x: Array, y, ref
         ref: (q_d, q̇_d, q̈_d) [rad, rad/s, rad/s^2].
         n: number of joints.
         p: number of base parameters.
+        bounds: the intervals of θ̂ to project the adaptation onto, or None for eq. (38) as printed.
 
     Returns:
         The signals; ``u`` is the motor torque [N.m], ``dx`` = ẋ_c.
@@ -132,6 +174,9 @@ def dsc_law(ops: ArrayOps, regressor: Regressor, g: GainValues, x: Array, y, ref
     dtheta3 = -g.Gamma3 * ((x1 - q) * z2) - g.eta3 * g.Gamma3 * theta3  # eq. (38), θ̂3
     dtheta4 = -g.Gamma4 * (dalpha2 * z2) - g.eta4 * g.Gamma4 * theta4  # eq. (38), θ̂4
 
-    dx = ops.concat([dalpha1, dalpha2, dtheta1, dtheta2, dtheta3, dtheta4])
+    dtheta = ops.concat([dtheta1, dtheta2, dtheta3, dtheta4])
+    if bounds is not None:  # projection of eq. (38) onto the intervals (Ioannou & Sun, sec. 4.4)
+        dtheta = projected(ops, x[2 * n :], dtheta, bounds)
+    dx = ops.concat([dalpha1, dalpha2, dtheta])
     return DSCSignals(q_tilde, v1, a1, r1, Y, u_r, alpha1, alpha1_bar, dalpha1, z1,
                       alpha2, alpha2_bar, dalpha2, z2, u, dx)

@@ -55,6 +55,8 @@ def sample_period_function(functions, controller, n: int, k: int, h: float, subs
         k4 = functions.plant(ti + dt, x + dt * k3, u)
         x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
     xc = xc + ca.DM(controller.advance_factors(h)) * dxc  # Controller.advance
+    if hasattr(controller, "symbolic_clipped"):  # the estimates kept in their projection intervals, as advance does
+        xc = controller.symbolic_clipped(xc)
     u_next, dxc_next = functions.law(t + h, ca.vertcat(x, xc))
     return ca.Function("fjdsc_period", [z, t], [ca.vertcat(x, xc, dxc_next, u_next)])
 

@@ -270,3 +270,69 @@ def walls(ev: Evidence) -> str:
 def cannot_with(text: Callable[[Evidence], str]) -> Evaluate:
     """An evaluation that is always "cannot be checked", showing ``text(evidence)`` as measured."""
     return lambda ev: Outcome(Verdict.CANNOT_BE_CHECKED, text(ev))
+
+
+def _bursts(ev: Evidence):
+    """The burst analysis's long runs, or NotCheckable when they are missing or shorter than 20 s."""
+    from .bursts import BURST_DURATION_S
+
+    b = ev.bursts
+    if b is None:
+        raise NotCheckable("the long runs of the burst analysis were not made")
+    if b.duration < BURST_DURATION_S - 1e-9:
+        raise NotCheckable(f"burst runs of {b.duration:g} s: the criterion needs T = {BURST_DURATION_S:g} s")
+    return b
+
+
+def _long_run_line(r) -> str:
+    state = f"diverged at {r.end:.4g} s" if r.diverged else f"reached {r.end:.4g} s"
+    onsets = ", ".join(f"{t:.1f}" for t in r.onsets) or "none"
+    return f"{r.name}: {state}; burst windows from t = {onsets} s; peak |u| after 1 s {r.peak_after():.3g} N·m"
+
+
+def bounded_long(ev: Evidence) -> Outcome:
+    """The paper's baseline and disturbance loops run for 20 s: no divergence and no torque burst."""
+    from .bursts import LINEARISED
+
+    b = _bursts(ev)
+    runs = [b.runs[n] for n in LINEARISED if n in b.runs]
+    ok = all(not r.diverged and not r.onsets for r in runs)
+    return Outcome(_verdict(ok), "; ".join(_long_run_line(r) for r in runs))
+
+
+def bursts_cause(ev: Evidence) -> Outcome:
+    """Each burst of the 20 s runs is preceded by a growing lightly damped mode (frozen-time growth > 0)."""
+    from .bursts import LINEARISED
+
+    b = _bursts(ev)
+    parts, ok, seen = [], True, 0
+    for name in LINEARISED:
+        r = b.runs.get(name)
+        for onset in (r.onsets if r is not None else []):
+            seen += 1
+            lead = r.lead(onset)
+            if lead is None:
+                ok = False
+                parts.append(f"{name} burst at {onset:.1f} s: no in-band mode")
+                continue
+            g, k = lead
+            ok = ok and g > 0
+            i = int(np.argmin(np.abs(r.t - r.track.t[k])))
+            carriers = ", ".join(f"{s} {100 * p:.0f} %" for s, p in r.track.carriers(k, 0.08))
+            parts.append(f"{name} burst at {onset:.1f} s: growth {g:.3g} 1/s at {r.track.frequency[k]:.0f} Hz "
+                         f"(t = {r.track.t[k]:.2f} s), carried by {carriers}; Ĵ/J = "
+                         f"{', '.join(f'{v:.2f}' for v in r.J_ratio[i])}, K̂⁻¹/K⁻¹ = "
+                         f"{', '.join(f'{v:.2f}' for v in r.Kinv_ratio[i])}")
+    if not seen:
+        raise NotCheckable("no torque burst in the 20 s runs: nothing to explain")
+    return Outcome(_verdict(ok), "; ".join(parts))
+
+
+def bounded_projection(ev: Evidence) -> Outcome:
+    """Every run of configs/paper/bounded/ reaches 20 s without diverging and without a torque burst."""
+    b = _bursts(ev)
+    runs = b.bounded
+    if not runs:
+        raise NotCheckable("no config in configs/paper/bounded/")
+    ok = all(not r.diverged and not r.onsets for r in runs)
+    return Outcome(_verdict(ok), "; ".join(_long_run_line(r) for r in runs))

@@ -102,13 +102,50 @@ CLAIMS: tuple[Claim, ...] = (
         "the end: its max over the last 1 s ≤ 1.5 × its max over the second before (needs T ≥ 2 s).",
         checks.bounded,
         note="A simulation shows boundedness on [0, T] from these initial conditions only: 'global' (and the "
-        "theorem's own 'uniformly semi-globally') cannot be shown by simulation. Near the end of the paper's 5 s "
-        "the disturbance run's motor torque starts to break into bursts of fast oscillation while the link error "
-        "stays small; where the first burst falls depends on the integrator and its tolerance (the loop amplifies "
-        "a difference of 1e-6 by about 1e6 in 0.3 s), so this verdict can change with the engine or rtol. Run on "
-        "to 10 s (fjdsc run paper/disturbance --duration 10) and the bursts reach 1e4 N·m.",
+        "theorem's own 'uniformly semi-globally') cannot be shown by simulation. Past the paper's 5 s the motor "
+        "torque breaks into bursts of fast oscillation while the link error stays small: the next three rows run "
+        "the loop for 20 s, name the mode that carries the bursts and try a projection of the estimates "
+        "(section 'Torque bursts'). Where a burst falls depends on the integrator and its tolerance (the loop "
+        "amplifies small differences strongly while the mode grows), so this verdict can change with the engine "
+        "or rtol.",
         if_not="a run diverged or a signal still grows at the end of the run; see the measured column and the "
         "note on the disturbance run's torque bursts.",
+    ),
+    Claim(
+        "bounded_20s",
+        "§4, Figure 2 (over 20 s)",
+        "ensures the global boundedness of all closed-loop signals with uncertainties",
+        "The paper's baseline and disturbance runs continued to 20 s: neither diverges, and no 0.1 s window after "
+        "the first second has a peak |u| above 3 × the median window peak (a torque burst).",
+        checks.bounded_long,
+        note="The paper shows 5 s; the loop is the same, only run longer.",
+        if_not="the adaptation drifts (no projection, small leakage) until the lightly damped spring-motor mode "
+        "grows: see the next row and the section 'Torque bursts'.",
+    ),
+    Claim(
+        "bursts_cause",
+        "§4, Figure 2 (cause of the bursts)",
+        "ensures the global boundedness of all closed-loop signals with uncertainties",
+        "Each burst of the 20 s runs is preceded (within 0.3 s before its window, or in it) by a frozen-time growth "
+        "rate max Re λ > 0 of the closed loop linearised along the run, for the least damped eigenvalue between "
+        "30 and 300 Hz; the states that carry that mode (participation factors) are listed.",
+        checks.bursts_cause,
+        note="Frozen-time eigenvalues of a time-varying loop are an indicator, not a proof: the burst is the "
+        "simulated fact, the growing mode its reading. Ĵ/J (θ̂4) and K̂⁻¹/K⁻¹ (θ̂2) are read at the sample of "
+        "largest growth.",
+        if_not="a burst came without a growing in-band mode before it: the frozen-time reading does not explain it.",
+    ),
+    Claim(
+        "bounded_projection",
+        "§4, Figure 2 (with projection)",
+        "ensures the global boundedness of all closed-loop signals with uncertainties",
+        "Every config of configs/paper/bounded/ (the paper's runs with K̂⁻¹ ∈ [0.5, 2] K⁻¹, K̂ ∈ [0.5, 2] K, "
+        "Ĵ ∈ [0.75, 2] J projected, the paper's leakage) runs 20 s without diverging and without a torque burst "
+        "(as in row bounded_20s).",
+        checks.bounded_projection,
+        note="The projection is fjdsc's addition (controller.projection), not the paper's law: it shows what "
+        "bounds the bursts, with estimates that start clipped into the intervals.",
+        if_not="this projection setting does not keep every paper run bounded over 20 s.",
     ),
     Claim(
         "beginning_15",
@@ -172,8 +209,10 @@ CLAIMS: tuple[Claim, ...] = (
         f"Run varying_gains (Γ_i = 5e-5 sin(t), η_i = 5e-4 sin(t)) reaches its end without diverging and its "
         f"{_STEADY} ≤ {_SMALL}, on both links.",
         checks.fig4_small,
-        note="sin(t) < 0 for π < t < 2π: from t = 3.14 s the paper's modulated adaptation gains are negative (the "
-        "laws of eq. 38 then push θ̂ away), and V3 of eq. (37) is undefined; the paper does not comment. "
+        note="sin(t) < 0 for π < t < 2π: from t = 3.14 s the paper's modulated adaptation gains are negative, "
+        "outside the paper's own stability conditions (Γ_i diagonal positive definite in eq. 37, η_i > 0 under "
+        "eq. 38): the laws of eq. 38 then push θ̂ away, and V3 of eq. (37) is not a Lyapunov term; the "
+        "theorem does not cover this run and the paper does not comment. "
         "Γ_i(0) = 0, so the start differs most (beginning-phase row).",
         if_not="see the beginning-phase row: with gains starting at 0 the estimates that drive the arm grow slowly.",
     ),

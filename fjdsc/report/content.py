@@ -17,10 +17,11 @@ from .parameters import initial_table, parameter_table
 from .provenance import SourceState, metrics_digest, sha256_file, shown_command, shown_path
 from .records import RunRecord, peak_time, rms
 from .render import css_class
+from .bursts_section import bursts_section, corrections_paragraph
 from .signals import signals_section
 
 #: Section keys, in order (tests check that each is present).
-SECTION_KEYS = ("summary", "runs", "figures", "signals", "claims", "parameters", "reproducibility")
+SECTION_KEYS = ("summary", "runs", "figures", "signals", "claims", "bursts", "parameters", "reproducibility")
 #: Figure keys the paper's figures get.
 PAPER_FIGURES = ("fig2", "fig3", "fig4", "fig5")
 #: The paper's title, as its text gives it.
@@ -49,6 +50,7 @@ class ReportInputs:
         convergence: the tolerance check, or None.
         duration_override: the ``--duration`` given [s], or None.
         wall_time_s: wall time of the runs and checks [s].
+        bursts: the long runs of the burst analysis (``bursts.BurstEvidence``), or None.
     """
 
     records: Sequence[RunRecord]
@@ -59,6 +61,7 @@ class ReportInputs:
     convergence: ConvergenceCheck | None
     duration_override: float | None
     wall_time_s: float
+    bursts: object | None = None
 
 
 def build_document(inp: ReportInputs) -> Document:
@@ -70,6 +73,7 @@ def build_document(inp: ReportInputs) -> Document:
         _paper_figures(inp),
         signals_section(inp.records),
         _claims(inp),
+        bursts_section(inp.bursts),
         _parameters(inp),
         _reproducibility(inp),
     ]
@@ -311,7 +315,7 @@ def _claims(inp: ReportInputs) -> Section:
 def _parameters(inp: ReportInputs) -> Section:
     s = Section("parameters", "Parameters: the paper's θ1..θ4, fjdsc's true values and the final estimates")
     table, notes = parameter_table(inp.records)
-    s.add(table, *notes)
+    s.add(table, *notes, corrections_paragraph())
     init = initial_table(inp.records)
     if init is not None:
         s.add(*init)

@@ -108,11 +108,13 @@ class Evidence:
         runs: finished paper runs by experiment name.
         law_count: model calls in one law evaluation, or None when not measured.
         convergence: the tolerance check of the baseline, or None.
+        bursts: the long runs of the burst analysis (``report.bursts.BurstEvidence``), or None.
     """
 
     runs: Mapping[str, RunRecord]
     law_count: LawCount | None = None
     convergence: ConvergenceCheck | None = None
+    bursts: object | None = None
 
 
 class NotCheckable(Exception):

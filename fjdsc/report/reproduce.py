@@ -31,6 +31,7 @@ from ..resources import configs_dir
 from ..run_files import write_run
 from ..run_folder import check_run_name, prepare_output, write_file_atomic, write_marker
 from ..simulation import Progress
+from .bursts import BURST_DURATION_S, burst_evidence
 from .claims import ClaimResult, evaluate_claims
 from .commands import DEFAULT_OUT
 from .content import ReportInputs, build_document
@@ -229,8 +230,11 @@ def write_report(
     if status is not None:
         status(f"checking claims (with a tolerance check of {main.name})")
     regressor, model = count_law_calls(main.setup, main.result)
+    if status is not None:
+        status("the torque bursts: long runs, linearised")
+    bursts = burst_evidence(min(duration, BURST_DURATION_S) if duration is not None else BURST_DURATION_S)
     evidence = Evidence(
-        by_name, LawCount(regressor, model), convergence_check(main) if not main.result.diverged else None
+        by_name, LawCount(regressor, model), convergence_check(main) if not main.result.diverged else None, bursts
     )
     claims = evaluate_claims(evidence)
     inputs = ReportInputs(
@@ -242,6 +246,7 @@ def write_report(
         evidence.convergence,
         duration,
         time.perf_counter() - start,
+        bursts,
     )
     if status is not None:
         status("drawing figures and writing the report")

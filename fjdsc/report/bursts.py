@@ -31,7 +31,7 @@ LINEARISE_EVERY_S = 0.01
 WINDOW_S, BURST_FACTOR, SETTLE_S = 0.1, 3.0, 1.0
 #: A burst is "preceded" by a growing mode when growth > 0 within this time before its window [s].
 LEAD_S = 0.3
-#: The runs linearised (configs/paper/ names).
+#: The paper's runs linearised (configs/paper/ names); their projected twins (configs/paper/bounded/) too.
 LINEARISED = ("baseline", "disturbance")
 
 
@@ -66,6 +66,14 @@ class BurstRun:
         late = self.window_peak[self.window_start >= t0]
         return float(late.max()) if late.size else float("nan")
 
+    def growth_after(self, t0: float = SETTLE_S) -> tuple[float, float]:
+        """(largest growth [1/s], fraction of samples with growth > 0) from ``t0`` on; NaNs without a track."""
+        if self.track is None:
+            return float("nan"), float("nan")
+        g = self.track.growth[self.track.t >= t0]
+        g = g[np.isfinite(g)]
+        return (float(g.max()), float(np.mean(g > 0))) if g.size else (float("nan"), float("nan"))
+
     def lead(self, onset: float) -> tuple[float, int] | None:
         """(largest growth [1/s], its sample index) within ``LEAD_S`` before a burst window, or None."""
         if self.track is None:
@@ -89,6 +97,12 @@ class BurstEvidence:
     def bounded(self) -> list[BurstRun]:
         """The projected runs."""
         return [r for k, r in self.runs.items() if k.startswith("bounded/")]
+
+    def calm_growth(self) -> float:
+        """Largest growth [1/s] after the first second of the linearised runs without a burst (NaN if none)."""
+        values = [r.growth_after()[0] for r in self.runs.values() if r.track is not None and not r.onsets]
+        values = [v for v in values if np.isfinite(v)]
+        return max(values) if values else float("nan")
 
 
 def bounded_configs() -> list[Path]:
@@ -122,5 +136,5 @@ def burst_evidence(duration: float = BURST_DURATION_S) -> BurstEvidence:
     paper = configs_dir() / "paper"
     runs = {name: long_run(paper / f"{name}.yaml", duration, name, True) for name in LINEARISED}
     for path in bounded_configs():
-        runs[f"bounded/{path.stem}"] = long_run(path, duration, f"bounded/{path.stem}", False)
+        runs[f"bounded/{path.stem}"] = long_run(path, duration, f"bounded/{path.stem}", path.stem in LINEARISED)
     return BurstEvidence(duration, runs)

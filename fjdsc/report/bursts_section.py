@@ -8,14 +8,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .bursts import BURST_FACTOR, LINEARISED, WINDOW_S, BurstEvidence
+from .bursts import BURST_FACTOR, WINDOW_S, BurstEvidence
 from .document import Figure, Paragraph, Section, Table
 from .figures import _panels, _png
 
 
 def burst_figure(ev: BurstEvidence) -> Figure:
     """Per linearised run: growth rate of the 30-300 Hz mode, peak |u| per window, Ĵ/J and K̂⁻¹/K⁻¹, bursts marked."""
-    runs = [ev.runs[n] for n in LINEARISED if n in ev.runs]
+    runs = [r for r in ev.runs.values() if r.track is not None]
     fig, axes = _panels(4, len(runs), height=2.2)
     for col, r in enumerate(runs):
         ax = axes[:, col]
@@ -53,9 +53,11 @@ def _run_rows(ev: BurstEvidence) -> tuple[tuple[str, ...], ...]:
     for r in ev.runs.values():
         onsets = ", ".join(f"{t:.1f}" for t in r.onsets) or "none"
         state = f"diverged at {r.end:.4g} s" if r.diverged else f"reached {r.end:.4g} s"
+        g, share = r.growth_after()
         rows.append((r.name, state, onsets, f"{r.peak_after():.3g}",
                      ", ".join(f"{v:.2f}" for v in np.nanmin(r.J_ratio, axis=0)),
-                     ", ".join(f"{v:.2f}" for v in np.nanmax(r.Kinv_ratio, axis=0))))
+                     ", ".join(f"{v:.2f}" for v in np.nanmax(r.Kinv_ratio, axis=0)),
+                     "—" if not np.isfinite(g) else f"{g:.3g}", "—" if not np.isfinite(share) else f"{100 * share:.0f} %"))
     return tuple(rows)
 
 
@@ -76,7 +78,7 @@ def bursts_section(ev: BurstEvidence | None) -> Section:
         s.add(burst_figure(ev))
     s.add(Table(
         ("run", "end", "burst windows from [s]", "peak |u| after 1 s [N·m]", "min Ĵ/J per joint",
-         "max K̂⁻¹/K⁻¹ per joint"),
+         "max K̂⁻¹/K⁻¹ per joint", "max growth after 1 s [1/s]", "time with growth > 0"),
         _run_rows(ev),
         f"Runs of {ev.duration:g} s: the paper's loop (with and without the disturbance) and the projected runs.",
     ))

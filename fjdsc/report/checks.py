@@ -301,11 +301,14 @@ def bounded_long(ev: Evidence) -> Outcome:
 
 
 def bursts_cause(ev: Evidence) -> Outcome:
-    """Each burst of the 20 s runs is preceded by a growing lightly damped mode (frozen-time growth > 0)."""
+    """Each burst is preceded by a lightly damped mode growing faster than it ever does in the burst-free runs."""
     from .bursts import LINEARISED
 
     b = _bursts(ev)
-    parts, ok, seen = [], True, 0
+    calm = b.calm_growth()
+    if not np.isfinite(calm):
+        raise NotCheckable("no linearised run without a burst to compare with")
+    parts, ok, seen = [f"largest growth after 1 s of the linearised runs without a burst: {calm:.3g} 1/s"], True, 0
     for name in LINEARISED:
         r = b.runs.get(name)
         for onset in (r.onsets if r is not None else []):
@@ -316,7 +319,7 @@ def bursts_cause(ev: Evidence) -> Outcome:
                 parts.append(f"{name} burst at {onset:.1f} s: no in-band mode")
                 continue
             g, k = lead
-            ok = ok and g > 0
+            ok = ok and g > calm
             i = int(np.argmin(np.abs(r.t - r.track.t[k])))
             carriers = ", ".join(f"{s} {100 * p:.0f} %" for s, p in r.track.carriers(k, 0.08))
             parts.append(f"{name} burst at {onset:.1f} s: growth {g:.3g} 1/s at {r.track.frequency[k]:.0f} Hz "

@@ -127,12 +127,14 @@ CLAIMS: tuple[Claim, ...] = (
         "§4, Figure 2 (cause of the bursts)",
         "ensures the global boundedness of all closed-loop signals with uncertainties",
         "Each burst of the 20 s runs is preceded (within 0.3 s before its window, or in it) by a frozen-time growth "
-        "rate max Re λ > 0 of the closed loop linearised along the run, for the least damped eigenvalue between "
-        "30 and 300 Hz; the states that carry that mode (participation factors) are listed.",
+        "rate max Re λ of the closed loop linearised along the run (least damped eigenvalue between 30 and "
+        "300 Hz) larger than any growth after the first second of the linearised runs without a burst (the "
+        "projected baseline and disturbance runs, and a burst-free paper run if any); the states that carry "
+        "the mode (participation factors) and Ĵ/J, K̂⁻¹/K⁻¹ there are listed.",
         checks.bursts_cause,
-        note="Frozen-time eigenvalues of a time-varying loop are an indicator, not a proof: the burst is the "
-        "simulated fact, the growing mode its reading. Ĵ/J (θ̂4) and K̂⁻¹/K⁻¹ (θ̂2) are read at the sample of "
-        "largest growth.",
+        note="Frozen-time eigenvalues of a time-varying loop are an indicator, not a proof: the growth is positive "
+        "for part of every reference period even in runs without bursts (bursts section), so the criterion "
+        "compares its size, not its sign. The burst is the simulated fact, the growing mode its reading.",
         if_not="a burst came without a growing in-band mode before it: the frozen-time reading does not explain it.",
     ),
     Claim(

@@ -381,3 +381,54 @@ def test_report_modules_stay_small():
     """Every module of fjdsc/report has fewer than 400 lines."""
     for path in REPORT_DIR.glob("*.py"):
         assert len(path.read_text(encoding="utf-8").splitlines()) < 400, path.name
+
+
+# -- the torque bursts: long runs, their cause, and the projected runs ------------------------------
+def test_report_has_the_burst_claims_and_section(short_report):
+    """The claims table lists the 20 s, cause and projection rows beside `bounded`; the bursts section and the
+    reading of eqs. 17/38 are in the report; the paper's literal initial vectors are run."""
+    out, _ = short_report
+    md = (out / "report.md").read_text(encoding="utf-8")
+    keys = [d["key"] for d in json.loads((out / "claims.json").read_text(encoding="utf-8"))]
+    at = keys.index("bounded")
+    assert keys[at + 1 : at + 4] == ["bounded_20s", "bursts_cause", "bounded_projection"]
+    by_key = {d["key"]: d["verdict"] for d in json.loads((out / "claims.json").read_text(encoding="utf-8"))}
+    for key in ("bounded_20s", "bursts_cause", "bounded_projection"):  # 0.3 s runs cannot decide 20 s claims
+        assert by_key[key] == Verdict.CANNOT_BE_CHECKED.value
+    section = _section(md, "bursts")
+    assert "](figures/bursts.png)" in section and "bounded/disturbance" in section
+    assert "θ̃ = θ̂ − θ" in _section(md, "parameters") and "eq. (38) is right" in _section(md, "parameters")
+    assert (out / "initial_50_literal").is_dir() and (out / "initial_80_literal").is_dir()
+    assert "outside the paper's own stability conditions" in _section(md, "claims")
+
+
+def _burst_run(name: str, onsets: list[float], growth_of_t, diverged: bool = False):
+    """A 20 s burst-analysis run whose linearised growth is growth_of_t(t) [1/s]."""
+    from fjdsc.analysis.linearised import ModeTrack
+    from fjdsc.report.bursts import BurstRun
+
+    t = np.arange(0, 20.0 + 1e-9, 0.01)
+    names = ["q_1", "q_2", "dq_1", "dq_2"]
+    part = np.tile([0.1, 0.5, 0.1, 0.3], (len(t), 1))
+    track = ModeTrack(t, np.zeros((len(t), 4), complex), growth_of_t(t), np.full(len(t), 120.0), part, names,
+                      (30.0, 300.0))
+    starts = np.arange(0, 20.0, 0.1)
+    ones = np.ones((len(t), 2))
+    return BurstRun(name, t, starts, np.full(len(starts), 80.0), onsets, diverged, 20.0, "", ones, ones, track)
+
+
+@pytest.mark.parametrize(("before", "expected"), [(150.0, Verdict.HOLDS), (50.0, Verdict.DOES_NOT_HOLD)])
+def test_bursts_cause_compares_the_growth_before_a_burst_with_the_calm_runs(before, expected):
+    """The cause holds when the growth just before each burst exceeds every burst-free run's largest growth."""
+    from fjdsc.report.bursts import BurstEvidence
+
+    calm = lambda t: 60.0 * np.sin(2 * np.pi * t)  # noqa: E731 - positive half of every period, peak 60 1/s
+    burst = lambda t: np.where((t > 7.2) & (t < 7.4), before, calm(t))  # noqa: E731
+    ev = BurstEvidence(20.0, {"disturbance": _burst_run("disturbance", [7.4], burst, diverged=True),
+                              "bounded/disturbance": _burst_run("bounded/disturbance", [], calm)})
+    outcome = evaluate_claim(_claim("bursts_cause"), Evidence({}, bursts=ev))
+    assert outcome.verdict is expected
+    assert "q_2 50 %" in outcome.outcome.measured
+    bounded = evaluate_claim(_claim("bounded_projection"), Evidence({}, bursts=ev))
+    assert bounded.verdict is Verdict.HOLDS
+    assert evaluate_claim(_claim("bounded_20s"), Evidence({}, bursts=ev)).verdict is Verdict.DOES_NOT_HOLD

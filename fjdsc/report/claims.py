@@ -141,7 +141,7 @@ CLAIMS: tuple[Claim, ...] = (
         "bounded_projection",
         "§4, Figure 2 (with projection)",
         "ensures the global boundedness of all closed-loop signals with uncertainties",
-        "Every config of configs/paper/bounded/ (the paper's runs with K̂⁻¹ ∈ [0.5, 2] K⁻¹, K̂ ∈ [0.5, 2] K, "
+        "Every config of configs/paper/bounded/ (the paper's runs with K̂⁻¹ ∈ [0.5, 1.5] K⁻¹, K̂ ∈ [0.5, 2] K, "
         "Ĵ ∈ [0.75, 2] J projected, the paper's leakage) runs 20 s without diverging and without a torque burst "
         "(as in row bounded_20s).",
         checks.bounded_projection,

@@ -24,6 +24,7 @@ body { font-family: system-ui, -apple-system, "Segoe UI", sans-serif; max-width:
        padding: 0 1em; color: #1d1d1f; line-height: 1.45; overflow-wrap: break-word; }
 h1 { font-size: 1.7em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
 table { border-collapse: collapse; margin: .6em 0 1.4em; font-size: .86em; max-width: 100%; }
+th, td { overflow-wrap: anywhere; }  /* a long cell may wrap anywhere: wide tables (a column per run) fit the page */
 th, td { border: 1px solid #c8c8c8; padding: .3em .5em; vertical-align: top; text-align: left; }
 .long { overflow-wrap: anywhere; word-break: break-all; }
 th { background: #f0f0f2; }

@@ -45,6 +45,9 @@ controller:
     eta4: 5.0e-4
   theta_hat0:
     fraction: 0.0           # of the nominal theta1..theta4; or theta1: [...], ..., theta4: [...]
+  # projection:             # optional, off by default (eq. 38 as printed): keep estimates in intervals, e.g.
+  #   theta4: {lower_fraction: 0.75, upper_fraction: 2.0}   # of nominal; or {lower: [...], upper: [...]}
+  # (theta1..theta4 each optional; configs/paper/bounded/ uses it)
 
 simulation:
   duration: 5.0             # [s]

@@ -10,7 +10,8 @@
         + \\tfrac12 \\tilde\\theta_3^T \\Gamma_3^{-1} \\tilde\\theta_3
         + \\tfrac12 \\tilde\\theta_4^T \\Gamma_4^{-1} \\tilde\\theta_4                 \\qquad (37)
 
-with θ̃ = θ − θ̂ and the true θ. Where a scheduled Γ is not positive, V3 is
+with θ̃ = θ̂ − θ (the convention of eqs. 17, 29, 39-44; see ``dsc_law``) and the true θ; V3 is
+quadratic in θ̃, so the sign does not change it. Where a scheduled Γ is not positive, V3 is
 undefined and reported as NaN. ``AdaptiveDSC.diagnostics`` calls this module.
 """
 
@@ -50,7 +51,7 @@ def lyapunov_function(ctrl: "AdaptiveDSC", plant: "FlexibleJointPlant", theta_tr
     K, J = ca.DM(plant.stiffness), ca.DM(plant.motor_inertia)
     D = sym.inertia(meas.q)  # the true D(q)
     g = ctrl.symbolic_gains(t)
-    err = ca.DM(theta_true) - xc[2 * n :]  # θ̃ = θ − θ̂
+    err = xc[2 * n :] - ca.DM(theta_true)  # θ̃ = θ̂ − θ
     e1, e2, e3, e4 = err[:p], err[p : p + n], err[p + n : p + 2 * n], err[p + 2 * n :]
 
     V1 = 0.5 * s.r1.T @ D @ s.r1 + 0.5 * s.z1.T @ s.z1 + 0.5 * s.z2.T @ (J * s.z2)  # eq. (35)

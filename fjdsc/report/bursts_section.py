@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .bursts import BURST_FACTOR, WINDOW_S, BurstEvidence
+from .bursts import BURST_FACTOR, SETTLE_S, WINDOW_S, BurstEvidence
 from .document import Figure, Paragraph, Section, Table
 from .figures import _panels, _png
 
@@ -54,9 +54,10 @@ def _run_rows(ev: BurstEvidence) -> tuple[tuple[str, ...], ...]:
         onsets = ", ".join(f"{t:.1f}" for t in r.onsets) or "none"
         state = f"diverged at {r.end:.4g} s" if r.diverged else f"reached {r.end:.4g} s"
         g, share = r.growth_after()
+        late = r.t >= SETTLE_S if (r.t >= SETTLE_S).any() else np.ones(len(r.t), bool)
         rows.append((r.name, state, onsets, f"{r.peak_after():.3g}",
-                     ", ".join(f"{v:.2f}" for v in np.nanmin(r.J_ratio, axis=0)),
-                     ", ".join(f"{v:.2f}" for v in np.nanmax(r.Kinv_ratio, axis=0)),
+                     ", ".join(f"{v:.2f}" for v in np.nanmin(r.J_ratio[late], axis=0)),
+                     ", ".join(f"{v:.2f}" for v in np.nanmax(r.Kinv_ratio[late], axis=0)),
                      "—" if not np.isfinite(g) else f"{g:.3g}", "—" if not np.isfinite(share) else f"{100 * share:.0f} %"))
     return tuple(rows)
 
@@ -77,8 +78,8 @@ def bursts_section(ev: BurstEvidence | None) -> Section:
     if any(r.track is not None and len(r.track.t) > 1 for r in ev.runs.values()):
         s.add(burst_figure(ev))
     s.add(Table(
-        ("run", "end", "burst windows from [s]", "peak |u| after 1 s [N·m]", "min Ĵ/J per joint",
-         "max K̂⁻¹/K⁻¹ per joint", "max growth after 1 s [1/s]", "time with growth > 0"),
+        ("run", "end", "burst windows from [s]", "peak |u| after 1 s [N·m]", "min Ĵ/J after 1 s, per joint",
+         "max K̂⁻¹/K⁻¹ after 1 s, per joint", "max growth after 1 s [1/s]", "time with growth > 0"),
         _run_rows(ev),
         f"Runs of {ev.duration:g} s: the paper's loop (with and without the disturbance) and the projected runs.",
     ))

@@ -86,8 +86,14 @@ class AdaptiveDSC(Controller):
         outside = np.flatnonzero(~projection.contains(x0))
         if outside.size == 0:
             return theta_hat0
-        warnings.warn(f"theta_hat0 entries {outside.tolist()} (θ̂1..θ̂4 stacked) lie outside the projection "
-                      "intervals: they start clipped into them", FjdscWarning, stacklevel=4)
+        starts = np.array([0, p, p + n, p + 2 * n])
+        where = {}
+        for i in outside:
+            block = int(np.searchsorted(starts, i, side="right"))  # 1..4
+            where.setdefault(f"theta{block}", []).append(str(int(i - starts[block - 1]) + 1))
+        named = "; ".join(f"{k} entries {', '.join(v)}" for k, v in where.items())
+        warnings.warn(f"theta_hat0 lies outside the projection intervals ({named}): it starts clipped into them",
+                      FjdscWarning, stacklevel=4)
         th = projection.clip(x0)
         return ThetaHat(th[:p], th[p : p + n], th[p + n : p + 2 * n], th[p + 2 * n :])
 

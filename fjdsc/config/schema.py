@@ -12,8 +12,6 @@ from __future__ import annotations
 import difflib
 from typing import Annotated, Any, Literal, Union
 
-import numpy as np
-
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
 from pydantic_core import PydanticCustomError
 
@@ -218,8 +216,7 @@ class ThetaHat0(Section):
 
 
 class EstimateBounds(Section):
-    """One estimate's interval: ``lower``/``upper`` (a number or one per entry; a side left out is
-    unbounded), or ``lower_fraction``/``upper_fraction`` of the nominal value (both required)."""
+    """An estimate's interval: ``lower``/``upper`` (a side left out is free), or ``lower_fraction``/``upper_fraction``."""
 
     lower: Vector | None = None
     upper: Vector | None = None
@@ -228,33 +225,17 @@ class EstimateBounds(Section):
 
     @model_validator(mode="after")
     def _one_form(self) -> "EstimateBounds":
-        values = self.lower is not None or self.upper is not None
-        fractions = self.lower_fraction is not None or self.upper_fraction is not None
-        if values == fractions:
-            raise PydanticCustomError("fjdsc", "give 'lower' and/or 'upper', or 'lower_fraction' and 'upper_fraction'"
-                                      " (of the nominal value), one form only")
-        if fractions and (self.lower_fraction is None or self.upper_fraction is None):
-            raise PydanticCustomError("fjdsc", "give both 'lower_fraction' and 'upper_fraction'")
-        if fractions and self.lower_fraction > self.upper_fraction:
-            raise PydanticCustomError("fjdsc", "lower_fraction {lo} > upper_fraction {hi}: expected lower <= upper",
-                                      {"lo": self.lower_fraction, "hi": self.upper_fraction})
-        if self.lower is not None and self.upper is not None:
-            lo, hi = np.atleast_1d(self.lower), np.atleast_1d(self.upper)
-            if lo.size == 1 or hi.size == 1 or lo.size == hi.size:  # other sizes are refused against the arm
-                lo, hi = np.broadcast_arrays(lo, hi)
-                bad = np.flatnonzero(lo > hi)
-                if bad.size:
-                    i = int(bad[0])
-                    raise PydanticCustomError("fjdsc", "lower > upper at entry {i} ({lo} > {hi}): expected lower <= upper",
-                                              {"i": i + 1, "lo": float(lo[i]), "hi": float(hi[i])})
+        given = (fractions := (self.lower_fraction, self.upper_fraction)) != (None, None)
+        if (self.lower is None and self.upper is None) != given:
+            raise PydanticCustomError("fjdsc", "give lower/upper, or lower_fraction and upper_fraction (of nominal)")
+        if given and (None in fractions or fractions[0] > fractions[1]):
+            raise PydanticCustomError("fjdsc", "expected both lower_fraction <= upper_fraction, got {lo} and {hi}",
+                                      {"lo": quoted(fractions[0]), "hi": quoted(fractions[1])})
         return self
 
 
 class ProjectionSection(Section):
-    """``controller.projection``: intervals to project θ̂1 (β̂), θ̂2 (K̂⁻¹), θ̂3 (K̂), θ̂4 (Ĵ) onto.
-
-    Off by default (eq. 38 as printed); an estimate left out is not projected.
-    """
+    """``controller.projection`` (off by default): intervals for θ̂1 (β̂), θ̂2 (K̂⁻¹), θ̂3 (K̂), θ̂4 (Ĵ); one left out is free."""
 
     theta1: EstimateBounds | None = None
     theta2: EstimateBounds | None = None

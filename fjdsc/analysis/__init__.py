@@ -1,0 +1,1 @@
+"""Analyses of finished runs: the closed loop linearised along a run (``linearised``)."""

@@ -195,12 +195,41 @@ class ThetaHat0(Section):
         return self
 
 
+class EstimateBounds(Section):
+    """An estimate's interval: ``lower``/``upper`` (a side left out is free), or ``lower_fraction``/``upper_fraction``."""
+
+    lower: Vector | None = None
+    upper: Vector | None = None
+    lower_fraction: NonNegativeNumber | None = None
+    upper_fraction: NonNegativeNumber | None = None
+
+    @model_validator(mode="after")
+    def _one_form(self) -> "EstimateBounds":
+        given = (fractions := (self.lower_fraction, self.upper_fraction)) != (None, None)
+        if (self.lower is None and self.upper is None) != given:
+            raise PydanticCustomError("fjdsc", "give lower/upper, or lower_fraction and upper_fraction (of nominal)")
+        if given and (None in fractions or fractions[0] > fractions[1]):
+            raise PydanticCustomError("fjdsc", "expected both lower_fraction <= upper_fraction, got {lo} and {hi}",
+                                      {"lo": quoted(fractions[0]), "hi": quoted(fractions[1])})
+        return self
+
+
+class ProjectionSection(Section):
+    """``controller.projection`` (off by default): intervals for θ̂1 (β̂), θ̂2 (K̂⁻¹), θ̂3 (K̂), θ̂4 (Ĵ); one left out is free."""
+
+    theta1: EstimateBounds | None = None
+    theta2: EstimateBounds | None = None
+    theta3: EstimateBounds | None = None
+    theta4: EstimateBounds | None = None
+
+
 class ControllerSection(Section):
-    """``controller`` of type ``adaptive_dsc`` (the default): the law, its gains and θ̂(0)."""
+    """``controller`` of type ``adaptive_dsc`` (the default): the law, its gains, θ̂(0) and an optional projection."""
 
     type: Literal["adaptive_dsc"] = "adaptive_dsc"
     gains: Gains
     theta_hat0: ThetaHat0 = ThetaHat0(fraction=0.0)
+    projection: ProjectionSection | None = None
 
 
 class DSCKnownSection(Section):

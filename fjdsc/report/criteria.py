@@ -113,12 +113,14 @@ class Evidence:
         law_count: model calls in one law evaluation, or None when not measured.
         convergence: the tolerance check of the baseline, or None.
         comparison: every controller on the baseline experiment (``comparison.Comparison``), or None.
+        bursts: the long runs of the burst analysis (``report.bursts.BurstEvidence``), or None.
     """
 
     runs: Mapping[str, RunRecord]
     law_count: LawCount | None = None
     convergence: ConvergenceCheck | None = None
     comparison: "Comparison | None" = None
+    bursts: object | None = None
 
 
 class NotCheckable(Exception):

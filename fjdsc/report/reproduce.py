@@ -31,6 +31,7 @@ from ..resources import configs_dir
 from ..run_files import write_run
 from ..run_folder import check_run_name, prepare_output, write_file_atomic, write_marker
 from ..simulation import Progress
+from .bursts import BURST_DURATION_S, burst_evidence
 from .claims import ClaimResult, evaluate_claims
 from .comparison import compare_baseline
 from .commands import DEFAULT_OUT
@@ -235,7 +236,10 @@ def write_report(
         status(f"comparing every controller on {main.name}")
     final_dir = main.run_dir.parent if main.run_dir is not None else out_dir  # where out_dir is swapped in
     comparison = compare_baseline(main, out_dir / "compare", duration, shown_dir=final_dir / "compare")
-    evidence = Evidence(by_name, LawCount(regressor, model), convergence, comparison)
+    if status is not None:
+        status("the torque bursts: long runs, linearised")
+    bursts = burst_evidence(min(duration, BURST_DURATION_S) if duration is not None else BURST_DURATION_S)
+    evidence = Evidence(by_name, LawCount(regressor, model), convergence, comparison, bursts)
     claims = evaluate_claims(evidence)
     inputs = ReportInputs(
         records,
@@ -247,6 +251,7 @@ def write_report(
         evidence.convergence,
         duration,
         time.perf_counter() - start,
+        bursts,
     )
     if status is not None:
         status("drawing figures and writing the report")

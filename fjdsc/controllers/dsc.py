@@ -22,6 +22,7 @@ from ..reference import Reference
 from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from .dsc_gains import DSCGains, ThetaHat
 from .dsc_law import NUMPY, ArrayOps, DSCSignals, GainValues, Projection, casadi_ops, dsc_law, schedule_value
+from .filtered import FilteredState, run_compiled
 
 __all__ = ["AdaptiveDSC", "DSCSignals"]
 
@@ -34,7 +35,7 @@ def gain_values(gains: DSCGains, t, ops: ArrayOps = NUMPY) -> GainValues:
     ))
 
 
-class AdaptiveDSC(Controller):
+class AdaptiveDSC(FilteredState, Controller):
     """Adaptive DSC of a flexible-joint arm with unknown D, C, G, K and J.
 
     Args:
@@ -72,7 +73,6 @@ class AdaptiveDSC(Controller):
         self._columns = np.asarray(base.columns)
         self._tau = np.concatenate([gains.tau1, gains.tau2])
         self._constant_gains = gain_values(gains, 0.0) if gains.is_constant else None
-        self._advance_h: float | None = None
         self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
         super().__init__(reference)
 
@@ -144,17 +144,11 @@ class AdaptiveDSC(Controller):
         """The law for ``step``'s checked inputs s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d): compiled when it can be."""
         if self._compiled is None:
             self.compile_step()
-        law = self._compiled
-        if not law:
+        if not self._compiled:
             return super()._law_stacked(t, x, s)
-        self._compiled_x[:] = x
-        if s is not self._stack_buffer:
-            self._stack_buffer[:] = s
         if self._constant_gains is None:
             self._compiled_gains[:] = self._stacked_gains(gain_values(self.gains, t))
-        law()
-        out = law.outputs[0].copy()
-        return LawOutput(out[: self.n], out[self.n :])
+        return run_compiled(self._compiled, self._compiled_x, self._stack_buffer, x, s, self.n)
 
     # -- the law, symbolically -------------------------------------------------------
     def symbolic_gains(self, t) -> GainValues:
@@ -179,20 +173,9 @@ class AdaptiveDSC(Controller):
         x[n : 2 * n] = self.signals(t, x, y, ref).alpha2_bar  # with α̇1 = 0 now
         return x
 
-    def advance_factors(self, h: float) -> np.ndarray:
-        """f with ``advance(x) = x + f ẋ_c`` over a period h [s]: τ (1 − e^(−h/τ)) for the filters, h for the estimates."""
-        return np.concatenate([self._tau * (-np.expm1(-h / self._tau)), np.full(self.state_size - 2 * self.n, h)])
-
     def advance(self, x: np.ndarray, out: LawOutput, h: float) -> np.ndarray:
-        """Filters exactly (ᾱ held: α ← α + τ α̇ (1 − e^(−h/τ))), estimates by one Euler step.
-
-        A period within 1e-9 of the previous one reuses its factors: a fixed-rate loop's
-        ``t_k − t_(k−1)`` differs from its period only by the round-off of t.
-        """
-        if self._advance_h is None or abs(h - self._advance_h) > 1e-9 * self._advance_h:
-            self._advance_scale = self.advance_factors(h)
-            self._advance_h = h
-        return self.clipped(x + self._advance_scale * out.dx)
+        """``FilteredState.advance`` (filters exactly, estimates by one Euler step), then the projection's clip."""
+        return self.clipped(super().advance(x, out, h))
 
     def clipped(self, x, ops: ArrayOps = NUMPY):
         """x_c with the estimates clipped into the projection's intervals (x_c itself without projection).

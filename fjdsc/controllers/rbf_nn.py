@@ -65,6 +65,7 @@ from ..checks import per_joint
 from ..errors import ConfigError, FjdscWarning, GainError
 from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from .dsc_law import NUMPY, ArrayOps, casadi_ops
+from .filtered import FilteredState, run_compiled
 from .rbf_basis import RANGE_FLOOR, GaussianBasis, diagonal_centres, grid_centres, ideal_motion
 from .stateless import gain_vector
 
@@ -192,7 +193,7 @@ def signal_values(value, names: tuple[str, ...], key: str) -> np.ndarray:
         raise ConfigError(str(e), key=key, expected=e.expected, got=e.got) from None
 
 
-class RBFNNBackstepping(Controller):
+class RBFNNBackstepping(FilteredState, Controller):
     """The RBF-NN DSC of a flexible-joint arm with D, C, G, K, J unknown (module docstring).
 
     Args:
@@ -212,7 +213,6 @@ class RBFNNBackstepping(Controller):
         self.theta2_0 = np.asarray(theta2_0, dtype=float)
         self.state_size = 3 * n + (link.size + motor.size) * n
         self._tau = np.concatenate([gains.tau1, gains.tau2])
-        self._advance_h: float | None = None
         self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
         super().__init__(reference)
 
@@ -291,15 +291,9 @@ class RBFNNBackstepping(Controller):
         """The law for ``step``'s checked inputs s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d): compiled when it can be."""
         if self._compiled is None:
             self.compile_step()
-        law = self._compiled
-        if not law:
+        if not self._compiled:
             return super()._law_stacked(t, x, s)
-        self._compiled_x[:] = x
-        if s is not self._stack_buffer:
-            self._stack_buffer[:] = s
-        law()
-        out = law.outputs[0].copy()
-        return LawOutput(out[: self.n], out[self.n :])
+        return run_compiled(self._compiled, self._compiled_x, self._stack_buffer, x, s, self.n)
 
     # -- sampled use ----------------------------------------------------------------
     def initial_state(self, t: float, y: Measurement, ref: ReferenceSample) -> np.ndarray:
@@ -310,17 +304,6 @@ class RBFNNBackstepping(Controller):
         x[:n] = self.signals(t, x, y, ref).alpha1_bar  # ᾱ1 does not depend on α1, α2
         x[n : 2 * n] = self.signals(t, x, y, ref).alpha2_bar  # with α̇1 = 0 now
         return x
-
-    def advance_factors(self, h: float) -> np.ndarray:
-        """f with ``advance(x) = x + f ẋ_c``: τ (1 − e^(−h/τ)) for the filters, h for θ̂2 and the weights."""
-        return np.concatenate([self._tau * (-np.expm1(-h / self._tau)), np.full(self.state_size - 2 * self.n, h)])
-
-    def advance(self, x: np.ndarray, out: LawOutput, h: float) -> np.ndarray:
-        """Filters exactly for the held input, θ̂2 and the weights by one Euler step."""
-        if self._advance_h is None or abs(h - self._advance_h) > 1e-9 * self._advance_h:
-            self._advance_scale = self.advance_factors(h)
-            self._advance_h = h
-        return x + self._advance_scale * out.dx
 
     def state_blocks(self) -> tuple[StateBlock, ...]:
         """x_c = (α1, α2, θ̂2, Ŵ1, Ŵ2); Ŵ1 and Ŵ2 joint by joint (l1, l2 weights each)."""

@@ -59,6 +59,19 @@ def test_compare_section_example_is_a_valid_section(tmp_path):
     assert compared_kinds(exp) == ["adaptive_dsc", "singular_perturbation", "rbf_nn_backstepping"]
 
 
+@pytest.mark.parametrize("first_key", ["actuator:", "controller:\n  projection:"])
+def test_real_loop_examples_load_and_build(tmp_path, first_key):
+    """The README's loop-effects and projection examples, laid over the paper's baseline (sampled), build."""
+    from fjdsc.config import load_experiment
+    from fjdsc.experiment import build
+
+    (section,) = [b for b in _blocks("yaml") if b.startswith(first_key)]
+    path = tmp_path / "real.yaml"
+    path.write_text("extends: paper/baseline\nsimulation: {mode: sampled, sample_rate: 50000}\n" + section)
+    setup = build(load_experiment(path))
+    assert setup.effects.active or setup.controller.projection is not None
+
+
 def _table_rows(marker: str) -> list[list[str]]:
     block = README.split(f"<!-- {marker}")[1].split("-->", 1)[1].split("<!--")[0]
     rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in block.strip().splitlines()]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -79,6 +79,9 @@ def build(exp: Experiment) -> Setup:
         for k in ("amplitude", "frequency", "phase", "offset")
     })
     _warn_outside_limits(rigid, reference, exp)
+    if r.start_ramp > 0.0:  # the smooth start begins where the arm stands: the given q, else the sinusoid's q_d(0)
+        start = initial_state(cfg.initial_state, plant, reference, src)[:n]
+        reference = replace(reference, start_ramp=r.start_ramp, start=start)
     disturbance = None
     if (d := cfg.disturbance) is not None:
         disturbance = SinusoidDisturbance(**{

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import ConfigError, quoted
+
 
 class Reference(ABC):
     """A desired trajectory; ``sample(t)`` gives (q_d, q̇_d, q̈_d) [rad, rad/s, rad/s^2]."""
@@ -24,31 +26,74 @@ class Reference(ABC):
         return 0.5 * (qd.max(axis=0) - qd.min(axis=0))
 
 
+def smoothstep5(x):
+    """The quintic smoothstep w(x) = 10x³ − 15x⁴ + 6x⁵ on x in [0, 1] and w', w'' (C²: w' = w'' = 0 at both ends).
+
+    Works on numbers, arrays and CasADi expressions alike (no branches); clip x to [0, 1] first.
+    """
+    w = x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+    dw = 30.0 * x * x * (1.0 - x) * (1.0 - x)
+    ddw = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x)
+    return w, dw, ddw
+
+
+def ramped(start, T: float, tau, q, dq, ddq):
+    """q_d blended from ``start`` into (q, q̇, q̈) by w(t/T): q_d = start + w·(q − start), and its derivatives.
+
+    ``tau = t / T`` clipped to [0, 1]; the chain rule gives q̇_d = w'/T·(q − start) + w·q̇ and
+    q̈_d = w''/T²·(q − start) + 2w'/T·q̇ + w·q̈. Numbers, arrays or CasADi expressions.
+    """
+    w, dw, ddw = smoothstep5(tau)
+    d = q - start
+    return start + w * d, dw / T * d + w * dq, ddw / (T * T) * d + 2.0 * dw / T * dq + w * ddq
+
+
 @dataclass(frozen=True)
 class SinusoidReference(Reference):
     """``q_d = offset + amplitude · sin(2π · frequency · t + phase)`` per joint (the paper: sin(2πt)).
+
+    With ``start_ramp`` T > 0 the trajectory starts at rest at ``start`` and is blended into the
+    sinusoid over [0, T] by the quintic smoothstep (``ramped``): q_d(0) = start, q̇_d(0) = q̈_d(0) = 0,
+    and q_d, q̇_d, q̈_d continuous and equal to the sinusoid from T on. T = 0 (default): the sinusoid alone.
 
     Attributes:
         amplitude: per joint [rad].
         frequency: per joint [Hz].
         phase: per joint [rad].
         offset: per joint [rad], the posture the motion is about.
+        start_ramp: T [s], the length of the smooth start (0: none).
+        start: per joint [rad], the posture the ramp starts from (default: the sinusoid's q_d(0)).
     """
 
     amplitude: np.ndarray
     frequency: np.ndarray
     phase: np.ndarray
     offset: np.ndarray
+    start_ramp: float = 0.0
+    start: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.start_ramp) and self.start_ramp >= 0.0):
+            raise ConfigError("expected a finite duration >= 0 [s]", key="reference.start_ramp", got=quoted(self.start_ramp))
+        if self.start_ramp > 0.0 and self.start is None:
+            object.__setattr__(self, "start", self.sinusoid(0.0)[0])
+
+    def sinusoid(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The sinusoid alone at t (no start ramp)."""
+        w = 2.0 * np.pi * self.frequency
+        arg = w * t + self.phase
+        s, c = np.sin(arg), np.cos(arg)
+        return self.offset + self.amplitude * s, self.amplitude * w * c, -self.amplitude * w * w * s
 
     @property
     def n(self) -> int:  # type: ignore[override]
         return len(self.amplitude)
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        w = 2.0 * np.pi * self.frequency
-        arg = w * t + self.phase
-        s, c = np.sin(arg), np.cos(arg)
-        return self.offset + self.amplitude * s, self.amplitude * w * c, -self.amplitude * w * w * s
+        base = self.sinusoid(t)
+        if self.start_ramp <= 0.0 or t >= self.start_ramp:
+            return base
+        return ramped(np.asarray(self.start, dtype=float), self.start_ramp, max(t, 0.0) / self.start_ramp, *base)
 
     def amplitude_per_joint(self) -> np.ndarray:
         return np.abs(self.amplitude)

@@ -96,6 +96,7 @@ class ReferenceSection(Section):
     frequency: PositiveVector
     phase: Vector = 0.0
     offset: Vector = 0.0
+    start_ramp: NonNegativeNumber = 0.0  # [s]: q_d blended from the initial posture into the sinusoid (0: none)
 
 
 class DisturbanceSection(Section):

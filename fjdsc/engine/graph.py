@@ -25,7 +25,7 @@ import numpy as np
 from ..controllers.base import Measurement, ReferenceSample
 from ..errors import SimulationError
 from ..model.symbolic import SymbolicRigidModel
-from ..reference import SinusoidDisturbance, SinusoidReference
+from ..reference import SinusoidDisturbance, SinusoidReference, ramped
 
 
 def symbolic_reference(reference, t) -> ReferenceSample:
@@ -36,7 +36,12 @@ def symbolic_reference(reference, t) -> ReferenceSample:
     A, w = ca.DM(reference.amplitude), ca.DM(2.0 * np.pi * np.asarray(reference.frequency, dtype=float))
     arg = w * t + ca.DM(reference.phase)
     s, c = ca.sin(arg), ca.cos(arg)
-    return ReferenceSample(ca.DM(reference.offset) + A * s, A * w * c, -A * w * w * s)
+    base = (ca.DM(reference.offset) + A * s, A * w * c, -A * w * w * s)
+    T = float(reference.start_ramp)
+    if T <= 0.0:
+        return ReferenceSample(*base)
+    blend = ramped(ca.DM(reference.start), T, ca.fmin(ca.fmax(t / T, 0.0), 1.0), *base)  # the smooth start
+    return ReferenceSample(*(ca.if_else(t >= T, b, r) for b, r in zip(base, blend)))
 
 
 def symbolic_disturbance(disturbance, t, n: int):

@@ -182,62 +182,87 @@ class RateFinding:
 
     Attributes:
         name: the experiment.
-        boundary: the bracket (``passing`` is the slowest stable rate found [Hz]).
+        boundary: the bisection's bracket (``passing``: the slowest stable rate it found [Hz]).
         tol: the relative tolerance reached.
         error_factor: the criterion's factor.
-        above: the runs at rates above the boundary (monotonicity check).
+        tried: every run at torque gain 1, by rate (the bisection's, a grid about the boundary, and checks above it).
         latest_divergence: the latest time [s] at which an unstable run diverged (None: none diverged).
-        at_boundary: the torque-gain margin at the slowest stable rate.
+        at_safe: the torque-gain margin at ``safe_rate``.
         design_rate: the config's own rate [Hz] (None for a continuous config).
         at_design: the torque-gain margin there (None when no design rate, or unstable there).
-        error_ratio: errors over the continuous run's at the slowest stable rate.
     """
 
     name: str
     boundary: Boundary
     tol: float
     error_factor: float
-    above: tuple[Trial, ...]
+    tried: tuple[Trial, ...]
     latest_divergence: float | None
-    at_boundary: GainMargin
+    at_safe: GainMargin
     design_rate: float | None
     at_design: GainMargin | None
-    error_ratio: float
 
     @property
     def rate(self) -> float:
-        """The slowest stable rate [Hz]."""
+        """The slowest stable rate the bisection found [Hz]."""
         return self.boundary.passing
 
     @property
+    def safe_rate(self) -> float:
+        """The lowest rate tried from which every rate tried is stable [Hz]."""
+        safe = self.tried[-1].rate
+        for t in reversed(self.tried):
+            if not t.stable:
+                break
+            safe = t.rate
+        return safe
+
+    @property
     def monotone(self) -> bool:
-        """Every rate checked above the boundary was stable too."""
-        return all(t.stable for t in self.above)
+        """No stable rate lies below an unstable one among the rates tried."""
+        return self.slowest_stable == self.safe_rate
+
+    @property
+    def slowest_stable(self) -> float:
+        """The slowest rate tried that was stable [Hz] (below ``safe_rate`` when stability is not monotone)."""
+        return min(t.rate for t in self.tried if t.stable)
+
+    @property
+    def error_ratio(self) -> float:
+        """Errors over the continuous loop's at ``safe_rate``."""
+        return next(t.error_ratio for t in self.tried if t.rate == self.safe_rate)
 
     def lines(self) -> list[str]:
         """One line per finding, for the command line."""
         b, n = self.boundary, self.name
         out = [f"{n}: slowest stable rate {hz(b.passing)} (unstable at {hz(b.failing)}; to {self.tol:.0%}; "
                f"stable = no divergence and |e| within {self.error_factor:g}x the continuous loop's)"]
-        bad = [t for t in self.above if not t.stable]
-        checked = ", ".join(hz(t.rate) for t in self.above)
-        out.append(f"{n}: stable at every rate checked above it ({checked})" if not bad else
-                   f"{n}: NOT monotone: unstable again at {', '.join(hz(t.rate) for t in bad)} (checked {checked})")
+        top = self.tried[-1].rate
+        count = sum(t.rate >= self.safe_rate for t in self.tried)
+        out.append(f"{n}: stable at every rate tried from {hz(self.safe_rate)} on ({count} rates up to {hz(top)})")
+        if self.monotone:
+            out.append(f"{n}: monotone: no rate tried below {hz(self.safe_rate)} is stable above an unstable one")
+        else:
+            mixed = [t for t in self.tried if self.slowest_stable <= t.rate < self.safe_rate]
+            out.append(f"{n}: NOT monotone between {hz(self.slowest_stable)} and {hz(self.safe_rate)}: "
+                       + ", ".join(f"{hz(t.rate)} {'stable' if t.stable else 'unstable'}" for t in mixed))
         if self.latest_divergence is not None:
             out.append(f"{n}: unstable runs diverged by t = {self.latest_divergence:.3g} s at the latest")
-        out.append(f"{n}: margin at {hz(b.passing)}: {self.at_boundary.text()}; errors {self.error_ratio:.3g}x "
+        out.append(f"{n}: margin at {hz(self.safe_rate)}: {self.at_safe.text()}; errors {self.error_ratio:.3g}x "
                    "the continuous loop's")
         if self.design_rate is not None:
             at = self.at_design.text() if self.at_design is not None else "unstable there"
-            out.append(f"{n}: at its own {hz(self.design_rate)}: rate margin {self.design_rate / b.passing:.3g}x; {at}")
+            out.append(f"{n}: at its own {hz(self.design_rate)}: rate margin {self.design_rate / self.safe_rate:.3g}x; {at}")
         return out
 
 
-def slowest_stable_rate(study: RateStudy, low: float, high: float, tol: float = 0.05, checks: int = 4) -> RateFinding:
+def slowest_stable_rate(study: RateStudy, low: float, high: float, tol: float = 0.05, checks: int = 4,
+                        grid: int = 9) -> RateFinding:
     """Bisect the rate geometrically between an unstable ``low`` and a stable ``high`` [Hz] to ``tol``.
 
-    Then ``checks`` rates between the boundary and ``high`` are run (is "stable" monotone in
-    the rate?), and the torque-gain margins are measured at the boundary and at the config's rate.
+    Then a grid of ``grid`` rates about the boundary (from failing/(1+tol) to passing·(1+tol)) and
+    ``checks`` rates between it and ``high`` are run: is "stable" monotone in the rate? The torque-gain
+    margin is measured at the lowest rate from which every rate tried is stable, and at the config's rate.
 
     Raises:
         ConfigError: a bad bracket, or one whose ends are not unstable (low) and stable (high), naming the option.
@@ -248,12 +273,16 @@ def slowest_stable_rate(study: RateStudy, low: float, high: float, tol: float = 
     if study.trial(low).stable:
         raise ConfigError(f"{study.name} is already stable at {low:g} Hz; lower it", key="--low")
     boundary = geometric_bisect(lambda f: study.trial(f).stable, low, high, tol)
-    above = tuple(study.trial(f) for f in np.geomspace(boundary.passing, high, checks + 2)[1:-1])
-    diverged = [t.t_end for t in study.trials() if t.diverged and t.torque_gain == 1.0]
+    for f in np.geomspace(boundary.failing / (1 + tol), min(high, boundary.passing * (1 + tol)), grid):
+        study.trial(f)
+    for f in np.geomspace(boundary.passing, high, checks + 2)[1:-1]:
+        study.trial(f)
+    tried = tuple(sorted((t for t in study.trials() if t.torque_gain == 1.0), key=lambda t: t.rate))
+    diverged = [t.t_end for t in tried if t.diverged]
     design = study.design_rate
     at_design = None
     if design is not None and study.trial(design).stable:
         at_design = torque_gain_margin(study, design, tol)
-    return RateFinding(study.name, boundary, tol, study.error_factor, above, max(diverged) if diverged else None,
-                       torque_gain_margin(study, boundary.passing, tol), design, at_design,
-                       study.trial(boundary.passing).error_ratio)
+    partial = RateFinding(study.name, boundary, tol, study.error_factor, tried, max(diverged) if diverged else None,
+                          GainMargin(0, 1, 1, True, True), design, at_design)
+    return dataclasses.replace(partial, at_safe=torque_gain_margin(study, partial.safe_rate, tol))

@@ -1,0 +1,281 @@
+"""Write ``docs/real_loop.md``: the slowest stable rates, their margins and the peak torques, from fresh runs.
+
+    python -m fjdsc.real_loop.report --out docs/real_loop.md
+
+Every number in the document comes from the runs this module makes on ``configs/real_loop/``
+(a JSON of the data is written beside it); the tables sit between ``<!-- table:NAME -->`` and
+``<!-- end -->`` markers so that a test can recompute a row and compare.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ..config import load_experiment
+from ..experiment import build
+from ..resources import configs_dir
+from .min_rate import ERROR_FACTOR, RateFinding, RateStudy, hz, slowest_stable_rate
+from .torque import DRIVE_SIZING_FACTOR, TorqueRow, needed_torque, torque_row
+
+CONFIGS = configs_dir() / "real_loop"
+PAPER = CONFIGS / "paper_gains.yaml"
+SUGGESTED = tuple(CONFIGS / f"{arm}_{r}khz.yaml" for arm in ("paper_arm", "ur5", "panda") for r in (1, 4))
+#: Start ramps T [s] tried on the paper's gains ("what it takes"); the torque table uses 0 and RAMP.
+RAMPS = (0.0, 0.1, 0.25, 0.5, 1.0, 2.0)
+RAMP = 0.5
+#: Start ramps [s] with which the paper's gains' slowest stable rate is bisected.
+RATE_RAMPS = (0.0, 0.5, 1.0)
+
+
+def rate_finding(config: Path, ramp: float = 0.0) -> tuple[RateFinding, RateStudy]:
+    """The slowest stable rate of a config's gains (held), bracketed by [f/30, 10 f] about its own rate f,
+    or [200 Hz, 200 kHz] for a loop written at 20 kHz or more (the paper's gains, then with a finer grid
+    about the boundary)."""
+    study = RateStudy(build(load_experiment(config, {"reference": {"start_ramp": ramp}})))
+    f = study.design_rate
+    paper = f is None or f >= 20000
+    low, high = (200.0, 200000.0) if paper else (f / 30.0, 10.0 * f)
+    finding = slowest_stable_rate(study, low, high, grid=25 if paper else 9)
+    if f is not None and f >= 20000:  # the paper's gains were not designed for a rate: no rate margin
+        finding = _without_design(finding)
+    return finding, study
+
+
+def _without_design(f: RateFinding) -> RateFinding:
+    import dataclasses
+
+    return dataclasses.replace(f, design_rate=None, at_design=None)
+
+
+def _margin(m) -> list | None:
+    return None if m is None else [m.low, m.high, m.low_bounded, m.high_bounded]
+
+
+def _rate_data(f: RateFinding, config: Path, gains: str, ramp: float) -> dict:
+    b = f.boundary
+    return {"config": config.name, "name": f.name, "gains": gains, "ramp": ramp, "rate": b.passing,
+            "failing": b.failing, "safe_rate": f.safe_rate, "slowest_stable": f.slowest_stable,
+            "monotone": f.monotone, "tried": [[t.rate, t.stable] for t in f.tried],
+            "latest_divergence": f.latest_divergence, "error_ratio": f.error_ratio,
+            "margin": _margin(f.at_safe), "design_rate": f.design_rate, "design_margin": _margin(f.at_design),
+            "lines": f.lines()}
+
+
+def _torque_data(row: TorqueRow, config: Path, drive: np.ndarray | None) -> dict:
+    joint, ratio = row.worst
+    out = {"config": config.name, "name": row.name, "rate": row.rate, "ramp": row.ramp, "joints": list(row.joints),
+           "peak": row.peak.tolist(), "limit": row.limit.tolist(), "worst_joint": joint, "worst_ratio": ratio,
+           "within": row.within, "steady_error": row.steady_error, "diverged": row.diverged}
+    if drive is not None:
+        out["drive_ratio"] = float(np.max(row.peak / drive))
+        out["within_drive"] = bool(not row.diverged and np.all(row.peak <= drive))
+    return out
+
+
+def compute(say=print) -> dict:
+    """Every run of the document, as plain data (also written as JSON beside it)."""
+    data: dict = {"criterion_factor": ERROR_FACTOR, "rates": [], "torques": [], "what_it_takes": []}
+    for ramp in RATE_RAMPS:
+        f, study = rate_finding(PAPER, ramp)
+        say("\n".join(f.lines()))  # the paper's gains
+        data["rates"].append(_rate_data(f, PAPER, "paper", ramp))
+        if ramp == 0.0:
+            data["paper_trials"] = [[t.rate, t.stable, t.t_end, min(t.error_ratio, 1e9)]
+                                    for t in study.trials() if t.torque_gain == 1.0]
+    for config in SUGGESTED:
+        f, _ = rate_finding(config)
+        say("\n".join(f.lines()))
+        data["rates"].append(_rate_data(f, config, "suggested", 0.0))
+    need = needed_torque(SUGGESTED[0])
+    drive = np.ceil(DRIVE_SIZING_FACTOR * need / 5.0) * 5.0
+    data["paper_arm_needed"], data["paper_arm_drive"] = need.tolist(), drive.tolist()
+    for config in SUGGESTED:
+        for ramp in (0.0, RAMP):
+            row = torque_row(config, ramp)
+            data["torques"].append(_torque_data(row, config, drive if config.name.startswith("paper") else None))
+            say(f"{row.name} ramp {ramp:g} s: peak/limit {row.worst[1]:.3g} on {row.worst[0]}")
+    for ramp in RAMPS:
+        row = torque_row(PAPER, ramp)
+        data["what_it_takes"].append(_torque_data(row, PAPER, drive))
+        say(f"{row.name} ramp {ramp:g} s: peak {row.peak.max():.4g} N.m")
+    return data
+
+
+def effects_section(data: dict) -> str:
+    """The loop effects' table (each effect alone and all together, at 1 and 4 kHz): a hook.
+
+    Filled once the loop effects (``fjdsc/loop``: saturation, noise, quantisation, delay, friction,
+    mismatch) are in the package: run each ``configs/real_loop/*_{1,4}khz.yaml`` with each effect
+    and with all of them at typical values, and render steady error and peak torque here.
+    """
+    return ("_Not yet measured: this section is filled by `fjdsc.real_loop.report.effects_section` once the "
+            "loop effects (torque limits, sensor noise and encoders, delay, friction, model mismatch) are part "
+            "of fjdsc._\n")
+
+
+def _num(v: float, digits: int = 3) -> str:
+    return f"{v:.{digits}g}"
+
+
+def _margin_text(m: list | None) -> str:
+    if m is None:
+        return "-"
+    lo = _num(m[0]) if m[2] else f"≤ {_num(m[0])}"
+    hi = _num(m[1]) if m[3] else f"≥ {_num(m[1])}"
+    return f"[{lo}, {hi}]"
+
+
+def _table(name: str, header: list[str], rows: list[list[str]]) -> str:
+    lines = [f"<!-- table:{name} -->", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines + ["<!-- end -->", ""])
+
+
+def render(data: dict, figures: dict[str, str]) -> str:
+    """The document's Markdown from the data."""
+    rates = _table("rates", ["config", "gains", "start ramp [s]", "bisection: stable [Hz]", "bisection: unstable [Hz]",
+                             "stable at every rate tried from [Hz]", "monotone", "latest divergence [s]",
+                             "errors / continuous", "torque-gain margin there", "own rate [Hz]", "rate margin",
+                             "torque-gain margin at own rate"], [
+        [r["config"], r["gains"], f"{r['ramp']:g}", f"{r['rate']:.0f}", f"{r['failing']:.0f}", f"{r['safe_rate']:.0f}",
+         "yes" if r["monotone"] else f"NO (stable from {r['slowest_stable']:.0f})",
+         "-" if r["latest_divergence"] is None else f"{r['latest_divergence']:.3g}",
+         _num(r["error_ratio"]), _margin_text(r["margin"]),
+         "-" if r["design_rate"] is None else f"{r['design_rate']:.0f}",
+         "-" if r["design_rate"] is None else _num(r["design_rate"] / r["safe_rate"]), _margin_text(r["design_margin"])]
+        for r in data["rates"]])
+    torques = _table("torques", ["config", "start ramp [s]", "peak abs u per joint [N.m]", "URDF limit [N.m]",
+                                 "worst peak / limit", "within limits", "vs drive (paper arm)", "steady error / amplitude"], [
+        [r["config"], f"{r['ramp']:g}", ", ".join(f"{v:.4g}" for v in r["peak"]),
+         ", ".join(f"{v:g}" for v in sorted(set(r["limit"]))), f"{r['worst_ratio']:.3g} ({r['worst_joint']})",
+         "yes" if r["within"] else "no",
+         "-" if "drive_ratio" not in r else f"{r['drive_ratio']:.3g} ({'within' if r['within_drive'] else 'past'})",
+         f"{r['steady_error']:.3g}"] for r in data["torques"]])
+    takes = _table("what_it_takes", ["start ramp [s]", "peak abs u per joint [N.m]", "within URDF 10000 (placeholder)",
+                                     "peak / drive", "steady error / amplitude"], [
+        [f"{r['ramp']:g}", ", ".join(f"{v:.4g}" for v in r["peak"]), "yes" if r["within"] else "no",
+         f"{r['drive_ratio']:.3g} ({'within' if r['within_drive'] else 'past'})", f"{r['steady_error']:.3g}"]
+        for r in data["what_it_takes"]])
+    need, drive = data["paper_arm_needed"], data["paper_arm_drive"]
+    paper = next(r for r in data["rates"] if r["gains"] == "paper" and r["ramp"] == 0.0)
+    return f"""# A real arm's loop: rate, margin and torque
+
+Generated by `python -m fjdsc.real_loop.report --out docs/real_loop.md` from the configs in
+`configs/real_loop/` (data: `docs/real_loop.json`). Rerun any row with `fjdsc min-rate CONFIG` or
+`fjdsc run CONFIG`. Do not edit the tables by hand; `tests/test_real_loop_doc.py` recomputes a row.
+
+## The slowest stable control rate
+
+A loop is **stable at a rate** when its sampled run (`simulation.mode: sampled`, the torque held between
+samples, compiled engine, over the config's whole duration) ends without leaving its bounds **and** its link
+errors stay within {data['criterion_factor']:g}x those of the continuous-time loop with the same gains (per joint: the
+peak |e| over the run and the peak |e| over its final second). The gains are built once and held while the rate
+varies. The rate is bisected geometrically to 5 % between an unstable and a stable rate; then a grid about the
+boundary (9 rates from 5 % below the unstable end to 5 % above the stable one; 25 for the paper's gains) and four
+rates between the boundary and the stable end are run, to check whether stability is monotone in the rate. "Stable
+at every rate tried from" is the lowest rate tried above which no tried rate was unstable: the answer to quote.
+
+**Margin at that rate**: the torque-gain margin, the interval of factors k on the applied motor torque
+(u_applied = k u) for which the loop stays stable by the same criterion, bisected to 5 % within [0.1, 10]. A real
+drive's torque constant, gear efficiency and amplifier gain are known to some 10-30 %, so the interval says how much
+of that error the loop tolerates. At the slowest stable rate it is small by construction; it is also
+given at the rate the suggested gains were sized for, with the rate margin (own rate / slowest stable rate).
+
+The paper's gains (no start ramp): the bisection brackets the boundary by **{paper['failing']:.0f} Hz (unstable)
+and {paper['rate']:.0f} Hz (stable)**; every rate tried from **{paper['safe_rate']:.0f} Hz** on is stable
+({'monotone' if paper['monotone'] else f"not monotone: the slowest stable rate tried is {paper['slowest_stable']:.0f} Hz, with unstable rates above it"}); torque-gain
+margin at {paper['safe_rate']:.0f} Hz: {_margin_text(paper['margin'])}.
+
+{rates}
+![stability against rate, paper's gains]({figures['rates']})
+
+"Latest divergence" is the latest time at which any unstable run of that search left its bounds: for the paper's
+gains every divergence is in the start-up transient (the first 0.1 s); a smooth start (below) moves it.
+
+## Peak motor torque against the limits, suggested gains
+
+Peak |u| over the whole run, the first sample included, at the config's rate, without and with a start ramp of
+{RAMP:g} s (`reference.start_ramp`: q_d blended from the initial posture into the sinusoid by a quintic smoothstep,
+so q_d(0) is at rest and q_d, q̇_d, q̈_d are continuous). The UR5's URDF limits are 150/150/150/28/28/28 N.m and the
+Panda's 87 (joints 1-4) and 12 (5-7) N.m. The paper arm's URDF states 10000 N.m per joint, a **placeholder**; the
+column "vs drive" asks the question against a stated realistic drive instead: {DRIVE_SIZING_FACTOR:g}x the peak
+torque the paper's reference needs (rigid inverse dynamics along q_d plus J q̈_d: {need[0]:.3g} and
+{need[1]:.3g} N.m), rounded up to 5 N.m: **{drive[0]:g} and {drive[1]:g} N.m** (an assumption: the usual sizing of
+a drive's peak rating at about twice the duty's peak, not a datasheet).
+
+{torques}
+## What it takes to stay within the limits from the first sample: the paper's gains
+
+The paper's gains at 50 kHz (`configs/real_loop/paper_gains.yaml`) with q̇_d(0) = 2π rad/s while q̇(0) = 0, and
+with start ramps of increasing length:
+
+{takes}
+![first 0.2 s of the motor torque, paper's gains]({figures['torque']})
+
+## Loop effects at 1 kHz and 4 kHz
+
+<!-- effects: the table of each loop effect alone and all together (fjdsc.real_loop.report.effects_section) -->
+{effects_section(data)}<!-- end effects -->
+"""
+
+
+def _figures(data: dict, folder: Path) -> dict[str, str]:
+    """The document's figures (matplotlib, Agg), written under ``folder``; their paths relative to the document."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    trials = np.array(data["paper_trials"], dtype=float)
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    stable = trials[:, 1] > 0
+    ax.semilogx(trials[stable, 0], trials[stable, 3], "o", label="stable: errors / continuous run's")
+    ax.semilogx(trials[~stable, 0], trials[~stable, 2], "x", color="C3", label="unstable: time it diverged [s]")
+    ax.set_xlabel("control rate [Hz]")
+    ax.set_title("paper's gains, torque held between samples")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(folder / "real_loop_rates.png", dpi=110)
+    plt.close(fig)
+
+    from ..experiment import run
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    for ramp in (0.0, RAMP, 1.0):
+        result, _ = run(build(load_experiment(PAPER, {"reference": {"start_ramp": ramp},
+                                                      "simulation": {"duration": 0.2, "output_rate": 50000.0}})))
+        ax.semilogy(result.t, np.abs(result.u[:, 0]), label=f"start ramp {ramp:g} s")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("|u| joint 1 [N.m]")
+    ax.set_title("paper's gains at 50 kHz: the first 0.2 s")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(folder / "real_loop_torque.png", dpi=110)
+    plt.close(fig)
+    return {"rates": "figures/real_loop_rates.png", "torque": "figures/real_loop_torque.png"}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run everything and write the document, its JSON and figures."""
+    p = argparse.ArgumentParser(prog="python -m fjdsc.real_loop.report", description=__doc__.splitlines()[0])
+    p.add_argument("--out", default="docs/real_loop.md", help="the document to write (default docs/real_loop.md)")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the gain procedure's notes: the document states the gains' sources
+        data = compute()
+        figures = _figures(data, out.parent / "figures")
+    out.with_suffix(".json").write_text(json.dumps(data, indent=1) + "\n")
+    out.write_text(render(data, figures))
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

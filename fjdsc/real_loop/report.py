@@ -194,8 +194,8 @@ margin at {paper['safe_rate']:.0f} Hz: {_margin_text(paper['margin'])}.
 {rates}
 ![stability against rate, paper's gains]({figures['rates']})
 
-"Latest divergence" is the latest time at which any unstable run of that search left its bounds: for the paper's
-gains every divergence is in the start-up transient (the first 0.1 s); a smooth start (below) moves it.
+"Latest divergence" is the latest time at which any unstable run of that search left its bounds.
+{_divergence_text(data)}
 
 ## Peak motor torque against the limits, suggested gains
 
@@ -222,6 +222,18 @@ with start ramps of increasing length:
 <!-- effects: the table of each loop effect alone and all together (fjdsc.real_loop.report.effects_section) -->
 {effects_section(data)}<!-- end effects -->
 """
+
+
+def _divergence_text(data: dict) -> str:
+    """Whether every divergence came in the start-up transient (the first 0.2 s), from the data."""
+    late = [r for r in data["rates"] if (r["latest_divergence"] or 0.0) > 0.2]
+    early = [r for r in data["rates"] if r not in late and r["latest_divergence"] is not None]
+    said = f"In {len(early)} of the {len(data['rates'])} searches every divergence came in the first 0.2 s (the start-up transient)"
+    if not late:
+        return said + "."
+    return said + "; not in " + ", ".join(f"{r['config']} (start ramp {r['ramp']:g} s: as late as "
+                                         f"{r['latest_divergence']:.3g} s)" for r in late) + \
+        ": there a loop near its slowest rate can run for seconds before it diverges, and a longer run could move the boundary up."
 
 
 def _figures(data: dict, folder: Path) -> dict[str, str]:
@@ -265,11 +277,13 @@ def main(argv: list[str] | None = None) -> int:
     """Run everything and write the document, its JSON and figures."""
     p = argparse.ArgumentParser(prog="python -m fjdsc.real_loop.report", description=__doc__.splitlines()[0])
     p.add_argument("--out", default="docs/real_loop.md", help="the document to write (default docs/real_loop.md)")
+    p.add_argument("--render-only", action="store_true",
+                   help="render the document and figures from the JSON beside --out, without the rate and torque runs")
     args = p.parse_args(argv)
     out = Path(args.out)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the gain procedure's notes: the document states the gains' sources
-        data = compute()
+        data = json.loads(out.with_suffix(".json").read_text()) if args.render_only else compute()
         figures = _figures(data, out.parent / "figures")
     out.with_suffix(".json").write_text(json.dumps(data, indent=1) + "\n")
     out.write_text(render(data, figures))

@@ -1,0 +1,67 @@
+"""docs/real_loop.md tells the truth: cheap rows of its tables recomputed from configs/real_loop/ agree."""
+
+from __future__ import annotations
+
+import json
+import warnings
+from decimal import Decimal
+from pathlib import Path
+
+import pytest
+
+from fjdsc.config import load_experiment
+from fjdsc.experiment import build
+from fjdsc.real_loop.min_rate import RateStudy
+from fjdsc.real_loop.report import CONFIGS, PAPER
+from fjdsc.real_loop.torque import torque_row
+
+ROOT = Path(__file__).resolve().parents[1]
+DOC = ROOT / "docs" / "real_loop.md"
+DATA = json.loads(DOC.with_suffix(".json").read_text())
+
+
+def _rows(name: str) -> list[list[str]]:
+    block = DOC.read_text().split(f"<!-- table:{name} -->")[1].split("<!-- end -->")[0]
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in block.strip().splitlines()]
+    return rows[2:]  # after the header and its rule
+
+
+def _agrees(printed: str, value: float) -> bool:
+    """True when value rounds to the printed number (half a unit of its last digit)."""
+    d = Decimal(printed)
+    return abs(float(d) - value) <= 0.5 * 10.0 ** d.as_tuple().exponent * (1 + 1e-9)
+
+
+def test_torque_row_of_the_paper_arm_at_4khz():
+    """The paper arm's row at 4 kHz without a ramp: peak |u| per joint as a fresh run gives it."""
+    (row,) = [r for r in _rows("torques") if r[0] == "paper_arm_4khz.yaml" and r[1] == "0"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fresh = torque_row(CONFIGS / "paper_arm_4khz.yaml", 0.0)
+    printed = [p.strip() for p in row[2].split(",")]
+    assert len(printed) == 2 and all(_agrees(p, v) for p, v in zip(printed, fresh.peak))
+    assert row[5] == ("yes" if fresh.within else "no")
+
+
+def test_what_it_takes_row_of_a_half_second_ramp():
+    """The paper's gains with a 0.5 s start ramp: the printed peak torques are a fresh run's."""
+    (row,) = [r for r in _rows("what_it_takes") if r[0] == "0.5"]
+    fresh = torque_row(PAPER, 0.5)
+    assert all(_agrees(p.strip(), v) for p, v in zip(row[1].split(","), fresh.peak))
+
+
+def test_paper_gains_rate_boundary():
+    """The paper's gains are unstable at the printed unstable rate and stable at the printed 'stable from' rate."""
+    (row,) = [r for r in _rows("rates") if r[1] == "paper" and r[2] == "0"]
+    (data,) = [r for r in DATA["rates"] if r["gains"] == "paper" and r["ramp"] == 0.0]
+    assert _agrees(row[4], data["failing"]) and _agrees(row[5], data["safe_rate"])
+    study = RateStudy(build(load_experiment(PAPER)))
+    assert not study.trial(data["failing"]).stable
+    assert study.trial(data["safe_rate"]).stable
+
+
+@pytest.mark.parametrize("marker", ["rates", "torques", "what_it_takes"])
+def test_tables_are_the_data(marker):
+    """Each table has one row per entry of the data it was rendered from."""
+    key = {"rates": "rates", "torques": "torques", "what_it_takes": "what_it_takes"}[marker]
+    assert len(_rows(marker)) == len(DATA[key]) > 0

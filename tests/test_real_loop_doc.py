@@ -40,7 +40,7 @@ def test_torque_row_of_the_paper_arm_at_4khz():
         fresh = torque_row(CONFIGS / "paper_arm_4khz.yaml", 0.0)
     printed = [p.strip() for p in row[2].split(",")]
     assert len(printed) == 2 and all(_agrees(p, v) for p, v in zip(printed, fresh.peak))
-    assert row[5] == ("yes" if fresh.within else "no")
+    assert row[5].startswith("yes" if fresh.within else "no")
 
 
 def test_what_it_takes_row_of_a_half_second_ramp():
@@ -65,3 +65,23 @@ def test_tables_are_the_data(marker):
     """Each table has one row per entry of the data it was rendered from."""
     key = {"rates": "rates", "torques": "torques", "what_it_takes": "what_it_takes"}[marker]
     assert len(_rows(marker)) == len(DATA[key]) > 0
+
+
+def test_reference_engine_agrees_about_the_boundary():
+    """Controller.step in Python (the scipy engine) gives the compiled engine's verdict at both printed rates.
+
+    The paper's gains diverge in the first 0.08 s when they do, so 0.2 s runs decide.
+    """
+    import dataclasses
+
+    from fjdsc.simulation import simulate
+
+    (data,) = [r for r in DATA["rates"] if r["gains"] == "paper" and r["ramp"] == 0.0]
+    s = build(load_experiment(PAPER))
+    verdicts = {}
+    for rate in (data["failing"], data["safe_rate"]):
+        for engine in ("scipy", "cvodes"):
+            options = dataclasses.replace(s.experiment.options, engine=engine, sample_rate=rate, duration=0.2)
+            verdicts[rate, engine] = simulate(s.plant, s.controller, s.reference, s.x0, options).diverged
+    assert verdicts[data["failing"], "scipy"] and verdicts[data["failing"], "cvodes"]
+    assert not verdicts[data["safe_rate"], "scipy"] and not verdicts[data["safe_rate"], "cvodes"]

@@ -235,7 +235,9 @@ class RateFinding:
     def lines(self) -> list[str]:
         """One line per finding, for the command line."""
         b, n = self.boundary, self.name
-        out = [f"{n}: slowest stable rate {hz(b.passing)} (unstable at {hz(b.failing)}; to {self.tol:.0%}; "
+        fail = next(t for t in self.tried if t.rate == b.failing)
+        why = f"diverged at t = {fail.t_end:.3g} s" if fail.diverged else f"errors {fail.error_ratio:.3g}x"
+        out = [f"{n}: slowest stable rate {hz(b.passing)} (unstable at {hz(b.failing)}: {why}; to {self.tol:.0%}; "
                f"stable = no divergence and |e| within {self.error_factor:g}x the continuous loop's)"]
         top = self.tried[-1].rate
         count = sum(t.rate >= self.safe_rate for t in self.tried)

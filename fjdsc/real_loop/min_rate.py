@@ -90,14 +90,14 @@ class RateStudy:
 
     Args:
         setup: a built experiment (``fjdsc.experiment.build``); any mode, it is run sampled here.
-        error_factor: the stability criterion's factor on the continuous loop's errors.
+        error_factor: the stability criterion's factor on the continuous loop's errors (inf: bounded is enough).
 
     Raises:
         SimulationError: the continuous loop itself diverges (no reference to compare with).
     """
 
     def __init__(self, setup, error_factor: float = ERROR_FACTOR) -> None:
-        if not (math.isfinite(error_factor) and error_factor >= 1.0):
+        if not error_factor >= 1.0:  # inf: bounded is enough
             raise ConfigError("expected a factor >= 1", key="--error-factor", got=f"{error_factor!r}")
         self.setup, self.error_factor = setup, float(error_factor)
         self.options = dataclasses.replace(setup.experiment.options, engine="cvodes")

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import warnings
 from pathlib import Path
 
@@ -19,6 +20,7 @@ import numpy as np
 from ..config import load_experiment
 from ..experiment import build
 from ..resources import configs_dir
+from .bisect import geometric_bisect
 from .min_rate import ERROR_FACTOR, RateFinding, RateStudy, hz, slowest_stable_rate
 from .torque import DRIVE_SIZING_FACTOR, TorqueRow, needed_torque, torque_row
 
@@ -44,6 +46,15 @@ def rate_finding(config: Path, ramp: float = 0.0) -> tuple[RateFinding, RateStud
     if f is not None and f >= 20000:  # the paper's gains were not designed for a rate: no rate margin
         finding = _without_design(finding)
     return finding, study
+
+
+def bounded_rate(config: Path, low: float, high: float) -> dict:
+    """The slowest rate at which a config's run merely stays bounded (no error criterion), bisected to 5 %."""
+    study = RateStudy(build(load_experiment(config)), math.inf)
+    if study.trial(low).stable:
+        return {"failing": None, "passing": low}
+    b = geometric_bisect(lambda f: study.trial(f).stable, low, high, 0.05)
+    return {"failing": b.failing, "passing": b.passing}
 
 
 def _without_design(f: RateFinding) -> RateFinding:
@@ -93,6 +104,8 @@ def compute(say=print) -> dict:
         f, _ = rate_finding(config)
         say("\n".join(f.lines()))
         data["rates"].append(_rate_data(f, config, "suggested", 0.0))
+        data["rates"][-1]["bounded"] = bounded = bounded_rate(config, f.design_rate / 30.0, f.boundary.passing)
+        say(f"{f.name}: bounded (no error criterion) from {hz(bounded['passing'])} on")
     need = needed_torque(SUGGESTED[0])
     drive = np.ceil(DRIVE_SIZING_FACTOR * need / 5.0) * 5.0
     data["paper_arm_needed"], data["paper_arm_drive"] = need.tolist(), drive.tolist()
@@ -105,19 +118,30 @@ def compute(say=print) -> dict:
         row = torque_row(PAPER, ramp)
         data["what_it_takes"].append(_torque_data(row, PAPER, drive))
         say(f"{row.name} ramp {ramp:g} s: peak {row.peak.max():.4g} N.m")
+    data["effects"] = effects_data()
     return data
 
 
-def effects_section(data: dict) -> str:
-    """The loop effects' table (each effect alone and all together, at 1 and 4 kHz): a hook.
+def effects_data() -> list[dict] | None:
+    """The loop effects' runs (HOOK, to fill once ``fjdsc/loop`` is in the package): None until then.
 
-    Filled once the loop effects (``fjdsc/loop``: saturation, noise, quantisation, delay, friction,
-    mismatch) are in the package: run each ``configs/real_loop/*_{1,4}khz.yaml`` with each effect
-    and with all of them at typical values, and render steady error and peak torque here.
+    Expected: for each ``configs/real_loop/*_{1,4}khz.yaml`` (suggested gains), one run per effect alone
+    and one with all of them at typical values, each a dict with ``config``, ``effect`` (its name and
+    values, with their sources), ``steady_error`` (worst final-second |e| / amplitude) and ``peak``
+    (peak |u| per joint [N.m]); ``effects_section`` renders them.
     """
-    return ("_Not yet measured: this section is filled by `fjdsc.real_loop.report.effects_section` once the "
-            "loop effects (torque limits, sensor noise and encoders, delay, friction, model mismatch) are part "
-            "of fjdsc._\n")
+    return None
+
+
+def effects_section(data: dict) -> str:
+    """The loop effects' table from ``data["effects"]`` (see ``effects_data``), or a note that it is not measured."""
+    rows = data.get("effects")
+    if not rows:
+        return ("_Not yet measured: this section is filled by `fjdsc.real_loop.report.effects_data` once the "
+                "loop effects (torque limits, sensor noise and encoders, delay, friction, model mismatch) are part "
+                "of fjdsc._\n")
+    return _table("effects", ["config", "effect", "steady error / amplitude", "peak abs u per joint [N.m]"], [
+        [r["config"], r["effect"], f"{r['steady_error']:.3g}", ", ".join(f"{v:.4g}" for v in r["peak"])] for r in rows])
 
 
 def _num(v: float, digits: int = 3) -> str:
@@ -130,6 +154,12 @@ def _margin_text(m: list | None) -> str:
     lo = _num(m[0]) if m[2] else f"≤ {_num(m[0])}"
     hi = _num(m[1]) if m[3] else f"≥ {_num(m[1])}"
     return f"[{lo}, {hi}]"
+
+
+def _bounded_text(b: dict | None) -> str:
+    if b is None:
+        return "-"
+    return f"{b['passing']:.0f}" if b["failing"] is not None else f"≤ {b['passing']:.0f}"
 
 
 def _within(r: dict) -> str:
@@ -147,13 +177,14 @@ def render(data: dict, figures: dict[str, str]) -> str:
     rates = _table("rates", ["config", "gains", "start ramp [s]", "bisection: stable [Hz]", "bisection: unstable [Hz]",
                              "stable at every rate tried from [Hz]", "monotone", "at the unstable end",
                              "latest divergence [s]",
-                             "errors / continuous", "torque-gain margin there", "own rate [Hz]", "rate margin",
+                             "errors / continuous", "torque-gain margin there", "merely bounded from [Hz]",
+                             "own rate [Hz]", "rate margin",
                              "torque-gain margin at own rate"], [
         [r["config"], r["gains"], f"{r['ramp']:g}", f"{r['rate']:.0f}", f"{r['failing']:.0f}", f"{r['safe_rate']:.0f}",
          "yes" if r["monotone"] else f"NO (stable from {r['slowest_stable']:.0f})",
          "diverges" if r["failing_diverged"] else "errors > criterion",
          "-" if r["latest_divergence"] is None else f"{r['latest_divergence']:.3g}",
-         _num(r["error_ratio"]), _margin_text(r["margin"]),
+         _num(r["error_ratio"]), _margin_text(r["margin"]), _bounded_text(r.get("bounded")),
          "-" if r["design_rate"] is None else f"{r['design_rate']:.0f}",
          "-" if r["design_rate"] is None else _num(r["design_rate"] / r["safe_rate"]), _margin_text(r["design_margin"])]
         for r in data["rates"]])
@@ -190,6 +221,8 @@ varies. The rate is bisected geometrically to 5 % between an unstable and a stab
 boundary (9 rates from 5 % below the unstable end to 5 % above the stable one; 25 for the paper's gains) and four
 rates between the boundary and the stable end are run, to check whether stability is monotone in the rate. "Stable
 at every rate tried from" is the lowest rate tried above which no tried rate was unstable: the answer to quote.
+"Merely bounded from" drops the error condition (the slowest rate whose run stays bounded, bisected to 5 %): for the
+suggested gains the errors, not a divergence, set the boundary, and the loop stays bounded somewhat below it.
 
 **Margin at that rate**: the torque-gain margin, the interval of factors k on the applied motor torque
 (u_applied = k u) for which the loop stays stable by the same criterion, bisected to 5 % within [0.1, 10]. A real
@@ -230,7 +263,7 @@ with start ramps of increasing length:
 
 ## Loop effects at 1 kHz and 4 kHz
 
-<!-- effects: the table of each loop effect alone and all together (fjdsc.real_loop.report.effects_section) -->
+<!-- effects: each loop effect alone and all together (fjdsc.real_loop.report.effects_data, effects_section) -->
 {effects_section(data)}<!-- end effects -->
 """
 
@@ -244,7 +277,8 @@ def _answers(data: dict) -> str:
                    f"**{r['safe_rate']:.0f} Hz** on{own}; torque-gain margin there {_margin_text(r['margin'])}"
                    + ("" if r["monotone"] else f"; not monotone below it (stable at {r['slowest_stable']:.0f} Hz too)"))
     for r in data["torques"]:
-        drive = "" if "drive_ratio" not in r else f"; against the stated drive {r['drive_ratio']:.3g}"
+        drive = "" if "drive_ratio" not in r else (
+            f"; against the stated drive {r['drive_ratio']:.3g}, {'within' if r['within_drive'] else 'PAST'} it")
         out.append(f"- {r['config']}, start ramp {r['ramp']:g} s: peak |u| / URDF limit {r['worst_ratio']:.3g} "
                    f"({r['worst_joint']}){drive}: {'within' if r['within'] else 'past'} the URDF limits from the first sample")
     ok = [r for r in data["what_it_takes"] if r["within_drive"]]
@@ -278,13 +312,18 @@ def _figures(data: dict, folder: Path) -> dict[str, str]:
 
     folder.mkdir(parents=True, exist_ok=True)
     trials = np.array(data["paper_trials"], dtype=float)
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    paper = next(r for r in data["rates"] if r["gains"] == "paper" and r["ramp"] == 0.0)
     stable = trials[:, 1] > 0
-    ax.semilogx(trials[stable, 0], trials[stable, 3], "o", label="stable: errors / continuous run's")
-    ax.semilogx(trials[~stable, 0], trials[~stable, 2], "x", color="C3", label="unstable: time it diverged [s]")
-    ax.set_xlabel("control rate [Hz]")
-    ax.set_title("paper's gains, torque held between samples")
-    ax.legend()
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 4.4))
+    top.semilogx(trials[stable, 0], trials[stable, 3], "o", label="stable")
+    top.set_ylabel("errors / continuous")
+    bottom.semilogx(trials[~stable, 0], trials[~stable, 2], "x", color="C3", label="unstable")
+    bottom.set_ylabel("diverged at t [s]")
+    bottom.set_xlabel("control rate [Hz]")
+    for ax in (top, bottom):
+        ax.axvline(paper["safe_rate"], color="0.5", lw=0.8, ls="--")
+        ax.legend(loc="upper left")
+    top.set_title(f"paper's gains, torque held: stable at every rate tried from {paper['safe_rate']:.0f} Hz")
     fig.tight_layout()
     fig.savefig(folder / "real_loop_rates.png", dpi=110)
     plt.close(fig)
@@ -296,10 +335,13 @@ def _figures(data: dict, folder: Path) -> dict[str, str]:
         result, _ = run(build(load_experiment(PAPER, {"reference": {"start_ramp": ramp},
                                                       "simulation": {"duration": 0.2, "output_rate": 50000.0}})))
         ax.semilogy(result.t, np.abs(result.u[:, 0]), label=f"start ramp {ramp:g} s")
+    ax.axhline(data["paper_arm_drive"][0], color="0.3", lw=0.8, ls="--", label="stated drive, joint 1")
+    ax.axhline(1e4, color="0.6", lw=0.8, ls=":", label="URDF placeholder 10000 N.m")
+    ax.set_ylim(1e-2, 1e6)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("|u| joint 1 [N.m]")
     ax.set_title("paper's gains at 50 kHz: the first 0.2 s")
-    ax.legend()
+    ax.legend(fontsize=8, ncol=2)
     fig.tight_layout()
     fig.savefig(folder / "real_loop_torque.png", dpi=110)
     plt.close(fig)

@@ -89,3 +89,25 @@ def test_cli_refuses_a_bracket_that_does_not_bracket(capsys):
     """A --low at which the loop is already stable is refused naming --low."""
     assert main(["min-rate", "paper/baseline", "--duration", "0.1", "--low", "60000", "--high", "90000"]) == 2
     assert "--low" in capsys.readouterr().err
+
+
+def _trials(pattern: str) -> tuple:
+    from fjdsc.real_loop.min_rate import Trial
+
+    return tuple(Trial(1000.0 * (i + 1), 1.0, c == "x", 5.0, 1.0 if c == "o" else math.inf, np.zeros(1), c == "o")
+                 for i, c in enumerate(pattern))
+
+
+@pytest.mark.parametrize("pattern, safe, monotone", [("xxooo", 3000.0, True), ("xoxoo", 4000.0, False),
+                                                     ("ooooo", 1000.0, True), ("oxxxo", 5000.0, False)])
+def test_safe_rate_and_monotonicity(pattern, safe, monotone):
+    """The safe rate is the lowest from which every tried rate is stable; a stable rate below an unstable one is not monotone."""
+    from fjdsc.real_loop.bisect import Boundary
+    from fjdsc.real_loop.min_rate import GainMargin, RateFinding, safe_rate
+
+    tried = _trials(pattern)
+    assert safe_rate(tried) == safe
+    finding = RateFinding("x", Boundary(1000.0, 2000.0), 0.05, 2.0, tried, None,
+                          GainMargin(safe, 1.0, 1.0, True, True), None, None)
+    assert finding.monotone is monotone
+    assert any(("NOT monotone" in line) is (not monotone) for line in finding.lines())

@@ -210,12 +210,7 @@ class RateFinding:
     @property
     def safe_rate(self) -> float:
         """The lowest rate tried from which every rate tried is stable [Hz]."""
-        safe = self.tried[-1].rate
-        for t in reversed(self.tried):
-            if not t.stable:
-                break
-            safe = t.rate
-        return safe
+        return safe_rate(self.tried)
 
     @property
     def monotone(self) -> bool:
@@ -279,12 +274,21 @@ def slowest_stable_rate(study: RateStudy, low: float, high: float, tol: float = 
         study.trial(f)
     for f in np.geomspace(boundary.passing, high, checks + 2)[1:-1]:
         study.trial(f)
-    tried = tuple(sorted((t for t in study.trials() if t.torque_gain == 1.0), key=lambda t: t.rate))
-    diverged = [t.t_end for t in tried if t.diverged]
     design = study.design_rate
     at_design = None
     if design is not None and study.trial(design).stable:
         at_design = torque_gain_margin(study, design, tol)
-    partial = RateFinding(study.name, boundary, tol, study.error_factor, tried, max(diverged) if diverged else None,
-                          GainMargin(0, 1, 1, True, True), design, at_design)
-    return dataclasses.replace(partial, at_safe=torque_gain_margin(study, partial.safe_rate, tol))
+    tried = tuple(sorted((t for t in study.trials() if t.torque_gain == 1.0), key=lambda t: t.rate))
+    diverged = [t.t_end for t in tried if t.diverged]
+    return RateFinding(study.name, boundary, tol, study.error_factor, tried, max(diverged) if diverged else None,
+                       torque_gain_margin(study, safe_rate(tried), tol), design, at_design)
+
+
+def safe_rate(tried: tuple[Trial, ...]) -> float:
+    """The lowest rate of ``tried`` (sorted by rate) from which every one is stable [Hz]; the top one if none is."""
+    safe = tried[-1].rate
+    for t in reversed(tried):
+        if not t.stable:
+            break
+        safe = t.rate
+    return safe

@@ -111,3 +111,13 @@ def test_safe_rate_and_monotonicity(pattern, safe, monotone):
                           GainMargin(safe, 1.0, 1.0, True, True), None, None)
     assert finding.monotone is monotone
     assert any(("NOT monotone" in line) is (not monotone) for line in finding.lines())
+
+
+def test_a_diverged_run_is_never_stable():
+    """With no error criterion (factor inf) a run that diverges is still unstable, and one that does not is stable."""
+    from fjdsc.real_loop.min_rate import RateStudy
+
+    study = RateStudy(build(load_experiment("paper/baseline", {"simulation": {"duration": 0.15}})), math.inf)
+    slow, fast = study.trial(10000.0), study.trial(60000.0)
+    assert slow.diverged and not slow.stable
+    assert not fast.diverged and fast.stable

@@ -134,7 +134,7 @@ class RateStudy:
         else:
             ratio = float(max(np.max(p / c) for p, c in zip(_error_peaks(r, self.window), self._peaks)))
         out = Trial(float(rate), float(torque_gain), bool(r.diverged), float(r.t[-1]), ratio,
-                    np.asarray(r.peak_abs_torque, dtype=float), ratio <= self.error_factor)
+                    np.asarray(r.peak_abs_torque, dtype=float), not r.diverged and ratio <= self.error_factor)
         self._trials[key] = out
         return out
 

@@ -20,8 +20,7 @@ import numpy as np
 from ..config import load_experiment
 from ..experiment import build
 from ..resources import configs_dir
-from .bisect import geometric_bisect
-from .min_rate import ERROR_FACTOR, RateFinding, RateStudy, hz, slowest_stable_rate
+from .min_rate import ERROR_FACTOR, RateFinding, RateStudy, hz, safe_rate, slowest_stable_rate
 from .torque import DRIVE_SIZING_FACTOR, TorqueRow, needed_torque, torque_row
 
 CONFIGS = configs_dir() / "real_loop"
@@ -48,13 +47,12 @@ def rate_finding(config: Path, ramp: float = 0.0) -> tuple[RateFinding, RateStud
     return finding, study
 
 
-def bounded_rate(config: Path, low: float, high: float) -> dict:
-    """The slowest rate at which a config's run merely stays bounded (no error criterion), bisected to 5 %."""
+def bounded_rate(config: Path, low: float, high: float, count: int = 10) -> dict:
+    """The lowest of ``count`` rates in [low, high] (geometric) from which every one stays bounded (no error criterion)."""
     study = RateStudy(build(load_experiment(config)), math.inf)
-    if study.trial(low).stable:
-        return {"failing": None, "passing": low}
-    b = geometric_bisect(lambda f: study.trial(f).stable, low, high, 0.05)
-    return {"failing": b.failing, "passing": b.passing}
+    tried = tuple(study.trial(f) for f in np.geomspace(low, high, count))
+    return {"passing": safe_rate(tried), "all_bounded": all(t.stable for t in tried), "low": low, "count": count,
+            "diverged_at": [t.rate for t in tried if t.diverged]}
 
 
 def _without_design(f: RateFinding) -> RateFinding:
@@ -67,16 +65,17 @@ def _margin(m) -> list | None:
     return None if m is None else [m.low, m.high, m.low_bounded, m.high_bounded]
 
 
-def _rate_data(f: RateFinding, config: Path, gains: str, ramp: float) -> dict:
+def _rate_data(f: RateFinding, config: Path, gains: str, ramp: float, limit: np.ndarray) -> dict:
     b = f.boundary
     return {"config": config.name, "name": f.name, "gains": gains, "ramp": ramp, "rate": b.passing,
             "failing": b.failing, "safe_rate": f.safe_rate, "slowest_stable": f.slowest_stable,
             "monotone": f.monotone, "tried": [[t.rate, t.stable, t.diverged, t.t_end, min(t.error_ratio, 1e9)]
                                               for t in f.tried],
             "failing_diverged": next(t.diverged for t in f.tried if t.rate == b.failing),
+            "peak_at_safe": next(t.peak_torque for t in f.tried if t.rate == f.safe_rate).tolist(),
             "latest_divergence": f.latest_divergence, "error_ratio": f.error_ratio,
             "margin": _margin(f.at_safe), "design_rate": f.design_rate, "design_margin": _margin(f.at_design),
-            "lines": f.lines()}
+            "limit": limit.tolist(), "lines": f.lines()}
 
 
 def _torque_data(row: TorqueRow, config: Path, drive: np.ndarray | None) -> dict:
@@ -96,16 +95,16 @@ def compute(say=print) -> dict:
     for ramp in RATE_RAMPS:
         f, study = rate_finding(PAPER, ramp)
         say("\n".join(f.lines()))  # the paper's gains
-        data["rates"].append(_rate_data(f, PAPER, "paper", ramp))
+        data["rates"].append(_rate_data(f, PAPER, "paper", ramp, study.setup.rigid.effort_limits()))
         if ramp == 0.0:
             data["paper_trials"] = [[t.rate, t.stable, t.t_end, min(t.error_ratio, 1e9)]
                                     for t in study.trials() if t.torque_gain == 1.0]
     for config in SUGGESTED:
-        f, _ = rate_finding(config)
+        f, study = rate_finding(config)
         say("\n".join(f.lines()))
-        data["rates"].append(_rate_data(f, config, "suggested", 0.0))
+        data["rates"].append(_rate_data(f, config, "suggested", 0.0, study.setup.rigid.effort_limits()))
         data["rates"][-1]["bounded"] = bounded = bounded_rate(config, f.design_rate / 30.0, f.boundary.passing)
-        say(f"{f.name}: bounded (no error criterion) from {hz(bounded['passing'])} on")
+        say(f"{f.name}: bounded (no error criterion) at every rate tried from {hz(bounded['passing'])} on")
     need = needed_torque(SUGGESTED[0])
     drive = np.ceil(DRIVE_SIZING_FACTOR * need / 5.0) * 5.0
     data["paper_arm_needed"], data["paper_arm_drive"] = need.tolist(), drive.tolist()
@@ -159,7 +158,7 @@ def _margin_text(m: list | None) -> str:
 def _bounded_text(b: dict | None) -> str:
     if b is None:
         return "-"
-    return f"{b['passing']:.0f}" if b["failing"] is not None else f"≤ {b['passing']:.0f}"
+    return f"≤ {b['passing']:.0f}" if b["all_bounded"] else f"{b['passing']:.0f}"
 
 
 def _within(r: dict) -> str:
@@ -177,14 +176,16 @@ def render(data: dict, figures: dict[str, str]) -> str:
     rates = _table("rates", ["config", "gains", "start ramp [s]", "bisection: stable [Hz]", "bisection: unstable [Hz]",
                              "stable at every rate tried from [Hz]", "monotone", "at the unstable end",
                              "latest divergence [s]",
-                             "errors / continuous", "torque-gain margin there", "merely bounded from [Hz]",
+                             "errors / continuous", "torque-gain margin there", "peak abs u / URDF limit there",
+                             "merely bounded from [Hz]",
                              "own rate [Hz]", "rate margin",
                              "torque-gain margin at own rate"], [
         [r["config"], r["gains"], f"{r['ramp']:g}", f"{r['rate']:.0f}", f"{r['failing']:.0f}", f"{r['safe_rate']:.0f}",
          "yes" if r["monotone"] else f"NO (stable from {r['slowest_stable']:.0f})",
          "diverges" if r["failing_diverged"] else "errors > criterion",
          "-" if r["latest_divergence"] is None else f"{r['latest_divergence']:.3g}",
-         _num(r["error_ratio"]), _margin_text(r["margin"]), _bounded_text(r.get("bounded")),
+         _num(r["error_ratio"]), _margin_text(r["margin"]), _num(max(np.array(r["peak_at_safe"]) / r["limit"])),
+         _bounded_text(r.get("bounded")),
          "-" if r["design_rate"] is None else f"{r['design_rate']:.0f}",
          "-" if r["design_rate"] is None else _num(r["design_rate"] / r["safe_rate"]), _margin_text(r["design_margin"])]
         for r in data["rates"]])
@@ -221,8 +222,9 @@ varies. The rate is bisected geometrically to 5 % between an unstable and a stab
 boundary (9 rates from 5 % below the unstable end to 5 % above the stable one; 25 for the paper's gains) and four
 rates between the boundary and the stable end are run, to check whether stability is monotone in the rate. "Stable
 at every rate tried from" is the lowest rate tried above which no tried rate was unstable: the answer to quote.
-"Merely bounded from" drops the error condition (the slowest rate whose run stays bounded, bisected to 5 %): for the
-suggested gains the errors, not a divergence, set the boundary, and the loop stays bounded somewhat below it.
+"Merely bounded from" drops the error condition: of ten rates from a thirtieth of the config's own rate up to the
+boundary (geometric), the lowest from which every one stays bounded (≤: all ten did). For the suggested gains it is
+mostly the errors, not a divergence, that set the boundary.
 
 **Margin at that rate**: the torque-gain margin, the interval of factors k on the applied motor torque
 (u_applied = k u) for which the loop stays stable by the same criterion, bisected to 5 % within [0.1, 10]. A real

@@ -223,8 +223,9 @@ boundary (9 rates from 5 % below the unstable end to 5 % above the stable one; 2
 rates between the boundary and the stable end are run, to check whether stability is monotone in the rate. "Stable
 at every rate tried from" is the lowest rate tried above which no tried rate was unstable: the answer to quote.
 "Merely bounded from" drops the error condition: of ten rates from a thirtieth of the config's own rate up to the
-boundary (geometric), the lowest from which every one stays bounded (≤: all ten did). For the suggested gains it is
-mostly the errors, not a divergence, that set the boundary.
+boundary (geometric, a factor of about 1.46 apart), the lowest from which every one stays bounded (≤: all ten did).
+Where it lies well below the stable rate, the errors set the boundary; where it equals it, a divergence does (to
+the grid's resolution).
 
 **Margin at that rate**: the torque-gain margin, the interval of factors k on the applied motor torque
 (u_applied = k u) for which the loop stays stable by the same criterion, bisected to 5 % within [0.1, 10]. A real
@@ -260,12 +261,17 @@ torque the paper's reference needs (rigid inverse dynamics along q_d plus J q̈_
 a drive's peak rating at about twice the duty's peak, not a datasheet).
 
 {torques}
+The steady error is the worst joint's final-second |e| over its amplitude. Where it is large, the rate capped the
+procedure's bandwidth below its error budget, and the procedure said so in its notes (`fjdsc gains CONFIG` prints them).
+
 ## What it takes to stay within the limits from the first sample: the paper's gains
 
 The paper's gains at 50 kHz (`configs/real_loop/paper_gains.yaml`) with q̇_d(0) = 2π rad/s while q̇(0) = 0, and
 with start ramps of increasing length:
 
 {takes}
+{_ramp_rates_text(data)}
+
 ![first 0.2 s of the motor torque, paper's gains]({figures['torque']})
 
 ## Loop effects at 1 kHz and 4 kHz
@@ -296,6 +302,16 @@ def _answers(data: dict) -> str:
                + (f"a start ramp of {urdf[0]['ramp']:g} s (the shortest tried)" if urdf else "no start ramp tried")
                + f"; within the stated drive with {first}.")
     return "\n".join(out) + "\n"
+
+
+def _ramp_rates_text(data: dict) -> str:
+    """The paper's gains: slowest stable rate and peak torque there, per start ramp, from the rate searches."""
+    rows = [r for r in data["rates"] if r["gains"] == "paper"]
+    drive = np.array(data["paper_arm_drive"])
+    return "The paper's gains with start ramps (the rate searches above): " + "; ".join(
+        f"start ramp {r['ramp']:g} s: stable at every rate tried from {r['safe_rate']:.0f} Hz, peak |u| there "
+        f"{max(r['peak_at_safe']):.4g} N.m ({max(np.array(r['peak_at_safe']) / drive):.3g}x the stated drive)"
+        for r in rows) + "."
 
 
 def _divergence_text(data: dict) -> str:

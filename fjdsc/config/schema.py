@@ -21,7 +21,7 @@ from .controller_schema import (  # noqa: F401 - re-exported: the schema's names
 from .loop_schema import ActuatorSection, DelaySection, FrictionSection, MismatchSection, SensorsSection
 from .section import Section
 from .values import (
-    Gravity, NameList, NumberList, PositiveNumber, PositiveOrInf, PositiveVector, RobotName, RunName, Text, Vector,
+    Gravity, NameList, NonNegativeNumber, NumberList, PositiveNumber, PositiveOrInf, PositiveVector, RobotName, RunName, Text, Vector,
 )
 
 #: Most samples a run records (rows of timeseries.csv): 1e6 rows of ~100 columns is ~0.8 GB in memory.

@@ -85,3 +85,24 @@ def test_reference_engine_agrees_about_the_boundary():
             verdicts[rate, engine] = simulate(s.plant, s.controller, s.reference, s.x0, options).diverged
     assert verdicts[data["failing"], "scipy"] and verdicts[data["failing"], "cvodes"]
     assert not verdicts[data["safe_rate"], "scipy"] and not verdicts[data["safe_rate"], "cvodes"]
+
+
+def test_effects_row_of_the_paper_arm_at_1khz_with_one_sample_of_delay():
+    """The loop-effects row 'paper arm 1 kHz, delay 1 sample': steady error and peak |u| as a fresh run gives them."""
+    from fjdsc.real_loop.effects_table import effect_row
+    from fjdsc.real_loop.typical_effects import typical_effects
+
+    (row,) = [r for r in _rows("effects") if r[0] == "paper_arm_1khz.yaml" and r[1] == "delay 1 sample"]
+    config = CONFIGS / "paper_arm_1khz.yaml"
+    fresh = effect_row(config, row[1], typical_effects(config)[row[1]])
+    assert not fresh["diverged"] and _agrees(row[2], fresh["steady_error"])
+    printed = [p.strip() for p in row[3].split(",")]
+    assert len(printed) == 2 and all(_agrees(p, v) for p, v in zip(printed, fresh["peak"]))
+
+
+def test_effects_table_is_the_data():
+    """The effects table has one row per run of the data, every config with its ideal row and its 'all' row."""
+    assert len(_rows("effects")) == len(DATA["effects"]) > 0
+    for config in {r["config"] for r in DATA["effects"]}:
+        names = [r["effect"] for r in DATA["effects"] if r["config"] == config]
+        assert names[0] == "ideal" and "all" in names

@@ -49,6 +49,8 @@ FRICTION_FRACTION = 0.03
 PAYLOADS = (("tool0", 2.0), ("panda_hand_tcp", 1.0), ("tip", 0.5))
 #: The name of the row with every effect on.
 ALL = "all"
+#: The name of the row with every effect on but the encoders (velocities measured, with the noise).
+ALL_MEASURED = "all but the encoders (velocities measured)"
 
 
 def torque_limit(setup: Setup) -> np.ndarray:
@@ -85,7 +87,7 @@ def _encoder(bits: int) -> dict:
 
 
 def typical_effects(setup_or_config: Setup | str | Path) -> dict[str, dict]:
-    """Each effect alone, and all together, at typical values for the arm (the module's docstring gives sources).
+    """Each effect alone, all together, and all but the encoders, at typical values for the arm (sources above).
 
     Args:
         setup_or_config: a built experiment, or the path of its config.
@@ -105,6 +107,9 @@ def typical_effects(setup_or_config: Setup | str | Path) -> dict[str, dict]:
     friction = {"motor_viscous": friction_value, "motor_coulomb": friction_value, "coulomb_width": 0.01}
     stiffness = {"stiffness_scale": 0.8, "motor_inertia_scale": 1.2}
     limits = "/".join(f"{v:g}" for v in dict.fromkeys(limit))
+    every = {"actuator": {"torque_limit": limit},
+             "sensors": {"seed": 1, "noise": noise, "encoder": _encoder(17), "velocity": "backward_difference"},
+             "delay": {"samples": 1}, "friction": friction, "mismatch": {"payload": load, **stiffness}}
     return {
         "ideal": {},
         f"torque limit {limits} N.m": {"actuator": {"torque_limit": limit}},
@@ -118,9 +123,8 @@ def typical_effects(setup_or_config: Setup | str | Path) -> dict[str, dict]:
         f"friction {'/'.join(f'{v:g}' for v in dict.fromkeys(friction_value))} (N.m, N.m.s/rad)": {"friction": friction},
         f"payload {load['mass']:g} kg at {load['frame']}": {"mismatch": {"payload": load}},
         "K -20 %, J +20 %": {"mismatch": stiffness},
-        ALL: {"actuator": {"torque_limit": limit},
-              "sensors": {"seed": 1, "noise": noise, "encoder": _encoder(17), "velocity": "backward_difference"},
-              "delay": {"samples": 1}, "friction": friction, "mismatch": {"payload": load, **stiffness}},
+        ALL: every,
+        ALL_MEASURED: {**every, "sensors": {"seed": 1, "noise": noise}},
     }
 
 

@@ -212,8 +212,14 @@ def _exact(value, size: int, src: str, key: str, what: str) -> np.ndarray:
     return arr
 
 
-def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
+def run(setup: Setup, progress: Progress | None = None, diagnostics: bool = True) -> tuple[Result, dict]:
     """Simulate the experiment and compute its metrics (and the Lyapunov function V(t)).
+
+    Args:
+        setup: what ``build`` made.
+        progress: called with the fraction of the run done.
+        diagnostics: also compute the controller's diagnostics (V(t) of the DSC); a study,
+            which keeps metrics only, leaves them out (they cost more than the run's integration).
 
     Returns:
         The run and its metrics (``diverged`` set when it stopped early).
@@ -223,7 +229,9 @@ def run(setup: Setup, progress: Progress | None = None) -> tuple[Result, dict]:
         setup.experiment.options, setup.disturbance, progress,
     )
     y = np.hstack([result.q, result.dq, result.q_m, result.dq_m])
-    result.diagnostics = setup.controller.diagnostics(setup.plant, setup.reference, result.t, y, result.controller_state)
+    if diagnostics:
+        result.diagnostics = setup.controller.diagnostics(setup.plant, setup.reference, result.t, y,
+                                                          result.controller_state)
     metrics = compute_metrics(result, setup.reference.amplitude_per_joint())
     metrics["experiment"] = setup.experiment.name
     metrics["base_parameter_count"] = setup.base.count

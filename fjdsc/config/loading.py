@@ -145,9 +145,14 @@ def _load_layers(path: Path, chain: tuple[Path, ...], origins: dict[str, str]) -
 
 
 def merge_overrides(data: dict, overrides: dict) -> None:
-    """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing."""
+    """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing.
+
+    A mapping that sets another ``type`` than the one below it replaces that section whole
+    (``--set controller.type=pd_gravity`` does not keep the DSC's gains).
+    """
     for key, value in overrides.items():
-        if isinstance(value, dict) and isinstance(data.get(key), dict):
+        below = data.get(key)
+        if isinstance(value, dict) and isinstance(below, dict) and below.get("type", value.get("type")) == value.get("type", below.get("type")):
             merge_overrides(data[key], value)
         else:
             data[key] = value

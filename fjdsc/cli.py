@@ -28,7 +28,7 @@ EXIT_BROKEN_PIPE = 141
 
 #: Modules that add subcommands: each has ``register(subparsers)``.
 COMMAND_MODULES: tuple[str, ...] = ("fjdsc.viewer.commands", "fjdsc.report.commands", "fjdsc.tuning_commands",
-                                    "fjdsc.compare_commands")
+                                    "fjdsc.compare_commands", "fjdsc.study.commands")
 
 
 class UsageError(Exception):

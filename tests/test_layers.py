@@ -35,7 +35,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("fjdsc.simulation", "fjdsc.engine", "fjdsc.result"),
     ("fjdsc.experiment", "fjdsc.config"),
     ("fjdsc.plots", "fjdsc.run_files", "fjdsc.report", "fjdsc.viewer", "fjdsc.tuning_commands",
-     "fjdsc.compare_commands", "fjdsc.compare", "fjdsc.compare_figures"),
+     "fjdsc.compare_commands", "fjdsc.compare", "fjdsc.compare_figures", "fjdsc.study"),
     ("fjdsc.cli",),
 )
 #: What code outside fjdsc/controllers/ may import from it: the package's public names and the interface.

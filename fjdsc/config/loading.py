@@ -20,7 +20,8 @@ from ..model.rigid import RobotSpec
 from ..resources import configs_dir
 from ..run_paths import check_run_name
 from ..simulation import SimulationOptions
-from .schema import GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
+from .schema import (GAIN_NAMES, UNION_TAG_MARK, ControllerSection, DisturbanceSection, ExperimentConfig,
+                     ReferenceSection, ThetaHat0)
 from .yaml_file import parse_yaml, read_yaml
 
 #: Longest chain of ``extends``.
@@ -152,10 +153,21 @@ def merge_overrides(data: dict, overrides: dict) -> None:
     """
     for key, value in overrides.items():
         below = data.get(key)
-        if isinstance(value, dict) and isinstance(below, dict) and below.get("type", value.get("type")) == value.get("type", below.get("type")):
+        if isinstance(value, dict) and isinstance(below, dict) and not _retyped(key, below, value):
             merge_overrides(data[key], value)
         else:
             data[key] = value
+
+
+#: The ``type`` a section has when it names none.
+_DEFAULT_TYPES = {name: section.model_fields["type"].default
+                  for name, section in (("controller", ControllerSection), ("reference", ReferenceSection),
+                                        ("disturbance", DisturbanceSection))}
+
+
+def _retyped(key: str, below: dict, value: dict) -> bool:
+    """Whether ``value`` sets another ``type`` than the section ``below`` has (its default when it names none)."""
+    return "type" in value and value["type"] != below.get("type", _DEFAULT_TYPES.get(key))
 
 
 def _record(origins: dict[str, str], layer: dict, source: str) -> None:

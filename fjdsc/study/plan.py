@@ -13,6 +13,7 @@ import hashlib
 import itertools
 import json
 import shlex
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -105,5 +106,7 @@ def check_first_run(spec: StudySpec, runs: list[PlannedRun]) -> None:
     if not runs:
         return
     exp = parse_experiment(copy.deepcopy(runs[0].data), source=spec.base, origins=origins_of(spec, runs[0]))
-    build(exp)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the run's own warnings go into its row
+        build(exp)
 

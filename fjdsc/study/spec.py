@@ -27,9 +27,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import ValidationError, field_validator, model_validator
+from pydantic import AfterValidator, ValidationError, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from ..config import resolve_config_path, schema_error
@@ -54,6 +54,16 @@ def _dotted(key: Any) -> str:
     return key
 
 
+def _non_empty(values: list[Any]) -> list[Any]:
+    if not values:
+        raise PydanticCustomError("fjdsc", "expected a non-empty list of values, got []")
+    return values
+
+
+#: A grid key's values: a non-empty list.
+GridValues = Annotated[list[Any], AfterValidator(_non_empty)]
+
+
 class StudyFile(Section):
     """The keys of a study file (see the module docstring)."""
 
@@ -61,7 +71,7 @@ class StudyFile(Section):
     description: str = ""
     base: Text
     set: dict[str, Any] = {}
-    grid: dict[str, list[Any]] = {}
+    grid: dict[str, GridValues] = {}
     draws: dict[str, Draw] = {}
     repeat: int = 1
     seed: int = 0
@@ -74,14 +84,6 @@ class StudyFile(Section):
         if isinstance(value, dict):
             for key in value:
                 _dotted(key)
-        return value
-
-    @field_validator("grid")
-    @classmethod
-    def _non_empty(cls, value: dict[str, list[Any]]) -> dict[str, list[Any]]:
-        for key, values in value.items():
-            if not values:
-                raise PydanticCustomError("fjdsc", "{key}: expected a non-empty list of values, got []", {"key": key})
         return value
 
     @field_validator("repeat")

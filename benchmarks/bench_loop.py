@@ -155,14 +155,14 @@ def graph_costs(setup) -> tuple[float, float, int]:
     from fjdsc.engine.graph import loop_functions
 
     f = loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance)
-    jac = ca.Function("loop_jacobian", [f.t, f.y], [ca.jacobian(f.rhs(f.t, f.y), f.y)])
+    jac = ca.Function("loop_jacobian", [f.t, f.y, f.p], [ca.jacobian(f.rhs(f.t, f.y, f.p), f.y)])
     y = np.concatenate([setup.x0, np.zeros(setup.controller.state_size)])
     costs = []
     for fn in (f.rhs, jac):
         times = []
         for _ in range(20):
             start = time.perf_counter()
-            fn(0.1, y)
+            fn(0.1, y, f.values)
             times.append(time.perf_counter() - start)
         costs.append(float(np.median(times)))
     return costs[0], costs[1], f.rhs.n_instructions()

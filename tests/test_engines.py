@@ -117,7 +117,8 @@ def test_cvodes_failure_keeps_what_was_computed(monkeypatch):
             self.F, self.span = F, float(times[-1])
 
         def __call__(self, x0, p):
-            if p <= t_fail < p + self.span:
+            start = float(np.ravel(p)[0])  # the parameter is (chunk start, the loop's numbers)
+            if start <= t_fail < start + self.span:
                 raise RuntimeError('Error in Function::call for "F": CVode returned "CV_CONV_FAILURE". Consult ...')
             return self.F(x0=x0, p=p)
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -25,6 +26,10 @@ import numpy as np
 
 from ..errors import MeasurementError, quoted
 from ..reference import Reference
+
+#: While set, what the CasADi namespace of the laws does with a constant (``dsc_law.casadi_ops().const``):
+#: the compiled engines make each constant an input of the loop's graph (``fjdsc.engine.parameters``).
+CONSTANT_HOOK: ContextVar = ContextVar("fjdsc_constant_hook", default=None)
 
 if TYPE_CHECKING:
     from ..plant import FlexibleJointPlant

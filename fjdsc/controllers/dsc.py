@@ -44,6 +44,10 @@ class AdaptiveDSC(Controller):
         reference: the desired trajectory used when ``step`` is given none.
     """
 
+    #: What the symbolic law never reads (the initial estimates; τ stacked for ``advance``, which the compiled
+    #: sampled loop keys by its factors): runs differing only there share a compiled loop (``fjdsc.engine.parameters``).
+    graph_ignored = ("theta_hat0", "_tau")
+
     def __init__(
         self,
         rigid: RigidModel,

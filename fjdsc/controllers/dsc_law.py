@@ -19,6 +19,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..schedule import Schedule, Sinusoidal
+from .base import CONSTANT_HOOK
 
 Array = Any  # a numpy array or a CasADi SX column
 
@@ -35,10 +36,11 @@ NUMPY = ArrayOps(concat=np.concatenate, sin=np.sin, const=np.asarray)
 
 
 def casadi_ops() -> ArrayOps:
-    """The same operations on CasADi SX (imported on first use)."""
+    """The same operations on CasADi SX (imported on first use); constants as ``CONSTANT_HOOK`` says, when set."""
     import casadi as ca
 
-    return ArrayOps(concat=lambda parts: ca.vertcat(*parts), sin=ca.sin, const=lambda v: ca.DM(np.asarray(v, dtype=float)))
+    const = CONSTANT_HOOK.get() or (lambda v: ca.DM(np.asarray(v, dtype=float)))
+    return ArrayOps(concat=lambda parts: ca.vertcat(*parts), sin=ca.sin, const=const)
 
 
 class GainValues(NamedTuple):

@@ -50,9 +50,25 @@ def single_threaded_lapack() -> bool:
 
 
 def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.ndarray) -> ca.Function:
-    """CVODES over local times ``times`` (after a chunk start p), the state y and the chunk start p."""
+    """CVODES over local times ``times``; its parameter is (chunk start, the loop's p), see ``_parameter``.
+
+    Built once per structure, tolerances and times, and kept in ``functions.cache``.
+    """
+    key = ("cvodes", rtol, atol, max_step, np.asarray(times, dtype=float).tobytes())
+    if key not in functions.cache:
+        functions.cache[key] = _new_integrator(functions, rtol, atol, max_step, times)
+    return functions.cache[key]
+
+
+def _parameter(functions, start: float) -> np.ndarray:
+    """The integrators' parameter: the chunk's start time [s], then the loop's numbers."""
+    return np.concatenate([[start], functions.values])
+
+
+def _new_integrator(functions, rtol: float, atol: float, max_step: float, times: np.ndarray) -> ca.Function:
     tau, start = ca.SX.sym("tau"), ca.SX.sym("t_start")
-    dae = {"x": functions.y, "p": start, "t": tau, "ode": functions.rhs(start + tau, functions.y)}
+    dae = {"x": functions.y, "p": ca.vertcat(start, functions.p), "t": tau,
+           "ode": functions.rhs(start + tau, functions.y, functions.p)}
     opts = {"reltol": rtol, "abstol": atol, "linear_solver": LINEAR_SOLVER, "max_num_steps": MAX_STEPS,
             "error_on_fail": False, "print_stats": False,
             "disable_internal_warnings": True, "show_eval_warnings": False}  # a failure is said once, by fjdsc
@@ -69,7 +85,6 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
     dt = 1.0 / options.output_rate
     grid = output_grid(options.duration, options.output_rate)
     per_chunk = max(1, int(round(CHUNK / dt)))
-    integrators: dict[tuple, ca.Function] = {}
     counts = dict.fromkeys(_COUNTERS.values(), 0)
     states = [y0]
     diverged, message = False, ""
@@ -84,13 +99,11 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
         local = grid[i + 1 : j + 1] - grid[i]
         uniform = dt * np.arange(1, max(length, j - i) + 1)
         key = len(uniform) if np.allclose(local, uniform[: j - i], rtol=0.0, atol=1e-9 * dt) else tuple(local)
-        if key not in integrators:
-            times = uniform if isinstance(key, int) else local
-            integrators[key] = _integrator(functions, options.rtol, options.atol, options.max_step, times)
-        F = integrators[key]
+        times = uniform if isinstance(key, int) else local
+        F = _integrator(functions, options.rtol, options.atol, options.max_step, times)
         try:
             with np.errstate(all="ignore"):
-                out = np.array(F(x0=y, p=grid[i])["xf"]).T[: j - i]
+                out = np.array(F(x0=y, p=_parameter(functions, grid[i]))["xf"]).T[: j - i]
             failure = ""
         except RuntimeError as e:
             out, failure = np.zeros((0, len(y))), _cvodes_message(str(e))
@@ -143,7 +156,7 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     grid, y = grid[: len(states)], np.array(states)
     with np.errstate(all="ignore"):
-        (u,) = on_grid(functions.torque, grid, y)
+        (u,) = on_grid(functions.torque, grid, y, functions.values, functions.cache)
         u_peaks = _refined_peaks(functions, grid, y, u, options)
     stats = SolverStats(method="CVODES (BDF, exact Jacobian)", wall_time_s=wall, cpu_time_s=cpu,
                         message=message or "reached the end of the run", **counts)
@@ -171,18 +184,16 @@ def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, op
     is_max &= np.minimum(a - padded[:-2], a - padded[2:]) > SHARP * np.max(a, axis=0)  # sharp ones (bursts)
     top = [i for j in range(a.shape[1]) for i in sorted(np.flatnonzero(is_max[:, j]), key=lambda i: -a[i, j])[:PEAK_INTERVALS]]
     starts = sorted({int(i) + d for i in top for d in (-2, -1, 0, 1)} & set(range(len(grid) - 1)))
-    out, integrators = [], {}
+    out = []
     for i in starts:
         h = round(grid[i + 1] - grid[i], 12)
-        if h not in integrators:
-            fine_times = h * np.arange(1, PEAK_REFINEMENT + 1) / PEAK_REFINEMENT
-            integrators[h] = _integrator(functions, options.rtol, options.atol, options.max_step, fine_times)
-        F = integrators[h]
+        fine_times = h * np.arange(1, PEAK_REFINEMENT + 1) / PEAK_REFINEMENT
+        F = _integrator(functions, options.rtol, options.atol, options.max_step, fine_times)
         try:
-            fine = np.array(F(x0=y[i], p=grid[i])["xf"]).T
+            fine = np.array(F(x0=y[i], p=_parameter(functions, grid[i]))["xf"]).T
         except RuntimeError:
             continue
-        out.append(on_grid(functions.torque, grid[i] + h * np.arange(1, PEAK_REFINEMENT + 1) / PEAK_REFINEMENT, fine)[0])
+        out.append(on_grid(functions.torque, grid[i] + fine_times, fine, functions.values, functions.cache)[0])
     return np.vstack(out) if out else np.zeros((0, u.shape[1]))
 
 

@@ -11,52 +11,67 @@ State ``y = (q, q̇, q_m, q̇_m, x_c)`` at time t:
 
 CasADi differentiates the graph exactly (the integrator's Jacobian) and
 evaluates it in its SX virtual machine: no C compiler is needed.
-The functions of one loop are built once and kept with the controller.
+
+The loop's numbers (K, J, the reference's and disturbance's, the law's gains) are an
+input ``p`` of every function, not constants of the graph (``fjdsc.engine.parameters``):
+the functions of one structure are built once per thread and shared by every run of that
+structure, each run with its own ``LoopFunctions.values``; what is built from them
+(integrators, mapped functions, native code) is kept in ``LoopFunctions.cache``.
 """
 
 from __future__ import annotations
 
-import weakref
-from dataclasses import dataclass
+import threading
+from collections import OrderedDict
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
 
-from ..controllers.base import Measurement, ReferenceSample
+from ..controllers.base import CONSTANT_HOOK, Measurement, ReferenceSample
 from ..errors import SimulationError
 from ..model.symbolic import SymbolicRigidModel
 from ..reference import SinusoidDisturbance, SinusoidReference
+from .parameters import Recorder, values, walk
+
+#: Structures whose functions each thread keeps (least recently used dropped first).
+SHARED_LOOPS = 16
 
 
-def symbolic_reference(reference, t) -> ReferenceSample:
-    """(q_d, q̇_d, q̈_d) at symbolic time t, as ``SinusoidReference.sample`` computes them."""
+def _dm(value) -> ca.DM:
+    return ca.DM(np.asarray(value, dtype=float))
+
+
+def symbolic_reference(reference, t, const=_dm) -> ReferenceSample:
+    """(q_d, q̇_d, q̈_d) at symbolic time t, as ``SinusoidReference.sample`` computes them (numbers via ``const``)."""
     if not isinstance(reference, SinusoidReference):
         raise SimulationError(f"the compiled engines know sinusoid references only, not {type(reference).__name__}; "
                               "use simulation.engine: scipy")
-    A, w = ca.DM(reference.amplitude), ca.DM(2.0 * np.pi * np.asarray(reference.frequency, dtype=float))
-    arg = w * t + ca.DM(reference.phase)
+    A, w = const(reference.amplitude), 2.0 * np.pi * const(reference.frequency)
+    arg = w * t + const(reference.phase)
     s, c = ca.sin(arg), ca.cos(arg)
-    return ReferenceSample(ca.DM(reference.offset) + A * s, A * w * c, -A * w * w * s)
+    return ReferenceSample(const(reference.offset) + A * s, A * w * c, -A * w * w * s)
 
 
-def symbolic_disturbance(disturbance, t, n: int):
-    """τ_ext at symbolic time t [N.m] (zero without a disturbance)."""
+def symbolic_disturbance(disturbance, t, n: int, const=_dm):
+    """τ_ext at symbolic time t [N.m] (zero without a disturbance; numbers via ``const``)."""
     if disturbance is None:
         return ca.DM.zeros(n, 1)
     if not isinstance(disturbance, SinusoidDisturbance):
         raise SimulationError(f"the compiled engines know sinusoid disturbances only, not {type(disturbance).__name__}; "
                               "use simulation.engine: scipy")
-    w = ca.DM(2.0 * np.pi * np.asarray(disturbance.frequency, dtype=float))
-    return ca.DM(disturbance.amplitude) * ca.sin(w * t + ca.DM(disturbance.phase))
+    w = 2.0 * np.pi * const(disturbance.frequency)
+    return const(disturbance.amplitude) * ca.sin(w * t + const(disturbance.phase))
 
 
 def plant_derivative(sym: SymbolicRigidModel, K, J, x, u, tau_ext):
     """ẋ of the flexible-joint plant, eqs. (1)-(2), for state x = (q, q̇, q_m, q̇_m) (SX)."""
     n = sym.n
     q, dq, q_m, dq_m = x[:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 4 * n]
-    spring = ca.DM(K) * (q_m - q)
+    K, J = (v if isinstance(v, (ca.SX, ca.DM)) else _dm(v) for v in (K, J))
+    spring = K * (q_m - q)
     ddq = sym.forward_dynamics(q, dq, spring + tau_ext)  # eq. (1)
-    ddq_m = (u - spring) / ca.DM(J)  # eq. (2)
+    ddq_m = (u - spring) / J  # eq. (2)
     return ca.vertcat(dq, ddq, dq_m, ddq_m)
 
 
@@ -65,13 +80,15 @@ class LoopFunctions:
     """The compiled pieces of one closed loop.
 
     Attributes:
-        rhs: (t, y) -> ẏ, the closed loop's right-hand side.
-        torque: (t, y) -> u [N.m], the law's motor torque.
-        law: (t, y) -> (u, ẋ_c) with the plant state of y as measurement (a sampled loop's sample).
-        plant: (t, x, u) -> ẋ, the plant alone (u held).
-        t, y: the SX symbols of time and state.
-        signals: the law's intermediates as SX expressions of (t, y).
+        rhs: (t, y, p) -> ẏ, the closed loop's right-hand side.
+        torque: (t, y, p) -> u [N.m], the law's motor torque.
+        law: (t, y, p) -> (u, ẋ_c) with the plant state of y as measurement (a sampled loop's sample).
+        plant: (t, x, u, p) -> ẋ, the plant alone (u held).
+        t, y, p: the SX symbols of time, state and the loop's numbers.
+        signals: the law's intermediates as SX expressions of (t, y, p).
         sym: the symbolic rigid model.
+        values: this run's p (the numbers of its plant, reference, disturbance and law).
+        cache: what the engines build from these functions (shared by the runs of this structure).
     """
 
     rhs: ca.Function
@@ -80,53 +97,102 @@ class LoopFunctions:
     plant: ca.Function
     t: ca.SX
     y: ca.SX
+    p: ca.SX
     signals: object
     sym: SymbolicRigidModel
+    values: np.ndarray
+    cache: dict = field(default_factory=dict, repr=False)
 
 
-_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+@dataclass
+class _Shared:
+    """One structure's functions and which leaves of its walk are its inputs."""
+
+    functions: LoopFunctions
+    leaf_places: list[int]
+    inputs: frozenset[int]
+    fixed: str
+
+
+_LOCAL = threading.local()  # per thread: shape key -> [_Shared, ...] (native code has buffers of its own)
+
+
+def _shared() -> "OrderedDict[str, list[_Shared]]":
+    if not hasattr(_LOCAL, "loops"):
+        _LOCAL.loops = OrderedDict()
+    return _LOCAL.loops
 
 
 def loop_functions(plant, controller, reference, disturbance) -> LoopFunctions:
-    """The closed loop's functions, built on first use and kept with the controller.
+    """The closed loop's functions with this run's numbers as ``values``: built on first use of a structure.
 
     Raises:
         SimulationError: a controller without a symbolic form, or a reference or
             disturbance the graph does not know.
     """
-    key = (id(plant), id(reference), id(disturbance))
-    kept = _CACHE.get(controller)
-    if kept is not None and kept[0] == key:
-        return kept[1]
+    walked = walk((plant, controller, reference, disturbance))
+    key = walked.shape_key()
+    loops = _shared()
+    for entry in loops.get(key, []):
+        if entry.fixed == walked.fixed_digest(entry.inputs):
+            loops.move_to_end(key)
+            return replace(entry.functions, values=values(walked, entry.leaf_places))
+    functions, recorder = _build(plant, controller, reference, disturbance, walked)
+    if recorder.shareable:
+        inputs = frozenset(recorder.leaf_places)
+        loops.setdefault(key, []).append(_Shared(functions, recorder.leaf_places, inputs, walked.fixed_digest(inputs)))
+        loops.move_to_end(key)
+        while len(loops) > SHARED_LOOPS:
+            loops.popitem(last=False)
+    return functions
+
+
+def _build(plant, controller, reference, disturbance, walked) -> tuple[LoopFunctions, Recorder]:
+    """Trace the loop with its numbers as symbols (``parameters.Recorder``) and build its functions."""
     if not hasattr(controller, "symbolic_signals"):
         raise SimulationError(f"{type(controller).__name__} has no symbolic law; use simulation.engine: scipy")
     n, k = plant.n, plant.state_size
+    recorder = Recorder(walked)
+    const = recorder.const
     sym = SymbolicRigidModel(plant.rigid.model)
     t = ca.SX.sym("t")
     y = ca.SX.sym("y", k + controller.state_size)
     x, xc = y[:k], y[k:]
     meas = Measurement(x[:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 4 * n])
-    sig = controller.symbolic_signals(t, xc, meas, symbolic_reference(reference, t), sym)
-    tau_ext = symbolic_disturbance(disturbance, t, n)
-    xdot = plant_derivative(sym, plant.stiffness, plant.motor_inertia, x, sig.u, tau_ext)
+    token = CONSTANT_HOOK.set(const)
+    try:
+        sig = controller.symbolic_signals(t, xc, meas, symbolic_reference(reference, t, const), sym)
+    finally:
+        CONSTANT_HOOK.reset(token)
+    tau_ext = symbolic_disturbance(disturbance, t, n, const)
+    K, J = const(plant.stiffness), const(plant.motor_inertia)
+    xdot = plant_derivative(sym, K, J, x, sig.u, tau_ext)
+    p = recorder.parameter()
     u_held = ca.SX.sym("u", n)
     x_plant = ca.SX.sym("x", k)
     functions = LoopFunctions(
-        rhs=ca.Function("closed_loop", [t, y], [ca.vertcat(xdot, sig.dx)]),
-        torque=ca.Function("torque", [t, y], [sig.u]),
-        law=ca.Function("law", [t, y], [sig.u, sig.dx]),
-        plant=ca.Function("plant", [t, x_plant, u_held],
-                          [plant_derivative(sym, plant.stiffness, plant.motor_inertia, x_plant, u_held, tau_ext)]),
-        t=t, y=y, signals=sig, sym=sym,
+        rhs=ca.Function("closed_loop", [t, y, p], [ca.vertcat(xdot, sig.dx)]),
+        torque=ca.Function("torque", [t, y, p], [sig.u]),
+        law=ca.Function("law", [t, y, p], [sig.u, sig.dx]),
+        plant=ca.Function("plant", [t, x_plant, u_held, p],
+                          [plant_derivative(sym, K, J, x_plant, u_held, tau_ext)]),
+        t=t, y=y, p=p, signals=sig, sym=sym, values=values(walked, recorder.leaf_places),
     )
-    _CACHE[controller] = (key, functions)
-    return functions
+    return functions, recorder
 
 
-def on_grid(function: ca.Function, t: np.ndarray, y: np.ndarray) -> list[np.ndarray]:
-    """A function of (t, y) evaluated at every row of (t, y) in one mapped call; each output shape (N, m)."""
+def on_grid(function: ca.Function, t: np.ndarray, y: np.ndarray, p: np.ndarray | None = None,
+            cache: dict | None = None) -> list[np.ndarray]:
+    """A function of (t, y[, p]) evaluated at every row of (t, y), p the same for all, in one mapped call;
+    each output shape (N, m). ``cache`` keeps the mapped function per length."""
     if len(t) == 0:
         return [np.zeros((0, function.size1_out(i))) for i in range(function.n_out())]
-    out = function.map(len(t))(t[None, :], y.T)
+    key = ("map", function.name(), len(t))
+    mapped = cache.get(key) if cache is not None else None
+    if mapped is None:
+        mapped = function.map(len(t))
+        if cache is not None:
+            cache[key] = mapped
+    out = mapped(t[None, :], y.T, *(() if p is None else (p,)))
     out = out if isinstance(out, (list, tuple)) else [out]
     return [np.array(o).T for o in out]

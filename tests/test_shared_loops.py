@@ -1,0 +1,81 @@
+"""Compiled loops shared across runs: the loop's numbers are inputs of its functions, its structure the key.
+
+A run on a loop built for another run (other gains, K, J, reference) must give exactly what the
+same run gives on a loop built for it alone; what the inputs do not cover must not share."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import fjdsc.engine.graph as graph
+from fjdsc.config import load_experiment
+from fjdsc.experiment import build, run
+
+#: Numbers of the paper's run that the compiled loop takes as inputs.
+OTHER_NUMBERS = {
+    "joints": {"stiffness": [90.0, 120.0], "motor_inertia": 0.021},
+    "reference": {"amplitude": [0.8, 1.1], "frequency": 0.7, "phase": 0.2, "offset": [0.1, -0.1]},
+    "controller": {"gains": {"Lambda1": 50.0, "Lambda3": 140.0, "tau1": 0.002, "Gamma4": 1e-4},
+                   "theta_hat0": {"fraction": 0.5}},
+}
+
+
+def setup_of(config: str, overrides: dict | None = None, duration: float = 0.3):
+    return build(load_experiment(config, {**(overrides or {}), "simulation": {"duration": duration}}))
+
+
+def functions_of(setup):
+    return graph.loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance)
+
+
+def fresh(setup):
+    """The run on a loop built for it alone (the thread's shared loops emptied first)."""
+    graph._shared().clear()
+    return run(setup, diagnostics=False)[0]
+
+
+def test_runs_that_differ_in_numbers_share_one_loop():
+    """Other K, J, reference and gains: the same compiled functions, other input values."""
+    a = functions_of(setup_of("paper/baseline"))
+    b = functions_of(setup_of("paper/baseline", OTHER_NUMBERS))
+    assert a.rhs is b.rhs and a.cache is b.cache
+    assert a.values.shape == b.values.shape and not np.array_equal(a.values, b.values)
+
+
+@pytest.mark.parametrize("config, mode", [("paper/baseline", "continuous"), ("paper/baseline", "sampled"),
+                                          ("configs/sampled/paper_arm_1khz.yaml", "sampled")])
+def test_a_run_on_a_shared_loop_equals_the_run_on_its_own_loop(config, mode):
+    """The second run on the first run's loop gives the samples it gives on a loop built for it, exactly."""
+    extra = {"simulation": {"mode": mode, "sample_rate": 50000.0}} if mode == "sampled" else {}
+    numbers = {k: v for k, v in OTHER_NUMBERS.items() if "suggest" not in str(load_experiment(config).raw) or k != "controller"}
+    first = setup_of(config, extra)
+    graph._shared().clear()
+    run(first, diagnostics=False)
+    second = setup_of(config, {**numbers, **extra})
+    shared = run(second, diagnostics=False)[0]
+    assert functions_of(second).rhs is functions_of(first).rhs
+    alone = fresh(setup_of(config, {**numbers, **extra}))
+    np.testing.assert_array_equal(shared.q, alone.q)
+    np.testing.assert_array_equal(shared.u, alone.u)
+    np.testing.assert_array_equal(shared.peak_abs_torque, alone.peak_abs_torque)
+
+
+@pytest.mark.parametrize("config, change", [
+    ("ur5_fj", {}),
+    ("paper/baseline", {"controller": {"gains": {"Gamma1": {"schedule": "sin", "amplitude": 5e-5, "omega": 2.0}}}}),
+    ("paper/baseline", {"disturbance": {"amplitude": 5.0, "frequency": 1.0}}),
+])
+def test_what_the_inputs_do_not_cover_builds_another_loop(config, change):
+    """Another arm, a scheduled gain where there was a constant, a disturbance where there was none: other functions."""
+    base = functions_of(setup_of("paper/baseline"))
+    assert functions_of(setup_of(config, change)).rhs is not base.rhs
+
+
+def test_a_gain_schedule_frequency_is_part_of_the_key():
+    """Two sin schedules that differ only in omega (baked into the graph) do not share a loop."""
+    def gains(omega):
+        return {"controller": {"gains": {"Gamma1": {"schedule": "sin", "amplitude": 5e-5, "omega": omega}}}}
+
+    a, b = functions_of(setup_of("paper/baseline", gains(1.0))), functions_of(setup_of("paper/baseline", gains(2.0)))
+    assert a.rhs is not b.rhs

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..result import SolverStats
 from ..simulation import output_grid
-from .graph import loop_functions, on_grid
+from .graph import loop_functions, on_grid, torque_on_grid
 
 #: Simulated length of the chunks a failed call is retraced in [s].
 CHUNK = 0.5
@@ -156,7 +156,7 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     grid, y = grid[: len(states)], np.array(states)
     with np.errstate(all="ignore"):
-        (u,) = on_grid(functions.torque, grid, y, functions.values, functions.cache)
+        u = torque_on_grid(functions, grid, y)
         u_peaks = _refined_peaks(functions, grid, y, u, options)
     stats = SolverStats(method="CVODES (BDF, exact Jacobian)", wall_time_s=wall, cpu_time_s=cpu,
                         message=message or "reached the end of the run", **counts)

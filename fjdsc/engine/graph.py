@@ -30,12 +30,16 @@ import numpy as np
 
 from ..controllers.base import CONSTANT_HOOK, Measurement, ReferenceSample
 from ..errors import SimulationError
+from ..native import NativeError, compiler, native
 from ..model.symbolic import SymbolicRigidModel
 from ..reference import SinusoidDisturbance, SinusoidReference
 from .parameters import Recorder, values, walk
 
 #: Structures whose functions each thread keeps (least recently used dropped first).
 SHARED_LOOPS = 16
+#: From this run of one structure and grid length on, the torque on the output grid is native code (built
+#: once, kept on disk); a lone run keeps CasADi's virtual machine and needs no C build.
+NATIVE_AFTER = 2
 
 
 def _dm(value) -> ca.DM:
@@ -196,3 +200,29 @@ def on_grid(function: ca.Function, t: np.ndarray, y: np.ndarray, p: np.ndarray |
     out = mapped(t[None, :], y.T, *(() if p is None else (p,)))
     out = out if isinstance(out, (list, tuple)) else [out]
     return [np.array(o).T for o in out]
+
+
+def torque_on_grid(functions: LoopFunctions, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """u [N.m] at every row of (t, y), shape (N, n): native code once a structure has run ``NATIVE_AFTER`` times
+    on this grid length (a study), CasADi's mapped virtual machine before (or without a C compiler)."""
+    uses_key, native_key = ("torque uses", len(t)), ("torque native", len(t), compiler())
+    functions.cache[uses_key] = uses = functions.cache.get(uses_key, 0) + 1
+    fn = functions.cache.get(native_key)
+    if fn is None and uses >= NATIVE_AFTER and len(t) and native_key[2] is not None:
+        try:
+            fn = native(_mapped_with_p(functions.torque, len(t)), ("-O1",))
+        except NativeError:
+            fn = False
+        functions.cache[native_key] = fn
+    if not fn:
+        return on_grid(functions.torque, t, y, functions.values, functions.cache)[0]
+    t_in, y_in, p_in = fn.inputs
+    t_in[:], y_in[:], p_in[:] = t, np.ascontiguousarray(y).ravel(), functions.values
+    fn()
+    return fn.outputs[0].reshape(len(t), -1).copy()
+
+
+def _mapped_with_p(function: ca.Function, count: int) -> ca.Function:
+    """(1 x N times, states as columns, p) -> outputs as columns: ``function`` mapped, p the same for every column."""
+    t, y, p = ca.MX.sym("t", 1, count), ca.MX.sym("y", function.size1_in(1), count), ca.MX.sym("p", function.size1_in(2))
+    return ca.Function(f"fjdsc_{function.name()}_grid", [t, y, p], [function.map(count)(t, y, ca.repmat(p, 1, count))])

@@ -13,8 +13,6 @@ the run's index) and ``repeat`` draws per grid point.
 - ``table``: the rows (a JSON-lines log, Parquet and CSV).
 - ``summary``: ``study.md`` and its figures.
 - ``commands``: ``fjdsc study``.
+
+Nothing is imported here: ``fjdsc --help`` loads ``commands`` without Pinocchio.
 """
-
-from .spec import StudySpec, load_study
-
-__all__ = ["StudySpec", "load_study"]

@@ -1,10 +1,11 @@
 """Study throughput and the compiled loop's per-run overhead, on this machine, with its load.
 
-1. Per-run cost in one process, warm (after a first run), of the paper's 5 s run with K, J and
-   the initial estimates drawn as in ``configs/studies/paper_monte_carlo.yaml``: the whole run
-   (config, build, simulate, metrics), the integration alone (CVODES), the engine's overhead
-   (``simulate`` minus the integration: finding the shared loop, the torque on the output grid and
-   the refined torque peaks) and the lookup of the shared loop alone; and a cold run (the first).
+1. Per-run cost in one process of the paper's 5 s run with K, J and the initial estimates drawn
+   as in ``configs/studies/paper_monte_carlo.yaml``, warm (median over runs after the first) and
+   cold (the first: the loop built): the run (config checked, built, simulated), ``simulate``
+   alone, in it the integration (CVODES), the torque on the output grid, the refined torque
+   peaks, the lookup of the shared loop, and the engine's overhead: ``simulate`` minus those
+   three (initial state, result assembly, the rest of the engine's Python).
 2. Study throughput: the Monte Carlo study cut to ``--runs`` runs, on 1 and on 2 local worker
    processes and on a 2-worker Dask LocalCluster (runs/s over the whole ``run_study`` call, pool
    or cluster start included), and the 2-worker speed-up over one worker.
@@ -45,27 +46,41 @@ def load() -> dict:
 
 
 def per_run(count: int) -> dict:
-    """Median costs [s] of ``count`` warm runs in this process, and the first (cold) run."""
-    runs = plan_runs(load_study(STUDY))[: count + 1]
+    """Median costs [s] of ``count`` warm runs in this process (after a first, cold one), and the cold run's."""
+    import fjdsc.engine.cvodes as cvodes
+
+    spent = {"peaks": 0.0, "torque": 0.0}
+
+    def timed(name, fn):
+        def wrapper(*args, **kwargs):
+            start = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                spent[name] += time.perf_counter() - start
+        return wrapper
+
+    cvodes._refined_peaks = timed("peaks", cvodes._refined_peaks)
+    cvodes.torque_on_grid = timed("torque", cvodes.torque_on_grid)
     rows = []
-    for planned in runs:
+    for planned in plan_runs(load_study(STUDY))[: count + 1]:
+        spent.update(peaks=0.0, torque=0.0)
+        start = time.perf_counter()
         setup = build(parse_experiment(planned.data, source=STUDY))
-        start = time.perf_counter()
+        built = time.perf_counter()
         functions = loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance)
-        lookup = time.perf_counter() - start
-        start = time.perf_counter()
+        lookup = time.perf_counter() - built
+        built = time.perf_counter()
         result = simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options,
                           setup.disturbance)
-        sim = time.perf_counter() - start
-        start = time.perf_counter()
-        run(build(parse_experiment(planned.data, source=STUDY)), diagnostics=False)
-        whole = time.perf_counter() - start
-        rows.append((whole, sim, result.stats.wall_time_s, lookup, len(functions.values)))
-    warm = np.array([r[:4] for r in rows[1:]])
-    med = np.median(warm, axis=0)
-    return {"runs": count, "cold_run_s": rows[0][0], "warm_run_s": med[0], "warm_simulate_s": med[1],
-            "warm_integration_s": med[2], "engine_overhead_s": med[1] - med[2], "loop_lookup_s": med[3],
-            "loop_inputs": rows[0][4]}
+        sim = time.perf_counter() - built
+        rows.append({"run_s": time.perf_counter() - start, "simulate_s": sim + lookup,
+                     "integration_s": result.stats.wall_time_s, "loop_lookup_s": lookup,
+                     "torque_on_grid_s": spent["torque"], "peak_refinement_s": spent["peaks"],
+                     "loop_inputs": len(functions.values)})
+    warm = {key: float(np.median([r[key] for r in rows[1:]])) for key in rows[0]}
+    warm["engine_overhead_s"] = warm["simulate_s"] - warm["integration_s"] - warm["torque_on_grid_s"] - warm["peak_refinement_s"]
+    return {"runs": count, "cold": rows[0], "warm": warm}
 
 
 def throughput(count: int) -> dict:
@@ -93,8 +108,8 @@ def main() -> None:
     warnings.simplefilter("ignore")
     print(f"1. per-run cost of the paper's 5 s run, one process {load()}")
     costs = per_run(args.per_run)
-    for key, value in costs.items():
-        print(f"  {key:20s} {value:.4g}" if isinstance(value, float) else f"  {key:20s} {value}")
+    for key in costs["warm"]:
+        print(f"  {key:20s} warm {costs['warm'][key]:.4g}   cold {costs['cold'].get(key, float('nan')):.4g}")
     print(f"2. study throughput, {args.runs} runs of 5 s {load()}")
     rates = throughput(args.runs)
     print(f"  2 local workers / 1: {rates['speedup_2_over_1']:.2f}x")

@@ -120,6 +120,10 @@ def draws_section(spec: StudySpec, rows: list[dict], figures: Path) -> list[str]
     if lines:
         path = _histograms(figures, rows)
         out += [f"![distributions](figures/{path.name})", ""]
+    scalar = [key for key, draw in spec.file.draws.items() if draw.size is None]
+    if scalar and any(r["status"] == "ok" for r in rows):
+        path = _scatter(figures, rows, scalar)
+        out += ["Each run's max |e| against each drawn value:", "", f"![max |e| against the draws](figures/{path.name})", ""]
     return out
 
 
@@ -217,6 +221,27 @@ def _histograms(figures: Path, rows: list[dict]) -> Path:
         ax.set_title(label, fontsize=9)
     fig.tight_layout()
     path = figures / "distributions.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def _scatter(figures: Path, rows: list[dict], keys: list[str]) -> Path:
+    """max |e| of each finished run against each drawn scalar key, one panel per key."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ok = [r for r in rows if r["status"] == "ok"]
+    fig, axes = plt.subplots(1, len(keys), figsize=(3.6 * len(keys), 3.2), squeeze=False)
+    for ax, key in zip(axes[0], keys):
+        ax.scatter([r.get(key) for r in ok], [headline(r, "max_abs_error") for r in ok], s=4, alpha=0.5)
+        ax.set_xlabel(key, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("max |e| [rad]")
+    fig.tight_layout()
+    path = figures / "max_abs_error_vs_draws.png"
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path

@@ -2,7 +2,8 @@
 
 Headline figures of a run, each the worst joint's: ``max |e|`` (max_abs_error),
 ``steady max |e|`` (over the last second), ``RMS e``, ``peak |u|`` (max_abs_torque),
-and its cost (``cost_s``: the whole run in its worker; ``wall_time_s``: integration).
+its cost (``cost_s``: the whole run in its worker; ``wall_time_s``: integration) and the
+integrator's steps (``solver.steps``, a cost that does not depend on the machine's load).
 
 - For a grid: the median of each figure per value of each grid key, one column per
   combination of the other grid keys (one line per controller, say), and a figure per
@@ -28,7 +29,7 @@ from .spec import StudySpec
 #: Headline figures: (label in study.md, per-joint metric column stem, or a scalar column).
 HEADLINES = (("max |e| [rad]", "max_abs_error"), ("steady max |e| [rad]", "steady_max_abs_error"),
              ("RMS e [rad]", "rms_error"), ("peak |u| [N.m]", "max_abs_torque"),
-             ("run cost [s]", "cost_s"), ("integration wall [s]", "wall_time_s"))
+             ("run cost [s]", "cost_s"), ("integration wall [s]", "wall_time_s"), ("solver steps", "solver.steps"))
 
 
 def headline(row: dict[str, Any], stem: str) -> float:
@@ -82,7 +83,7 @@ def grid_section(spec: StudySpec, rows: list[dict], figures: Path) -> list[str]:
         out += ["", f"### Against `{key}`" + (f" (one column per {', '.join(f'`{k}`' for k in others)})" if others else ""),
                 "", "Median over the runs of each grid point (runs that diverged or failed left out).", ""]
         labels = [", ".join(map(str, s)) or "all" for s in series]
-        for label, stem in HEADLINES[:4]:
+        for label, stem in HEADLINES:
             lines = []
             for value in spec.file.grid[key]:
                 lines.append([value] + [_median([headline(r, stem) for r in by[value] if r["status"] == "ok"])
@@ -199,7 +200,7 @@ def _line_figure(figures: Path, key: str, label: str, stem: str, values: list, s
         ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    path = figures / f"{stem}_vs_{key.replace('.', '_')}.png"
+    path = figures / f"{stem.replace('.', '_')}_vs_{key.replace('.', '_')}.png"
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
@@ -212,7 +213,7 @@ def _histograms(figures: Path, rows: list[dict]) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 3, figsize=(10, 5.5))
+    fig, axes = plt.subplots(2, 4, figsize=(13, 5.5))
     for ax, (label, stem) in zip(axes.ravel(), HEADLINES):
         values = np.array([headline(r, stem) for r in rows if r["status"] == "ok"])
         values = values[np.isfinite(values)]

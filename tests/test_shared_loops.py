@@ -79,3 +79,24 @@ def test_a_gain_schedule_frequency_is_part_of_the_key():
 
     a, b = functions_of(setup_of("paper/baseline", gains(1.0))), functions_of(setup_of("paper/baseline", gains(2.0)))
     assert a.rhs is not b.rhs
+
+
+@pytest.mark.parametrize("config, overrides, q_tol, u_tol", [
+    # continuous: CVODES's steps follow the last bits of the graph; q within 10 rtol, and u, whose start-up
+    # burst multiplies the state by gains of 1e4-1e5, within 1e-3 of its peak (5e-4 measured)
+    ("paper/initial_80", {}, 1e-5, 1e-3),
+    # sampled, gains suggested for 1 kHz: no product of constants for CasADi to fold, bit for bit
+    ("configs/sampled/paper_arm_1khz.yaml", {}, 0.0, 0.0),
+    # sampled, the paper's gains at 50 kHz, near their stability boundary: folded products of gains
+    # (60 * (2 x) -> 120 x) differ in the last bit, and the loop amplifies it (5e-8 rad, 1.5e-5 of u measured)
+    ("paper/baseline", {"simulation": {"mode": "sampled", "sample_rate": 50000.0}}, 1e-5, 1e-3),
+])
+def test_inputs_instead_of_constants_keep_the_results(monkeypatch, config, overrides, q_tol, u_tol):
+    """The loop with its numbers as inputs gives the run of the loop with them baked in, to the last bit or
+    within a small fraction of the integrator's tolerance (rtol 1e-6) where CasADi folded constants."""
+    shared = fresh(setup_of(config, overrides, duration=1.0))
+    monkeypatch.setattr(graph, "SHARE", False)
+    baked = fresh(setup_of(config, overrides, duration=1.0))
+    assert functions_of(setup_of(config, overrides)).p.size1() == 0  # nothing an input: every number baked
+    np.testing.assert_allclose(shared.q, baked.q, rtol=0, atol=q_tol * np.max(np.abs(baked.q)))
+    np.testing.assert_allclose(shared.u, baked.u, rtol=0, atol=u_tol * np.max(np.abs(baked.u)))

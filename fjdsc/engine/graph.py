@@ -37,6 +37,10 @@ from .parameters import Recorder, values, walk
 
 #: Structures whose functions each thread keeps (least recently used dropped first).
 SHARED_LOOPS = 16
+#: Whether loops are shared: False bakes every number into each run's own graph (CasADi then folds products
+#: of constants, e.g. 60 * (2 x) -> 120 x, so continuous runs differ from shared ones in the last bits,
+#: within the integrator's tolerance; sampled runs are bit-identical either way).
+SHARE = True
 #: From this run of one structure and grid length on, the torque on the output grid is native code (built
 #: once, kept on disk); a lone run keeps CasADi's virtual machine and needs no C build.
 NATIVE_AFTER = 2
@@ -156,7 +160,7 @@ def _build(plant, controller, reference, disturbance, walked) -> tuple[LoopFunct
     if not hasattr(controller, "symbolic_signals"):
         raise SimulationError(f"{type(controller).__name__} has no symbolic law; use simulation.engine: scipy")
     n, k = plant.n, plant.state_size
-    recorder = Recorder(walked)
+    recorder = Recorder(walked, bake=not SHARE)
     const = recorder.const
     sym = SymbolicRigidModel(plant.rigid.model)
     t = ca.SX.sym("t")

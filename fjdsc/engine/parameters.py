@@ -127,14 +127,17 @@ def walk(root: Any) -> Walk:
 class Recorder:
     """``ops.const`` while a loop is traced: a leaf becomes a symbol (an input), anything else a constant.
 
+    With ``bake``, every number is a constant of the graph (nothing shared), as before loops were shared.
+
     Attributes:
         symbols: the inputs' SX symbols, in order.
         leaf_places: the place in ``Walk.leaves`` of each input.
         shareable: False once a constant was read that is not a leaf nor a scalar of the walk.
     """
 
-    def __init__(self, walked: Walk) -> None:
+    def __init__(self, walked: Walk, bake: bool = False) -> None:
         self._walk = walked
+        self._bake = bake
         self._by_leaf: dict[int, ca.SX] = {}
         self.symbols: list[ca.SX] = []
         self.leaf_places: list[int] = []
@@ -142,9 +145,9 @@ class Recorder:
 
     def const(self, value: Any):
         """A symbol standing for ``value`` when it is a leaf of the walk; else ``ca.DM(value)``."""
-        place = self._walk.index.get(id(value))
+        place = None if self._bake else self._walk.index.get(id(value))
         if place is None:
-            if id(value) not in self._walk.scalar_ids:
+            if self._bake or id(value) not in self._walk.scalar_ids:
                 self.shareable = False
             return ca.DM(np.asarray(value, dtype=float))
         if place not in self._by_leaf:

@@ -207,3 +207,14 @@ def test_cli_study_writes_table_and_summary(tmp_path):
     assert "fjdsc run paper/baseline" in text and "joints.stiffness" in text
     assert main(["study", str(path), "--out", str(out), "--workers", "1", "-q"]) == 2
     assert main(["study", str(path), "--out", str(out), "--workers", "0"]) == 2
+
+
+def test_a_folder_another_study_is_writing_is_refused(tmp_path):
+    """While one study holds its folder's lock, a second study into the folder is refused, naming it."""
+    from fjdsc.study.runner import folder_lock
+
+    path = study_file(tmp_path, {**SMALL, "repeat": 1})
+    with folder_lock(tmp_path / "out"):
+        with pytest.raises(RunFolderError, match="another fjdsc study"):
+            run_study(load_study(path), tmp_path / "out", workers=1)
+    assert not (tmp_path / ".out.lock").exists()

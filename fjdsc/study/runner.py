@@ -17,13 +17,14 @@ anything else is refused.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import fcntl
 import json
 import multiprocessing
 import os
 import sys
 import time
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -32,7 +33,7 @@ from ..run_paths import check_folder, shown
 from .plan import check_first_run, origins_of, plan_runs
 from .spec import StudySpec
 from .table import RowLog, write_tables
-from .worker import Task, error_row, execute
+from .worker import Task, error_row, execute, ignore_interrupts
 
 #: Seconds between rewrites of table.parquet and table.csv while a study runs.
 TABLE_EVERY = 5.0
@@ -93,7 +94,8 @@ def open_executor(workers: int | None = None, scheduler: str | None = None) -> I
     """
     if scheduler is None:
         count = workers or os.cpu_count() or 1
-        with cf.ProcessPoolExecutor(max_workers=count, mp_context=multiprocessing.get_context("spawn")) as pool:
+        with cf.ProcessPoolExecutor(max_workers=count, mp_context=multiprocessing.get_context("spawn"),
+                                    initializer=ignore_interrupts) as pool:
             yield pool, f"{count} local process{'es' if count > 1 else ''}"
         return
     address, count = parse_scheduler(scheduler)
@@ -121,8 +123,31 @@ def open_executor(workers: int | None = None, scheduler: str | None = None) -> I
             cluster.close()
 
 
+@contextmanager
+def folder_lock(folder: Path) -> Iterator[None]:
+    """Hold ``.<name>.lock`` beside the study folder while the study runs: a second study into it is refused.
+
+    Raises:
+        RunFolderError: another fjdsc study holds the lock.
+    """
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    path = folder.parent / f".{folder.name}.lock"
+    fd = os.open(path, os.O_CREAT | os.O_RDWR, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise RunFolderError(f"output folder {shown(folder)} is being written by another fjdsc study; wait for it "
+                                 "or choose another --out", path=str(folder)) from None
+        yield
+    finally:
+        os.close(fd)
+        with suppress(OSError):
+            path.unlink()
+
+
 def prepare_folder(folder: Path, spec: StudySpec, resume: bool) -> None:
-    """Check the output folder and mark it as this study's.
+    """Check the output folder and mark it as this study's (call it holding ``folder_lock``).
 
     Raises:
         RunFolderError: the folder holds another study, a study without ``resume``, or files fjdsc did not write.
@@ -159,6 +184,13 @@ def run_study(spec: StudySpec, folder: Path, workers: int | None = None, schedul
     folder = Path(folder)
     runs = plan_runs(spec)
     check_first_run(spec, runs)
+    check_folder(folder)
+    with folder_lock(folder):
+        return _run_locked(spec, folder, runs, workers, scheduler, resume, keep_runs)
+
+
+def _run_locked(spec: StudySpec, folder: Path, runs: list, workers: int | None, scheduler: str | None,
+                resume: bool, keep_runs: bool) -> StudyOutcome:
     prepare_folder(folder, spec, resume)
     log = RowLog(folder / "rows.jsonl")
     planned = {run.run_id for run in runs}

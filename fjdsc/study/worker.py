@@ -47,6 +47,14 @@ class Task:
     keep_dir: str | None = None
 
 
+def ignore_interrupts() -> None:
+    """A local worker process's initializer: Ctrl-C is the parent's to handle (it cancels what has not started
+    and waits for the runs under way), so a worker never dies half-way through a run."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def base_row(task: Task) -> dict[str, Any]:
     """The columns every row has, before the run's own: index, run id, seed, varied values, rerun command."""
     return {"index": task.index, "run_id": task.run_id, "seed": task.seed, **flatten(task.values),

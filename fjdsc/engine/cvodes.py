@@ -13,6 +13,7 @@ output interval by output interval.
 from __future__ import annotations
 
 import ctypes
+import functools
 import time
 
 import casadi as ca
@@ -20,7 +21,7 @@ import numpy as np
 
 from ..result import SolverStats
 from ..simulation import output_grid
-from .graph import loop_functions, on_grid, torque_on_grid
+from .graph import columns_as_rows, loop_functions, on_grid, torque_on_grid
 
 #: Simulated length of the chunks a failed call is retraced in [s].
 CHUNK = 0.5
@@ -31,8 +32,10 @@ LINEAR_SOLVER = "lapacklu"
 _COUNTERS = {"nsteps": "steps", "nfevals": "nfev", "n_call_jacF": "njev", "nlinsetups": "nlu"}
 
 
+@functools.cache
 def single_threaded_lapack() -> bool:
-    """Run the LAPACK that CasADi ships (its own OpenBLAS, not numpy's) on one thread; True when it could.
+    """Run the LAPACK that CasADi ships (its own OpenBLAS, not numpy's) on one thread; True when it could (once
+    per process: the setting stays).
 
     The Newton matrices are dense and small (24-400 states): OpenBLAS's threads cost
     more than they give there, and on a loaded 2-core machine they made Panda's
@@ -103,7 +106,7 @@ def run_cvodes(loop, x0: np.ndarray, options, progress):
         F = _integrator(functions, options.rtol, options.atol, options.max_step, times)
         try:
             with np.errstate(all="ignore"):
-                out = np.array(F(x0=y, p=_parameter(functions, grid[i]))["xf"]).T[: j - i]
+                out = columns_as_rows(F(x0=y, p=_parameter(functions, grid[i]))["xf"])[: j - i]
             failure = ""
         except RuntimeError as e:
             out, failure = np.zeros((0, len(y))), _cvodes_message(str(e))
@@ -190,7 +193,7 @@ def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, op
         fine_times = h * np.arange(1, PEAK_REFINEMENT + 1) / PEAK_REFINEMENT
         F = _integrator(functions, options.rtol, options.atol, options.max_step, fine_times)
         try:
-            fine = np.array(F(x0=y[i], p=_parameter(functions, grid[i]))["xf"]).T
+            fine = columns_as_rows(F(x0=y[i], p=_parameter(functions, grid[i]))["xf"])
         except RuntimeError:
             continue
         out.append(on_grid(functions.torque, grid[i] + fine_times, fine, functions.values, functions.cache)[0])

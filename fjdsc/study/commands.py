@@ -32,6 +32,10 @@ def _cmd_study(args) -> int:
     from .spec import load_study
     from .summary import write_summary
 
+    from .runner import parse_scheduler
+
+    if args.scheduler is not None:
+        parse_scheduler(args.scheduler)
     spec = load_study(args.study, repeat=args.repeat)
     folder = Path(args.out) if args.out else Path("runs") / spec.name
     if not getattr(args, "quiet", False):

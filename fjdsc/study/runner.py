@@ -162,7 +162,7 @@ def prepare_folder(folder: Path, spec: StudySpec, resume: bool) -> None:
         if held != spec.name:
             raise RunFolderError(f"output folder {shown(folder)} holds the study '{held}', not '{spec.name}'; "
                                  "choose another --out", path=str(folder))
-        if not resume:
+        if not resume and (folder / "rows.jsonl").is_file():
             raise RunFolderError(f"output folder {shown(folder)} holds this study already; add --resume to finish "
                                  "it, or choose another --out", path=str(folder))
         foreign = sorted(p.name for p in folder.iterdir() if p.name not in (MARKER, *STUDY_FILES))
@@ -182,6 +182,8 @@ def run_study(spec: StudySpec, folder: Path, workers: int | None = None, schedul
         RunFolderError: see ``prepare_folder``.
     """
     folder = Path(folder)
+    if scheduler is not None:
+        parse_scheduler(scheduler)
     runs = plan_runs(spec)
     check_first_run(spec, runs)
     check_folder(folder)

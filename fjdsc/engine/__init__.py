@@ -3,6 +3,8 @@
 - ``graph``: the graph and its functions (right-hand side, torque, law, plant).
 - ``cvodes``: continuous mode on SUNDIALS CVODES with the graph's exact Jacobian.
 - ``sampled``: sampled mode (law, zero-order hold, plant RK4 substeps) as one compiled loop.
+- ``parameters``: the loop's numbers as inputs of its functions, and the key under which runs of
+  one structure share them (graph, integrators, native code).
 
 CasADi evaluates the graphs in its SX virtual machine: no C compiler is needed.
 """

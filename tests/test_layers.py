@@ -35,7 +35,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("fjdsc.simulation", "fjdsc.engine", "fjdsc.result", "fjdsc.metrics"),
     ("fjdsc.experiment", "fjdsc.config"),
     ("fjdsc.plots", "fjdsc.run_files", "fjdsc.report", "fjdsc.analysis", "fjdsc.viewer", "fjdsc.tuning_commands",
-     "fjdsc.compare_commands", "fjdsc.compare", "fjdsc.compare_cost", "fjdsc.compare_figures", "fjdsc.real_loop"),
+     "fjdsc.compare_commands", "fjdsc.compare", "fjdsc.compare_cost", "fjdsc.compare_figures", "fjdsc.real_loop",
+     "fjdsc.study"),
     ("fjdsc.cli",),
 )
 #: What code outside fjdsc/controllers/ may import from it: the package's public names and the interface.

@@ -100,3 +100,51 @@ def test_inputs_instead_of_constants_keep_the_results(monkeypatch, config, overr
     assert functions_of(setup_of(config, overrides)).p.size1() == 0  # nothing an input: every number baked
     np.testing.assert_allclose(shared.q, baked.q, rtol=0, atol=q_tol * np.max(np.abs(baked.q)))
     np.testing.assert_allclose(shared.u, baked.u, rtol=0, atol=u_tol * np.max(np.abs(baked.u)))
+
+
+#: The paper's arm at 1 kHz with every loop effect on (saturation, encoders, delay, friction, mismatch).
+EFFECTS = "configs/sampled/paper_arm_1khz_effects.yaml"
+
+
+def effects_functions_of(setup):
+    effects = setup.effects if setup.effects is not None and setup.effects.active else None
+    return graph.loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance, effects)
+
+
+@pytest.mark.parametrize("change", [
+    {"actuator": {"torque_limit": 90.0}},
+    {"delay": {"samples": 2}},
+    {"sensors": {"encoder": {"link_counts": 65536}}},
+    {"sensors": {"velocity": "filtered", "velocity_filter_hz": 200.0}},
+    {"friction": {"motor_viscous": 0.03}},
+    {"mismatch": {"payload": {"mass": 0.6}}},
+    {"reference": {"start_ramp": 0.05}},
+])
+def test_baked_numbers_of_effects_ramp_and_nominal_model_are_part_of_the_key(change):
+    """A limit, encoder step, filter, delay, friction, true plant or start ramp baked into the graph: another loop."""
+    base = effects_functions_of(setup_of(EFFECTS))
+    assert effects_functions_of(setup_of(EFFECTS)).rhs is base.rhs  # the same effects share
+    assert effects_functions_of(setup_of(EFFECTS, change)).rhs is not base.rhs
+
+
+@pytest.mark.parametrize("config, base, numbers", [
+    (EFFECTS, {}, {"joints": OTHER_NUMBERS["joints"], "reference": OTHER_NUMBERS["reference"],
+                   "sensors": {"seed": 7, "noise": {"q": 1e-5, "dq_m": 1e-3}}}),
+    ("configs/sampled/paper_arm_1khz.yaml", {"reference": {"start_ramp": 0.05}},
+     {"reference": {"start_ramp": 0.05, "amplitude": [0.8, 1.1], "offset": [0.1, -0.1]}}),
+    ("configs/sampled/paper_arm_1khz.yaml",
+     # θ̂3 rises from 0.5 K to 0.75 K in 0.3 s: the upper bounds 0.6 K and 0.7 K both bind, at other times
+     {"controller": {"projection": {"theta3": {"lower_fraction": 0.4, "upper_fraction": 0.6}}}},
+     {"controller": {"projection": {"theta3": {"lower_fraction": 0.4, "upper_fraction": 0.7}}}}),
+])
+def test_a_sampled_run_under_effects_ramp_or_projection_on_a_shared_loop_equals_its_own(config, base, numbers):
+    """Effects (noise an input after p), a ramped reference or projection bounds: shared and alone agree exactly."""
+    first = setup_of(config, base)
+    graph._shared().clear()
+    run(first, diagnostics=False)
+    second = setup_of(config, numbers)
+    shared = run(second, diagnostics=False)[0]
+    assert effects_functions_of(second).rhs is effects_functions_of(first).rhs
+    alone = fresh(setup_of(config, numbers))
+    np.testing.assert_array_equal(shared.q, alone.q)
+    np.testing.assert_array_equal(shared.u, alone.u)

@@ -68,11 +68,11 @@ def torque_row(config, ramp: float = 0.0, bandwidth: float | None = None, limit:
     setup = build(exp)
     _, m = run(setup)
     lim = setup.rigid.effort_limits() if limit is None else np.asarray(limit, dtype=float)
-    ratios = [v for v in m["steady_max_abs_error_ratio"] if v is not None]
+    ratios = [v for v in m.steady_max_abs_error_ratio if v is not None]
     opts = exp.options
     return TorqueRow(exp.name, opts.sample_rate if opts.mode == "sampled" else None, float(ramp), bandwidth,
-                     tuple(m["joint_names"]), np.asarray(m["max_abs_torque"]), lim,
-                     float(max(ratios)) if ratios else float("nan"), bool(m["diverged"]))
+                     tuple(m.joint_names), np.asarray(m.max_abs_torque), lim,
+                     float(max(ratios)) if ratios else float("nan"), bool(m.diverged))
 
 
 def _merged(a: dict, b: dict) -> dict:

@@ -57,8 +57,8 @@ def test_scaled_torque_scales_the_law_only():
     xc = setup.controller.initial_state(0.0, Measurement(*setup.plant.split(x)), ReferenceSample(*setup.reference.sample(0.0)))
     y = np.concatenate([x, xc + 0.01 * rng.standard_normal(xc.size)])
     for t in (0.0, 0.37):
-        u, dx = (np.array(v).ravel() for v in plain.law(t, y))
-        u_k, dx_k = (np.array(v).ravel() for v in scaled.law(t, y))
+        u, dx = (np.array(v).ravel() for v in plain.law(t, y, plain.values))
+        u_k, dx_k = (np.array(v).ravel() for v in scaled.law(t, y, scaled.values))
         assert np.allclose(u_k, k * u, rtol=1e-12) and np.allclose(dx_k, dx, rtol=1e-12)
 
 

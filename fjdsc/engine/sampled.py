@@ -27,7 +27,7 @@ import numpy as np
 
 from ..controllers.base import Measurement
 from ..errors import FjdscWarning
-from ..native import NativeError, native
+from ..native import NativeError, compiler, native
 from ..result import SolverStats
 from .graph import loop_functions
 
@@ -40,62 +40,81 @@ _NOTICE_GIVEN = False
 
 def sample_period_function(functions, controller, n: int, k: int, h: float, substeps: int, sym=ca.SX,
                            effects=None) -> ca.Function:
-    """z_(k+1) from z_k = (x, x_c, ẋ_c, u) and the sample time t_k [s].
+    """z_(k+1) from z_k = (x, x_c, ẋ_c, u), the sample time t_k [s] and the loop's numbers p.
 
     With ``sym=ca.MX`` the plant and the law stay calls (their code appears once in generated C);
     with ``ca.SX`` they are inlined (faster in CasADi's virtual machine). With loop ``effects``
     (``fjdsc.loop.LoopEffects``), z also carries the delay line and the velocity estimator, u is the
-    applied torque, and with sensors the function takes the next sample's noise as a third input.
+    applied torque, and with sensors the function takes the next sample's noise as a fourth input (after p).
     """
     s = controller.state_size
     c = effects.carried_size(n) if effects is not None else 0
-    z, t = sym.sym("z", k + 2 * s + n + c), sym.sym("t")
+    z, t, p = sym.sym("z", k + 2 * s + n + c), sym.sym("t"), sym.sym("p", functions.p.size1())
     x, xc, dxc, u = z[:k], z[k : k + s], z[k + s : k + 2 * s], z[k + 2 * s : k + 2 * s + n]
     dt = h / substeps
     for i in range(substeps):  # RK4 on the plant, u held
         ti = t + i * dt
-        k1 = functions.plant(ti, x, u)
-        k2 = functions.plant(ti + 0.5 * dt, x + 0.5 * dt * k1, u)
-        k3 = functions.plant(ti + 0.5 * dt, x + 0.5 * dt * k2, u)
-        k4 = functions.plant(ti + dt, x + dt * k3, u)
+        k1 = functions.plant(ti, x, u, p)
+        k2 = functions.plant(ti + 0.5 * dt, x + 0.5 * dt * k1, u, p)
+        k3 = functions.plant(ti + 0.5 * dt, x + 0.5 * dt * k2, u, p)
+        k4 = functions.plant(ti + dt, x + dt * k3, u, p)
         x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
     xc = xc + ca.DM(controller.advance_factors(h)) * dxc  # Controller.advance
-    if hasattr(controller, "symbolic_clipped"):  # the estimates kept in their projection intervals, as advance does
-        xc = controller.symbolic_clipped(xc)
+    if functions.clip is not None:  # the estimates kept in their projection intervals, as advance does
+        xc = functions.clip(xc, p)
     if effects is None:
-        u_next, dxc_next = functions.law(t + h, ca.vertcat(x, xc))
-        return ca.Function("fjdsc_period", [z, t], [ca.vertcat(x, xc, dxc_next, u_next)])
+        u_next, dxc_next = functions.law(t + h, ca.vertcat(x, xc), p)
+        return ca.Function("fjdsc_period", [z, t, p], [ca.vertcat(x, xc, dxc_next, u_next)])
     # loop effects (fjdsc.loop): measured state -> law -> delay line -> saturation
     carried = z[k + 2 * s + n :]
     line, est = carried[: effects.delay * n], carried[effects.delay * n :]
-    inputs, measured = [z, t], x
+    inputs, measured = [z, t, p], x
     if effects.sensors is not None:
         noise = sym.sym("noise", 4 * n)
         meas, est = effects.sensors.step(x, noise, est, ca)
-        inputs, measured = [z, t, noise], ca.vertcat(*meas)
-    command, dxc_next = functions.law(t + h, ca.vertcat(measured, xc))
+        inputs, measured = [z, t, p, noise], ca.vertcat(*meas)
+    command, dxc_next = functions.law(t + h, ca.vertcat(measured, xc), p)
     u_next, line = effects.delayed_symbolic(line, command, n)
     return ca.Function("fjdsc_period", inputs, [ca.vertcat(x, xc, dxc_next, u_next, line, est)])
 
 
+def _samples(period: ca.Function, sym=ca.MX) -> ca.Function:
+    """(z_0, 1 x CHUNK sample times, p[, 4 n x CHUNK noise]) -> z after each sample, p the same for every sample."""
+    z, times, p = sym.sym("z", period.size1_in(0)), sym.sym("t", 1, CHUNK), sym.sym("p", period.size1_in(2))
+    noise = [sym.sym("noise", period.size1_in(3), CHUNK)] if period.n_in() > 3 else []
+    accumulated = period.mapaccum("fjdsc_samples_acc", CHUNK)(z, times, ca.repmat(p, 1, CHUNK), *noise)
+    return ca.Function("fjdsc_samples", [z, times, p, *noise], [accumulated])
+
+
 def chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int, effects=None):
-    """A function (z_0, times of CHUNK sample starts[, their next samples' noise, shape (CHUNK, 4 n)]) -> z after
-    each of them, shape (CHUNK, len(z)): native or not."""
+    """A function (z_0, times of CHUNK sample starts, p[, their next samples' noise, shape (CHUNK, 4 n)]) -> z after
+    each of them, shape (CHUNK, len(z)).
+
+    Native or not; built once per structure (effects included), period, substeps and filter factors
+    (``functions.cache``).
+    """
+    key = ("samples", h, substeps, np.asarray(controller.advance_factors(h), dtype=float).tobytes(), compiler())
+    if key not in functions.cache:
+        functions.cache[key] = _new_chunk_runner(functions, controller, n, k, h, substeps, effects)
+    return functions.cache[key]
+
+
+def _new_chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int, effects=None):
     global _NOTICE_GIVEN
     period = sample_period_function(functions, controller, n, k, h, substeps, ca.MX, effects)
     try:
-        fn = native(period.mapaccum("fjdsc_samples", CHUNK), ("-O1",))
+        fn = native(_samples(period), ("-O1",))
     except NativeError as e:
         if not _NOTICE_GIVEN:
-            warnings.warn(f"sampled mode runs in CasADi's virtual machine (slower): {e}", FjdscWarning, stacklevel=4)
+            warnings.warn(f"sampled mode runs in CasADi's virtual machine (slower): {e}", FjdscWarning, stacklevel=5)
             _NOTICE_GIVEN = True
         vm = sample_period_function(functions, controller, n, k, h, substeps, ca.SX, effects).mapaccum("fjdsc_samples", CHUNK)
-        return lambda z0, times, *noise: np.array(vm(z0, times[None, :], *(rows.T for rows in noise))).T
-    z_in, times_in, *noise_in = fn.inputs
+        return lambda z0, times, p, *noise: np.array(vm(z0, times[None, :], p, *(rows.T for rows in noise))).T
+    z_in, times_in, p_in, *noise_in = fn.inputs
     (z_out,) = fn.outputs
 
-    def run(z0: np.ndarray, times: np.ndarray, *noise: np.ndarray) -> np.ndarray:
-        z_in[:], times_in[:] = z0, times
+    def run(z0: np.ndarray, times: np.ndarray, p: np.ndarray, *noise: np.ndarray) -> np.ndarray:
+        z_in[:], times_in[:], p_in[:] = z0, times, p
         for buffer, rows in zip(noise_in, noise):
             buffer[:] = rows.ravel()  # column j of the (4 n, CHUNK) input: sample j's noise
         fn()
@@ -120,7 +139,7 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
     start, cpu_start = time.perf_counter(), time.process_time()
     if effects is None:
         xc0 = controller.initial_state(0.0, *loop.inputs(0.0, x0))
-        u0, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([x0, xc0])))
+        u0, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([x0, xc0]), functions.values))
         last = np.concatenate([x0, xc0, dxc0, u0])  # z = (x, x_c, ẋ_c, u) at the newest sample
     else:
         last = _first_sample(loop, functions, effects, x0)  # z = (x, x_c, ẋ_c, u, delay line, estimator)
@@ -137,7 +156,7 @@ def run_sampled_compiled(loop, x0: np.ndarray, options, progress):
                 break
             times = (done + np.arange(CHUNK)) * h  # t_k of each period's start; the last chunk runs past the end
             noise = () if sensors is None else (sensors.noise_rows(done + 1, CHUNK),)  # samples done+1 ...
-            out = run_chunk(last, times, *noise)[: n_samples - done]
+            out = run_chunk(last, times, functions.values, *noise)[: n_samples - done]
             x_part = out[:, :k]
             left = ~np.all(np.isfinite(x_part), axis=1) | (np.max(np.abs(x_part), axis=1) > options.divergence_limit)
             failed = ~np.all(np.isfinite(out[:, k:]), axis=1) & ~left
@@ -177,6 +196,6 @@ def _first_sample(loop, functions, effects, x0: np.ndarray) -> np.ndarray:
         measured = np.concatenate(meas)
     _, ref = loop.inputs(0.0, x0)
     xc0 = loop.controller.initial_state(0.0, Measurement(*np.split(measured, 4)), ref)
-    command, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([measured, xc0])))
+    command, dxc0 = (np.array(v).ravel() for v in functions.law(0.0, np.concatenate([measured, xc0]), functions.values))
     line = np.tile(command, effects.delay)
     return np.concatenate([x0, xc0, dxc0, effects.applied(command), line, est])

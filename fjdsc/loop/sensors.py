@@ -53,6 +53,9 @@ class Sensors:
             without a positive corner frequency; the key is named (``sensors.noise.q``, ...).
     """
 
+    #: Not numbers of the compiled loop (the noise is its input; the rest is a user loop's state): out of its key.
+    graph_ignored = ("seed", "sigma", "_blocks", "_k", "_est")
+
     def __init__(self, n: int, sample_period: float, noise: dict | None = None, link_counts: Any = None,
                  motor_counts: Any = None, velocity: str = "measured", velocity_filter_hz: float | None = None,
                  seed: int = 0) -> None:

@@ -66,7 +66,7 @@ def torque_row(config, ramp: float = 0.0, bandwidth: float | None = None, limit:
     if overrides:
         exp = load_experiment(config, _merged(layer, overrides))
     setup = build(exp)
-    m = run(setup)[1].to_json()
+    m = run(setup)[1]
     lim = setup.rigid.effort_limits() if limit is None else np.asarray(limit, dtype=float)
     ratios = [v for v in m.steady_max_abs_error_ratio if v is not None]
     opts = exp.options

@@ -18,6 +18,7 @@ from readme_block import write_or_check
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results" / "bench_loop.json"
+STUDY_RESULTS = ROOT / "benchmarks" / "results" / "bench_study.json"
 START, END = "<!-- speed-tables:start (benchmarks/speed_tables.py) -->", "<!-- speed-tables:end -->"
 
 
@@ -59,11 +60,29 @@ def render(results: dict) -> str:
     return "\n".join(lines)
 
 
+def render_study(study: dict) -> str:
+    """The Markdown of the study benchmark (``bench_study.py --save``)."""
+    warm, rates = study["per_run"]["warm"], study["throughput"]
+    rows = (("1 local worker", rates["local_1"]), ("2 local workers", rates["local_2"]),
+            ("Dask LocalCluster, 2 workers", rates["dask_local_2"]))
+    lines = [f"Studies (`benchmarks/bench_study.py`, {rates['runs']} runs of the paper-arm Monte Carlo, 5 s each): "
+             f"a warm run costs {1e3 * warm['run_s']:.3g} ms, of which {1e3 * warm['integration_s']:.3g} ms "
+             f"integration and {1e3 * warm['engine_overhead_s']:.2g} ms engine overhead "
+             f"(finding the shared loop: {1e3 * warm['loop_lookup_s']:.2g} ms).", "",
+             "| executor | runs/s | median run [s] | load (1 min) |", "| --- | --- | --- | --- |"]
+    lines += [f"| {name} | {r['runs_per_s']:.3g} | {r['median_cost_s']:.3g} | {r['load_1min']:.2f} |" for name, r in rows]
+    lines += ["", f"2 local workers over 1: {rates['speedup_2_over_1']:.2f}x."]
+    return "\n".join(lines)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="fail when README.md differs from the data")
     args = parser.parse_args()
-    return write_or_check(START, END, render(json.loads(RESULTS.read_text())), args.check,
+    text = render(json.loads(RESULTS.read_text()))
+    if STUDY_RESULTS.is_file():
+        text += "\n\n" + render_study(json.loads(STUDY_RESULTS.read_text()))
+    return write_or_check(START, END, text, args.check,
                           "README.md's speed tables differ from benchmarks/results/bench_loop.json; "
                           "run python benchmarks/speed_tables.py")
 

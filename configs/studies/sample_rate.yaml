@@ -8,5 +8,5 @@ description: >-
   (0.3, 0.6) rad, 4 s per run, estimates from 50 % of the truth.
 base: sampled/paper_arm_1khz
 grid:
-  controller.type: [adaptive_dsc, dsc_known, pd_gravity, singular_perturbation, computed_torque_rigid]
+  controller.type: [adaptive_dsc, dsc_known, pd_gravity, singular_perturbation, computed_torque_rigid, rbf_nn_backstepping]
   simulation.sample_rate: [500, 1000, 2000, 5000, 10000]   # [Hz]

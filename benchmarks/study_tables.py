@@ -103,7 +103,8 @@ def render(data: dict) -> str:
              f"limit in {100 * mc['over_limit']:.3g} % of the runs (the start-up transient).",
              f"- `fjdsc study studies/computing_times` ({ct['runs']} runs): integrator steps and median "
              "integration wall time per initial estimate: " + "; ".join(
-                 f"{f} of nominal: {', '.join(map(str, v['steps']))} steps, {1e3 * v['wall_median_s']:.3g} ms"
+                 f"{f} of nominal: {', '.join(format(n, '.0f') for n in v['steps'])} steps, "
+                 f"{1e3 * v['wall_median_s']:.3g} ms"
                  for f, v in ct["fractions"].items()) + ".",
              f"- `fjdsc study studies/sample_rate` ({sr['runs']} runs, {sr['diverged']} diverged): worst-joint max "
              "|e| [rad] / peak |u| [N.m] per controller and control rate [Hz]:", ""]

@@ -134,3 +134,28 @@ def test_saved_comparisons_are_what_fjdsc_compare_gives_now(name, tmp_path):
         for key in ("max_abs_error", "steady_max_abs_error", "rms_error", "max_abs_torque"):
             np.testing.assert_allclose(getattr(row, key), saved[row.controller][key], rtol=1e-6,
                                        err_msg=f"{name} {row.controller} {key}")
+
+
+def test_study_results_are_rendered_from_saved_study_figures():
+    """The README's study results are what benchmarks/study_tables.py renders from benchmarks/results/studies.json."""
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "study_tables.py"), "--check"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_saved_study_rows_rerun_alone_with_their_command():
+    """Rows of the saved Monte Carlo, rerun alone from their `fjdsc run ... --set ...` command, give their figures."""
+    import json
+    import shlex
+
+    from fjdsc.config import command_overrides, load_experiment
+    from fjdsc.experiment import build, run
+
+    saved = json.loads((ROOT / "benchmarks" / "results" / "studies.json").read_text())["paper_monte_carlo"]
+    for row in saved["reruns"][:2]:
+        words = shlex.split(row["command"])
+        assert words[:2] == ["fjdsc", "run"], row["command"]
+        sets = [words[i + 1] for i, w in enumerate(words) if w == "--set"]
+        _, metrics = run(build(load_experiment(words[2], command_overrides(sets))))
+        saved_error = [row[f"max_abs_error[{j}]"] for j in range(len(metrics.max_abs_error))]
+        np.testing.assert_allclose(metrics.max_abs_error, saved_error, rtol=1e-9, err_msg=row["command"])

@@ -72,6 +72,18 @@ def test_real_loop_examples_load_and_build(tmp_path, first_key):
     assert setup.effects.active or setup.controller.projection is not None
 
 
+def test_study_example_loads_and_plans_its_runs(tmp_path):
+    """The README's study example is a valid study: two grid values, ten draws each."""
+    from fjdsc.study.plan import plan_runs
+    from fjdsc.study.spec import load_study
+
+    (study,) = [b for b in _blocks("yaml") if b.startswith("name: my_study")]
+    path = tmp_path / "study.yaml"
+    path.write_text(study)
+    runs = plan_runs(load_study(path))
+    assert len(runs) == 20 and len({r.run_id for r in runs}) == 20
+
+
 def _table_rows(marker: str) -> list[list[str]]:
     block = README.split(f"<!-- {marker}")[1].split("-->", 1)[1].split("<!--")[0]
     rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in block.strip().splitlines()]

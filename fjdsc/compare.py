@@ -58,7 +58,8 @@ class CompareRow:
         graph_eval_us: CPU time of one law evaluation in CasADi's virtual machine [µs].
         law_cpu_us: CPU time of one ``Controller.law`` call (numpy, Pinocchio) [µs].
         step_cpu_us: CPU time of one ``Controller.step`` [µs].
-        run_cpu_s: CPU time of the whole closed-loop run [s].
+        run_cpu_s: CPU time of the closed-loop run's integration [s], timed on a second run of the same setup (the
+            first builds the compiled loop, a cost paid once per kind of loop, not per run).
         run_dir: the run folder (relative to the comparison's folder).
     """
 
@@ -129,8 +130,14 @@ def _row(kind: str, setup: Setup, result: Result, metrics: Metrics, run_dir: str
         rms_error=metrics.rms_error, max_abs_torque=metrics.max_abs_torque,
         rms_torque=np.sqrt(np.mean(result.u**2, axis=0)).tolist(), max_abs_deflection=metrics.max_abs_deflection,
         state_size=cost.state_size, graph_ops=cost.graph_ops, graph_eval_us=cost.graph_eval_us,
-        law_cpu_us=cost.law_cpu_us, step_cpu_us=cost.step_cpu_us, run_cpu_s=result.stats.cpu_time_s, run_dir=run_dir,
+        law_cpu_us=cost.law_cpu_us, step_cpu_us=cost.step_cpu_us, run_cpu_s=warm_run_cpu(setup), run_dir=run_dir,
     )
+
+
+def warm_run_cpu(setup: Setup) -> float:
+    """CPU time of the integration of a second run of ``setup`` [s]: the compiled loop is built by then."""
+    again, _ = run(setup, diagnostics=False)
+    return again.stats.cpu_time_s
 
 
 @dataclass
@@ -255,7 +262,8 @@ def markdown(exp: Experiment, rows: list[CompareRow]) -> str:
     lines += markdown_table(HEADERS, table_rows(rows))
     lines += ["", "Cost, measured in this process: the law's graph operations and one evaluation in CasADi's "
               "virtual machine (the same evaluator for every law), one `Controller.law` call (numpy and Pinocchio), "
-              "one `Controller.step` call (the adaptive DSC's runs compiled C), and the CPU time of the whole run.", ""]
+              "one `Controller.step` call (the adaptive DSC's runs compiled C), and the CPU time of a run's integration "
+              "(timed on a second run, the loop compiled).", ""]
     lines += markdown_table(COST_HEADERS, cost_rows(rows))
     notes = [f"- {r.controller}: {r.status}: {r.message}" for r in rows if r.message]
     return "\n".join(lines + ([""] + notes if notes else [])) + "\n"

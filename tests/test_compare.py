@@ -63,10 +63,10 @@ def test_a_failing_controller_is_a_row_and_the_others_still_run(tmp_path, monkey
     """A controller whose run raises is a FAILED row with its message; the others are compared."""
     real_run = compare_module.run
 
-    def run(setup, progress=None):
+    def run(setup, progress=None, **options):
         if type(setup.controller).__name__ == "PDGravity":
             raise RuntimeError("planted failure")
-        return real_run(setup, progress)
+        return real_run(setup, progress, **options)
 
     monkeypatch.setattr(compare_module, "run", run)
     exp = load_experiment("paper/baseline", {"simulation": {"duration": 0.1}})

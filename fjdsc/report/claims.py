@@ -278,8 +278,8 @@ CLAIMS: tuple[Claim, ...] = (
         "nn_time",
         "§4, after Figure 5",
         "time-consumption is at least twice what this paper suggests",
-        f"CPU time of the baseline's closed-loop run, {comparison.NN} over {comparison.DSC}, same compiled engine "
-        f"and process: ≥ {comparison.NN_TIME_FACTOR:g}.",
+        f"CPU time of the baseline's closed-loop run (its integration, on a second run once the loop is compiled), "
+        f"{comparison.NN} over {comparison.DSC}, same compiled engine and process: ≥ {comparison.NN_TIME_FACTOR:g}.",
         comparison.nn_time,
         note=_NN_NOTE + " The run's time includes the integrator's steps, which the loop's stiffness sets.",
         if_not="compiled, the networks' extra arithmetic costs less than the paper's Simulink runs suggested.",

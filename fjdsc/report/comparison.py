@@ -178,7 +178,8 @@ def comparison_section(cmp: Comparison | None, here: Path):
     s.add(Table(HEADERS, tuple(table_rows(list(cmp.rows))), "Tracking and effort (worst link)."))
     s.add(Table(COST_HEADERS, tuple(cost_rows(list(cmp.rows))),
                 "Cost in this process: law graph operations, one law evaluation in CasADi's virtual machine, one "
-                "Controller.law (numpy), one Controller.step, and the CPU time of the whole run."))
+                "Controller.law (numpy), one Controller.step, and the CPU time of a run's integration (a second run, "
+                "the loop compiled)."))
     notes = [f"{r.controller}: {r.status}: {r.message}" for r in cmp.rows if r.message]
     if notes:
         s.add(Paragraph("; ".join(notes)))

@@ -7,7 +7,7 @@
 Each case is a bundled config and the ``--set`` overrides that make it; the saved figures
 (``benchmarks/results/arms.json``) are per joint: the last-second max error over the amplitude, the
 peak motor torque and its ratio to the URDF's effort limit, with the divergence message when a run
-diverged. ``tests/test_readme.py`` runs the check and reruns one case, so the tables cannot drift.
+diverged. ``tests/docs/test_readme.py`` runs the check and reruns one case, so the tables cannot drift.
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ def cases() -> dict[str, dict[str, dict]]:
 def run_case(config: str, sets: list[str]) -> dict:
     """One run's figures, as ``fjdsc run CONFIG --set ...`` gives them."""
     from fjdsc.config import command_overrides, load_experiment
-    from fjdsc.experiment import build, run
+    from fjdsc.experiment.build import build, run
 
     experiment = load_experiment(ROOT / config, command_overrides(sets))
     _, m = run(build(experiment))

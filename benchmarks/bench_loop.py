@@ -5,7 +5,7 @@ Printed, with the machine's load (``os.getloadavg``) before each block:
 1. The paper's 5 s baseline run three ways: ``engine: cvodes`` (the compiled
    graph on SUNDIALS CVODES), ``engine: scipy`` (scipy's BDF on the numpy law),
    and a plain independent implementation (scipy BDF, Pinocchio's ``aba`` for
-   the plant, the law as ``tests/plain_dsc.py`` writes it, no care for speed).
+   the plant, the law as ``tests/oracles/paper_dsc.py`` writes it, no care for speed).
    Wall time of the whole ``simulate`` call (graph building included) and
    max |Δq| of each against a tight run (CVODES, rtol 1e-10, atol 1e-12).
 2. UR5 and Panda 4 s runs (``configs/ur5_fj.yaml``, ``configs/panda_fj.yaml``).
@@ -42,8 +42,8 @@ from plain_dsc import PlainDSC  # noqa: E402  (the plain twin of the tests)
 
 from fjdsc.config import load_experiment  # noqa: E402
 from fjdsc.controllers.base import Measurement, ReferenceSample  # noqa: E402
-from fjdsc.experiment import build  # noqa: E402
-from fjdsc.simulation import simulate  # noqa: E402
+from fjdsc.experiment.build import build  # noqa: E402
+from fjdsc.simulation.simulate import simulate  # noqa: E402
 
 CONFIGS = ROOT / "configs"
 PLANAR = False
@@ -152,7 +152,7 @@ def graph_costs(setup) -> tuple[float, float, int]:
     """Median time [s] of one right-hand side and one exact Jacobian of the compiled loop, and the graph's size."""
     import casadi as ca
 
-    from fjdsc.engine.graph import loop_functions
+    from fjdsc.simulation.compiled.graph import loop_functions
 
     f = loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance)
     jac = ca.Function("loop_jacobian", [f.t, f.y, f.p], [ca.jacobian(f.rhs(f.t, f.y, f.p), f.y)])

@@ -16,7 +16,7 @@ average before and after (``os.getloadavg``), the exit code, and the claims' ver
     python benchmarks/bench_reproduce.py --readme                            # rewrite README.md's block
     python benchmarks/bench_reproduce.py --check                             # exit 1 when it is stale
 
-``tests/test_readme.py`` runs the check, so the README's time of ``fjdsc reproduce`` is the saved one.
+``tests/docs/test_readme.py`` runs the check, so the README's time of ``fjdsc reproduce`` is the saved one.
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ def timed(label: str, argv: list[str], env: dict, out: Path, source: Path) -> di
     """Run ``fjdsc reproduce --out out`` + ``argv`` from ``source`` in a subprocess; its wall and CPU time, load,
     exit code and verdicts."""
     before_load, cpu, start = os.getloadavg()[0], _children_cpu(), time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "fjdsc.cli", "reproduce", "--out", str(out), *argv],
+    proc = subprocess.run([sys.executable, "-m", "fjdsc.cli.main", "reproduce", "--out", str(out), *argv],
                           env={**env, "PYTHONPATH": str(source)}, cwd=source, capture_output=True, text=True)
     wall, cpu = time.perf_counter() - start, _children_cpu() - cpu
     claims = out / "claims.json"

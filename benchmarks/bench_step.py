@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from fjdsc.config import load_experiment
-from fjdsc.experiment import build, run
+from fjdsc.experiment.build import build, run
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from plain_dsc import PlainDSC  # noqa: E402  (the plain twin of the tests)

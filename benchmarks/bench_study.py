@@ -30,9 +30,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from fjdsc.config import parse_experiment  # noqa: E402
-from fjdsc.engine.graph import loop_functions  # noqa: E402
-from fjdsc.experiment import build, run  # noqa: E402
-from fjdsc.simulation import simulate  # noqa: E402
+from fjdsc.simulation.compiled.graph import loop_functions  # noqa: E402
+from fjdsc.experiment.build import build, run  # noqa: E402
+from fjdsc.simulation.simulate import simulate  # noqa: E402
 from fjdsc.study.plan import plan_runs  # noqa: E402
 from fjdsc.study.runner import run_study  # noqa: E402
 from fjdsc.study.spec import load_study  # noqa: E402
@@ -47,7 +47,7 @@ def load() -> dict:
 
 def per_run(count: int) -> dict:
     """Median costs [s] of ``count`` warm runs in this process (after a first, cold one), and the cold run's."""
-    import fjdsc.engine.cvodes as cvodes
+    import fjdsc.simulation.compiled.cvodes as cvodes
 
     spent = {"peaks": 0.0, "torque": 0.0}
 

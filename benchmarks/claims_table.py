@@ -6,7 +6,7 @@
 
 The saved verdicts are ``benchmarks/results/claims.json``: the ``claims.json`` that ``fjdsc reproduce``
 writes (each claim's key, place in the paper, quote, criterion, what was measured and the verdict),
-with the date and the machine's load. ``tests/test_readme.py`` runs the check and holds the saved claims
+with the date and the machine's load. ``tests/docs/test_readme.py`` runs the check and holds the saved claims
 to the claims ``fjdsc reproduce`` judges now, so the README cannot state a verdict the code does not give.
 """
 
@@ -29,7 +29,7 @@ START, END = "<!-- claims-table:start (benchmarks/claims_table.py) -->", "<!-- c
 
 def run_reproduce() -> dict:
     """Run ``fjdsc reproduce`` into a temporary folder and keep its claims."""
-    from fjdsc.report.reproduce import reproduce
+    from fjdsc.paper.reproduce import reproduce
 
     data = {"date": time.strftime("%Y-%m-%d"), "cores": os.cpu_count(), "load_before": round(os.getloadavg()[0], 2)}
     with tempfile.TemporaryDirectory() as tmp:

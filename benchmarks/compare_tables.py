@@ -5,7 +5,7 @@
     python benchmarks/compare_tables.py --check  # exit 1 when README.md is not what the saved data give
 
 The saved data are ``benchmarks/results/compare_<config>.json``: ``compare.json`` of each run with the
-machine's load. ``tests/test_readme.py`` runs the check and reruns some rows, so the table cannot drift
+machine's load. ``tests/docs/test_readme.py`` runs the check and reruns some rows, so the table cannot drift
 from what ``fjdsc compare`` gives.
 """
 
@@ -36,7 +36,7 @@ def results_path(name: str) -> Path:
 
 def run(name: str) -> dict:
     """``fjdsc compare`` of config ``name`` (every controller), its compare.json with the machine and load."""
-    from fjdsc.compare import compare
+    from fjdsc.compare.run import compare
     from fjdsc.config import load_experiment
 
     with tempfile.TemporaryDirectory() as tmp:

@@ -6,7 +6,7 @@
 
 The saved figures are ``benchmarks/results/install_size.json``: the whole environment's size after
 ``pip install .`` and after ``pip install '.[test]'`` (the bytes of every file under the venv, as ``du -sb``
-counts them), and each installed distribution's own files, largest first. ``tests/test_readme.py`` runs the
+counts them), and each installed distribution's own files, largest first. ``tests/docs/test_readme.py`` runs the
 check, so the stated sizes cannot drift from the measurement.
 """
 

@@ -3,7 +3,7 @@
 Usage: ``python benchmarks/loop_effects.py [config ...] [--duration 4]``; prints one table per config
 (steady error: max |q − q_d| over the last second, per joint as % of the amplitude; peak:
 max |u| per joint over every sample). The typical values and their sources are in
-``fjdsc.real_loop.typical_effects``.
+``fjdsc.analysis.typical_effects``.
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ import numpy as np
 
 from fjdsc.config import load_experiment
 from fjdsc.errors import FjdscWarning
-from fjdsc.experiment import build, run
-from fjdsc.real_loop.typical_effects import typical_effects
+from fjdsc.experiment.build import build, run
+from fjdsc.analysis.typical_effects import typical_effects
 
 def measure(config: str, effect: dict, duration: float) -> dict:
     """One run's steady error [% of amplitude, per joint], peak torque [N.m] and wall time [s]."""

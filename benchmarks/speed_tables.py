@@ -3,7 +3,7 @@
     python benchmarks/speed_tables.py          # rewrite the block between the markers in README.md
     python benchmarks/speed_tables.py --check  # exit 1 when README.md is not what the data give
 
-``tests/test_readme.py`` runs the check, so the tables cannot drift from the
+``tests/docs/test_readme.py`` runs the check, so the tables cannot drift from the
 measurements they claim to show.
 """
 

@@ -5,7 +5,7 @@
     python benchmarks/study_tables.py --check  # exit 1 when README.md is not what the saved figures give
 
 The saved figures are ``benchmarks/results/studies.json``: per study what the README shows, the machine's
-load, and a few rows with their values for a rerun. ``tests/test_readme.py`` runs the check and reruns
+load, and a few rows with their values for a rerun. ``tests/docs/test_readme.py`` runs the check and reruns
 those rows alone, as ``fjdsc run`` would, so the README cannot drift from what ``fjdsc study`` gives.
 """
 

@@ -16,7 +16,7 @@ if __name__ == "__main__":
         compute_base_parameters,
         load_robot,
     )
-    from fjdsc.tuning import suggest_gains
+    from fjdsc.controllers.dsc.tuning.suggest import suggest_gains
 
     # The arm: any fixed-base URDF on disk (here the paper's two-link arm, found next to this file).
     urdf = Path(__file__).resolve().parent.parent / "urdf" / "two_link_fj.urdf"

@@ -1,12 +1,13 @@
 """fjdsc: adaptive dynamic surface control (DSC) of flexible-joint robot arms on any URDF.
 
-The data flow, left to right::
+The data flow, left to right, one package per stage::
 
     URDF + YAML -> model (rigid dynamics, regressor, base parameters)
-                -> plant (flexible joints: K, J, motor states)
-                -> controllers (adaptive DSC)
-                -> simulation (continuous co-simulation or sampled Controller.step)
-                -> experiment (config -> objects -> run) -> results (metrics, plots)
+                -> plant (flexible joints: K, J, motor states), reference, loop_effects
+                -> controllers (the adaptive DSC in controllers/dsc, rbf_nn, baselines)
+                -> simulation (continuous co-simulation or the sampled loop; compiled engines)
+                -> config, experiment (a file -> its objects -> a run) -> runs (metrics, files, plots)
+                -> compare, analysis, study, viewer; paper (the paper's section 4); cli
 
 The names below are imported on first use (PEP 562), so that ``import fjdsc``
 and the ``fjdsc`` command start without loading Pinocchio, SciPy or pydantic.
@@ -21,43 +22,43 @@ __version__ = "0.1.0"
 
 #: Where each public name lives.
 _EXPORTS: dict[str, str] = {
-    "build_gains": ".config",
-    "load_experiment": ".config",
-    "Controller": ".controllers.base",
-    "Measurement": ".controllers.base",
-    "ReferenceSample": ".controllers.base",
-    "StateBlock": ".controllers.base",
-    "AdaptiveDSC": ".controllers",
-    "DSCGains": ".controllers",
-    "ThetaHat": ".controllers",
-    "ConfigError": ".errors",
-    "FjdscError": ".errors",
-    "FjdscWarning": ".errors",
-    "GainError": ".errors",
-    "MeasurementError": ".errors",
-    "ReproduceError": ".errors",
-    "RobotModelError": ".errors",
-    "RunFolderError": ".errors",
-    "SimulationError": ".errors",
-    "ViewerError": ".errors",
-    "build": ".experiment",
-    "run": ".experiment",
-    "BaseParameters": ".model.base_parameters",
-    "compute_base_parameters": ".model.base_parameters",
-    "RigidModel": ".model.rigid",
-    "RobotSpec": ".model.rigid",
-    "load_robot": ".model.rigid",
-    "FlexibleJointPlant": ".plant",
-    "Reference": ".reference",
-    "SinusoidDisturbance": ".reference",
-    "SinusoidReference": ".reference",
-    "Result": ".result",
-    "Metrics": ".metrics",
-    "compute_metrics": ".metrics",
-    "Constant": ".schedule",
-    "Sinusoidal": ".schedule",
-    "SimulationOptions": ".simulation",
-    "simulate": ".simulation",
+    "build_gains": "fjdsc.experiment.sizing",
+    "load_experiment": "fjdsc.config",
+    "Controller": "fjdsc.controllers.base",
+    "Measurement": "fjdsc.controllers.base",
+    "ReferenceSample": "fjdsc.controllers.base",
+    "StateBlock": "fjdsc.controllers.base",
+    "AdaptiveDSC": "fjdsc.controllers",
+    "DSCGains": "fjdsc.controllers",
+    "ThetaHat": "fjdsc.controllers",
+    "ConfigError": "fjdsc.errors",
+    "FjdscError": "fjdsc.errors",
+    "FjdscWarning": "fjdsc.errors",
+    "GainError": "fjdsc.errors",
+    "MeasurementError": "fjdsc.errors",
+    "ReproduceError": "fjdsc.errors",
+    "RobotModelError": "fjdsc.errors",
+    "RunFolderError": "fjdsc.errors",
+    "SimulationError": "fjdsc.errors",
+    "ViewerError": "fjdsc.errors",
+    "build": "fjdsc.experiment.build",
+    "run": "fjdsc.experiment.build",
+    "BaseParameters": "fjdsc.model.base_parameters",
+    "compute_base_parameters": "fjdsc.model.base_parameters",
+    "RigidModel": "fjdsc.model.rigid",
+    "RobotSpec": "fjdsc.model.rigid",
+    "load_robot": "fjdsc.model.rigid",
+    "FlexibleJointPlant": "fjdsc.plant",
+    "Reference": "fjdsc.reference",
+    "SinusoidDisturbance": "fjdsc.reference",
+    "SinusoidReference": "fjdsc.reference",
+    "Result": "fjdsc.simulation.result",
+    "Metrics": "fjdsc.runs.metrics",
+    "compute_metrics": "fjdsc.runs.metrics",
+    "Constant": "fjdsc.controllers.dsc.schedule",
+    "Sinusoidal": "fjdsc.controllers.dsc.schedule",
+    "SimulationOptions": "fjdsc.simulation.simulate",
+    "simulate": "fjdsc.simulation.simulate",
 }
 
 __all__ = sorted(_EXPORTS)
@@ -65,7 +66,7 @@ __all__ = sorted(_EXPORTS)
 
 def __getattr__(name: str) -> Any:
     if name in _EXPORTS:
-        value = getattr(importlib.import_module(_EXPORTS[name], __name__), name)
+        value = getattr(importlib.import_module(_EXPORTS[name]), name)
         globals()[name] = value
         return value
     raise AttributeError(f"module 'fjdsc' has no attribute {name!r}")
@@ -76,16 +77,17 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
-    from .config import build_gains, load_experiment
-    from .controllers import AdaptiveDSC, DSCGains, ThetaHat
-    from .controllers.base import Controller, Measurement, ReferenceSample, StateBlock
-    from .errors import ConfigError, FjdscError, FjdscWarning, GainError, MeasurementError, ReproduceError, RobotModelError, RunFolderError, SimulationError, ViewerError
-    from .experiment import build, run
-    from .model.base_parameters import BaseParameters, compute_base_parameters
-    from .model.rigid import RigidModel, RobotSpec, load_robot
-    from .plant import FlexibleJointPlant
-    from .reference import Reference, SinusoidDisturbance, SinusoidReference
-    from .metrics import Metrics, compute_metrics
-    from .result import Result
-    from .schedule import Constant, Sinusoidal
-    from .simulation import SimulationOptions, simulate
+    from fjdsc.config import load_experiment
+    from fjdsc.experiment.sizing import build_gains
+    from fjdsc.controllers import AdaptiveDSC, DSCGains, ThetaHat
+    from fjdsc.controllers.base import Controller, Measurement, ReferenceSample, StateBlock
+    from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, GainError, MeasurementError, ReproduceError, RobotModelError, RunFolderError, SimulationError, ViewerError
+    from fjdsc.experiment.build import build, run
+    from fjdsc.model.base_parameters import BaseParameters, compute_base_parameters
+    from fjdsc.model.rigid import RigidModel, RobotSpec, load_robot
+    from fjdsc.plant import FlexibleJointPlant
+    from fjdsc.reference import Reference, SinusoidDisturbance, SinusoidReference
+    from fjdsc.runs.metrics import Metrics, compute_metrics
+    from fjdsc.simulation.result import Result
+    from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
+    from fjdsc.simulation.simulate import SimulationOptions, simulate

@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from .checks import per_joint
-from .model.rigid import RigidModel
+from fjdsc.validation.arguments import per_joint
+from fjdsc.model.rigid import RigidModel
 
 
 @dataclass
@@ -28,7 +28,7 @@ class FlexibleJointPlant:
         rigid: the link-side rigid model.
         stiffness: K, the joint stiffness per joint [N.m/rad].
         motor_inertia: J, the motor inertia per joint, reflected to the joint [kg.m^2].
-        friction: joint friction (``fjdsc.loop.Friction``), or None: the plant's only; no controller knows it.
+        friction: joint friction (``fjdsc.loop_effects.Friction``), or None: the plant's only; no controller knows it.
     """
 
     rigid: RigidModel
@@ -66,7 +66,7 @@ class FlexibleJointPlant:
         spring = self.stiffness * (q_m - q)
         tau = spring if tau_ext is None else spring + tau_ext
         motor = u - spring
-        if self.friction is not None:  # loop effect: friction (fjdsc.loop.friction)
+        if self.friction is not None:  # loop effect: friction (fjdsc.loop_effects.friction)
             tau = tau - self.friction.link_torque(dq)
             motor = motor - self.friction.motor_torque(dq_m)
         ddq = self.rigid.forward_dynamics(q, dq, tau)  # eq. (1)

@@ -31,7 +31,7 @@ reference:
 controller:
   type: adaptive_dsc
   gains:
-    suggest: {bandwidth: 20.0}   # [rad/s]; the rest at the defaults of fjdsc.tuning.suggest_gains
+    suggest: {bandwidth: 20.0}   # [rad/s]; the rest at the defaults of fjdsc.controllers.dsc.tuning.suggest.suggest_gains
   theta_hat0:
     fraction: 0.5           # every estimate (beta, K^-1, K, J) starts at 50 % of its true value
 

@@ -1,7 +1,7 @@
 """The closed loop linearised along a run: frozen-time eigenvalues, the lightly damped mode, who carries it.
 
 At each chosen sample t_k of a run the closed loop ẏ = f(t, y) (plant, eqs. 1-2,
-and the DSC with its filters and estimates, ``fjdsc.engine.graph``) is
+and the DSC with its filters and estimates, ``fjdsc.simulation.compiled.graph``) is
 linearised about the run's state y(t_k): A_k = ∂f/∂y (t_k, y(t_k)), exact by
 CasADi's algorithmic differentiation. Of A_k's eigenvalues λ those whose
 frequency |Im λ| / 2π lies in a band (default 30-300 Hz) are the lightly
@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 import scipy.linalg
 
-from ..engine.graph import loop_functions
+from fjdsc.simulation.compiled.graph import loop_functions
 
 #: Band of the lightly damped modes [Hz].
 BAND = (30.0, 300.0)

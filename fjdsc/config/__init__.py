@@ -10,22 +10,20 @@ example of every section.
 Modules: ``values`` (numbers, vectors, names), ``schema`` (the typed
 sections), ``yaml_file`` (safe reading), ``names`` (config names and file kinds), ``loading`` (layers and
 errors),
-``sizing`` (sizes against the loaded arm).
+and ``fjdsc.experiment.sizing`` sizes the sections against the loaded arm.
 """
 
-from .loading import (
+from fjdsc.config.loading import (
     SET_SOURCE, Experiment, command_overrides, load_experiment, merge_overrides, parse_assignment, parse_experiment,
     schema_error,
 )
-from .names import resolve_config_path
-from .schema import GAIN_NAMES, ExperimentConfig, SuggestOptions
-from .sizing import build_gains, gain_size, sized, vector_for_joints
+from fjdsc.config.names import resolve_config_path
+from fjdsc.config.schema import GAIN_NAMES, ExperimentConfig, SuggestOptions
 
-#: Options of ``controller.gains: {suggest: {...}}`` (arguments of ``fjdsc.tuning.suggest_gains``).
+#: Options of ``controller.gains: {suggest: {...}}`` (arguments of ``fjdsc.controllers.dsc.tuning.suggest.suggest_gains``).
 SUGGEST_OPTIONS = tuple(SuggestOptions.model_fields)
 
 __all__ = [
-    "GAIN_NAMES", "SET_SOURCE", "SUGGEST_OPTIONS", "Experiment", "ExperimentConfig", "build_gains", "gain_size",
-    "command_overrides", "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment", "resolve_config_path",
-    "schema_error", "sized", "vector_for_joints",
+    "GAIN_NAMES", "SET_SOURCE", "SUGGEST_OPTIONS", "Experiment", "ExperimentConfig", "command_overrides", "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment", "resolve_config_path",
+    "schema_error",
 ]

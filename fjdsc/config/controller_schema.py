@@ -12,9 +12,9 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, create_model, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..errors import quoted
-from .section import Section
-from .values import NonNegativeNumber, Number, PositiveNumber, PositiveVector, Vector
+from fjdsc.errors import quoted
+from fjdsc.schema_types.section import Section
+from fjdsc.schema_types.values import NonNegativeNumber, Number, PositiveNumber, PositiveVector, Vector
 
 GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2",
               "Gamma1", "Gamma2", "Gamma3", "Gamma4", "eta1", "eta2", "eta3", "eta4")
@@ -63,7 +63,7 @@ class ExplicitGains(Section):
 
 
 class SuggestOptions(Section):
-    """Options of ``fjdsc.tuning.suggest_gains`` (docs/gain_selection.md); what is left out takes its default."""
+    """Options of ``fjdsc.controllers.dsc.tuning.suggest.suggest_gains`` (docs/gain_selection.md); what is left out takes its default."""
 
     bandwidth: PositiveNumber | None = None
     ratio: PositiveNumber | None = None
@@ -231,7 +231,7 @@ class PDGravitySection(Section):
     """``controller`` of type ``pd_gravity``: motor-side PD with gravity compensation (Tomei 1991).
 
     Here Kp [N.m/rad] and Kd [N.m.s/rad] are motor-side torque gains; left out, they follow the
-    rule in ``fjdsc.controllers.pd_gravity``.
+    rule in ``fjdsc.controllers.baselines.pd_gravity``.
     """
 
     type: Literal["pd_gravity"]

@@ -16,14 +16,14 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from ..errors import ConfigError, FjdscError, FjdscWarning, GainError, quoted
-from ..model.rigid import RobotSpec
-from ..resources import arm_gravity
-from ..run_paths import check_run_name
-from ..simulation import SimulationOptions
-from .names import check_file_kind, resolve_config_path
-from .schema import DEFAULT_CONTROLLER_TYPE, GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
-from .yaml_file import parse_yaml, read_yaml
+from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, GainError, quoted
+from fjdsc.model.rigid import RobotSpec
+from fjdsc._resources import arm_gravity
+from fjdsc.files.paths import check_run_name
+from fjdsc.simulation.simulate import SimulationOptions
+from fjdsc.config.names import check_file_kind, resolve_config_path
+from fjdsc.config.schema import DEFAULT_CONTROLLER_TYPE, GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
+from fjdsc.files.yaml_file import parse_yaml, read_yaml
 
 #: Longest chain of ``extends``.
 MAX_EXTENDS = 8

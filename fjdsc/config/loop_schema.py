@@ -1,7 +1,7 @@
 """The loop-effect sections of an experiment file: ``actuator``, ``sensors``, ``delay``, ``friction``, ``mismatch``.
 
-Each is optional and off when left out (``fjdsc.loop`` says what each does).
-Sizes against the arm are checked by ``fjdsc.config.loop_effects`` once the arm
+Each is optional and off when left out (``fjdsc.loop_effects`` says what each does).
+Sizes against the arm are checked by ``fjdsc.experiment.loop_effects`` once the arm
 is loaded.
 """
 
@@ -13,11 +13,11 @@ from typing import Annotated, Any, Literal
 from pydantic import BeforeValidator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..errors import quoted
-from ..loop.delay import MAX_DELAY_SAMPLES
-from ..user_input import MAX_INDEX
-from .section import Section
-from .values import PositiveNumber, PositiveVector, Text, number, vector
+from fjdsc.errors import quoted
+from fjdsc.loop_effects.delay import MAX_DELAY_SAMPLES
+from fjdsc.validation.runtime import MAX_INDEX
+from fjdsc.schema_types.section import Section
+from fjdsc.schema_types.values import PositiveNumber, PositiveVector, Text, number, vector
 
 
 def _integer(value: Any, least: int, most: int) -> int:

@@ -14,15 +14,13 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, StrictBool, model_validator
 from pydantic_core import PydanticCustomError
 
-from .controller_schema import (  # noqa: F401 - re-exported: the schema's names in one place
+from fjdsc.config.controller_schema import (  # noqa: F401 - re-exported: the schema's names in one place
     CONTROLLER_SECTIONS, DEFAULT_CONTROLLER_TYPE, GAIN_NAMES, AnyController, CompareSection, ExplicitGains, Gain,
     Gains, ProjectionSection, SinSchedule, SuggestedGains, SuggestOptions, ThetaHat0,
 )
-from .loop_schema import ActuatorSection, DelaySection, FrictionSection, MismatchSection, SensorsSection
-from .section import Section
-from .values import (
-    Gravity, NameList, NonNegativeNumber, NumberList, PositiveNumber, PositiveOrInf, PositiveVector, RobotName, RunName, Text, Vector,
-)
+from fjdsc.config.loop_schema import ActuatorSection, DelaySection, FrictionSection, MismatchSection, SensorsSection
+from fjdsc.schema_types.section import Section
+from fjdsc.schema_types.values import Gravity, NameList, NonNegativeNumber, NumberList, PositiveNumber, PositiveOrInf, PositiveVector, RobotName, RunName, Text, Vector
 
 #: Most samples a run records (rows of timeseries.csv): 1e6 rows of ~100 columns is ~0.8 GB in memory.
 MAX_OUTPUT_SAMPLES = 1e6
@@ -89,7 +87,7 @@ class DisturbanceSection(Section):
 
 
 class SimulationSection(Section):
-    """``simulation``: the fields of ``fjdsc.simulation.SimulationOptions`` (a test holds the two equal)."""
+    """``simulation``: the fields of ``fjdsc.simulation.simulate.SimulationOptions`` (a test holds the two equal)."""
 
     duration: PositiveNumber = 5.0
     mode: Literal["continuous", "sampled"] = "continuous"
@@ -142,7 +140,7 @@ class ExperimentConfig(Section):
     disturbance: DisturbanceSection | None = None
     controller: AnyController
     simulation: SimulationSection = SimulationSection()
-    # loop effects (fjdsc.loop), each off when left out
+    # loop effects (fjdsc.loop_effects), each off when left out
     actuator: ActuatorSection | None = None
     sensors: SensorsSection | None = None
     delay: DelaySection | None = None

@@ -14,10 +14,10 @@ from __future__ import annotations
 from importlib import import_module
 from typing import TYPE_CHECKING
 
-from .base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
+from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 
-_LAZY = {"AdaptiveDSC": ".dsc", "DSCGains": ".dsc_gains", "ThetaHat": ".dsc_gains",
-         "CONTROLLER_TYPES": ".registry", "DEFAULT_TYPE": ".registry", "controller_class": ".registry"}
+_LAZY = {"AdaptiveDSC": "fjdsc.controllers.dsc.controller", "DSCGains": "fjdsc.controllers.dsc.gains", "ThetaHat": "fjdsc.controllers.dsc.gains",
+         "CONTROLLER_TYPES": "fjdsc.controllers.registry", "DEFAULT_TYPE": "fjdsc.controllers.registry", "controller_class": "fjdsc.controllers.registry"}
 
 __all__ = ["AdaptiveDSC", "CONTROLLER_TYPES", "Controller", "DEFAULT_TYPE", "DSCGains", "LawOutput", "Measurement",
            "ReferenceSample", "StateBlock", "ThetaHat", "controller_class"]
@@ -25,13 +25,13 @@ __all__ = ["AdaptiveDSC", "CONTROLLER_TYPES", "Controller", "DEFAULT_TYPE", "DSC
 
 def __getattr__(name: str):
     if name in _LAZY:
-        value = getattr(import_module(_LAZY[name], __name__), name)
+        value = getattr(import_module(_LAZY[name]), name)
         globals()[name] = value
         return value
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .dsc import AdaptiveDSC
-    from .dsc_gains import DSCGains, ThetaHat
-    from .registry import CONTROLLER_TYPES, DEFAULT_TYPE, controller_class
+    from fjdsc.controllers.dsc.controller import AdaptiveDSC
+    from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
+    from fjdsc.controllers.registry import CONTROLLER_TYPES, DEFAULT_TYPE, controller_class

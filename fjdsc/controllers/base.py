@@ -24,16 +24,16 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from ..errors import MeasurementError, quoted
-from ..reference import Reference
-from ..user_input import Refused, real_array, real_number
+from fjdsc.errors import MeasurementError, quoted
+from fjdsc.reference import Reference
+from fjdsc.validation.runtime import Refused, real_array, real_number
 
 #: While set, what the CasADi namespace of the laws does with a constant (``dsc_law.casadi_ops().const``):
-#: the compiled engines make each constant an input of the loop's graph (``fjdsc.engine.parameters``).
+#: the compiled engines make each constant an input of the loop's graph (``fjdsc.simulation.compiled.parameters``).
 CONSTANT_HOOK: ContextVar = ContextVar("fjdsc_constant_hook", default=None)
 
 if TYPE_CHECKING:
-    from ..plant import FlexibleJointPlant
+    from fjdsc.plant import FlexibleJointPlant
 
 _INF = math.inf
 
@@ -273,7 +273,7 @@ class Controller(ABC):
 
         The fast path takes float64 numpy arrays of length n (exact ``np.ndarray``, ``casting="no"``);
         anything else, or a non-finite stack, is checked again one input at a time, strictly
-        (``fjdsc.user_input``), to accept it as float64 or to name the faulty one.
+        (``fjdsc.validation.runtime``), to accept it as float64 or to name the faulty one.
         """
         if reference is None:
             if self.reference is None:

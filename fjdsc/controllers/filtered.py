@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import LawOutput
+from fjdsc.controllers.base import LawOutput
 
 
 class FilteredState:

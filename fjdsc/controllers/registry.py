@@ -9,17 +9,17 @@ from __future__ import annotations
 
 from importlib import import_module
 
-from ..errors import ConfigError, quoted
-from .base import Controller
+from fjdsc.errors import ConfigError, quoted
+from fjdsc.controllers.base import Controller
 
 #: type name -> (module under fjdsc.controllers, class), in the order they are listed
 CONTROLLER_TYPES: dict[str, tuple[str, str]] = {
-    "adaptive_dsc": ("dsc", "AdaptiveDSC"),
-    "dsc_known": ("dsc_known", "DSCKnown"),
-    "computed_torque_rigid": ("computed_torque_rigid", "ComputedTorqueRigid"),
-    "pd_gravity": ("pd_gravity", "PDGravity"),
-    "singular_perturbation": ("singular_perturbation", "SingularPerturbation"),
-    "rbf_nn_backstepping": ("rbf_nn", "RBFNNBackstepping"),
+    "adaptive_dsc": ("fjdsc.controllers.dsc.controller", "AdaptiveDSC"),
+    "dsc_known": ("fjdsc.controllers.dsc.known", "DSCKnown"),
+    "computed_torque_rigid": ("fjdsc.controllers.baselines.computed_torque_rigid", "ComputedTorqueRigid"),
+    "pd_gravity": ("fjdsc.controllers.baselines.pd_gravity", "PDGravity"),
+    "singular_perturbation": ("fjdsc.controllers.baselines.singular_perturbation", "SingularPerturbation"),
+    "rbf_nn_backstepping": ("fjdsc.controllers.rbf_nn.controller", "RBFNNBackstepping"),
 }
 #: the type of a config that names none
 DEFAULT_TYPE = "adaptive_dsc"
@@ -35,4 +35,4 @@ def controller_class(name: str) -> type[Controller]:
         raise ConfigError(f"unknown controller type {quoted(name)}; known types: {', '.join(CONTROLLER_TYPES)}",
                           key="controller.type")
     module, cls = CONTROLLER_TYPES[name]
-    return getattr(import_module(f".{module}", __package__), cls)
+    return getattr(import_module(module), cls)

@@ -18,8 +18,8 @@ import numpy as np
 import scipy.linalg
 from threadpoolctl import threadpool_limits
 
-from ..errors import RobotModelError
-from .rigid import RigidModel
+from fjdsc.errors import RobotModelError
+from fjdsc.model.rigid import RigidModel
 
 #: Entries of K_d smaller than this are numerical noise and are dropped.
 _COEFFICIENT_TOL = 1e-9

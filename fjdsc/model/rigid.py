@@ -20,9 +20,9 @@ from typing import Iterator
 import numpy as np
 import pinocchio as pin
 
-from ..errors import RobotModelError, ViewerError, quoted
-from .spec import RobotSpec
-from .urdf_check import CheckedURDF, check_urdf
+from fjdsc.errors import RobotModelError, ViewerError, quoted
+from fjdsc.model.spec import RobotSpec
+from fjdsc.model.urdf_check import CheckedURDF, check_urdf
 
 __all__ = ["BODY_PARAMETER_NAMES", "RigidModel", "RobotSpec", "load_robot"]
 

@@ -10,7 +10,7 @@ check), and the bodies' inertias, which enter as the 10 n standard parameters
 (Pinocchio's ``toDynamicParameters`` order). RNEA is linear in θ, so the
 regressor Y = ∂τ/∂θ is its exact Jacobian; the base regressor is Pinocchio-side
 ``BaseParameters``' column selection of it. Pinocchio stays the source of truth:
-``tests/test_symbolic.py`` compares every function with ``pin.rnea``,
+``tests/model/test_symbolic.py`` compares every function with ``pin.rnea``,
 ``computeJointTorqueRegressor`` and ``pin.aba``. (``pinocchio.casadi`` would give
 the same graph, but the PyPI ``pin`` wheel does not ship it.)
 
@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from ..errors import RobotModelError
+from fjdsc.errors import RobotModelError
 
 _AXES = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
 

@@ -22,8 +22,8 @@ from urllib.parse import urlparse
 
 from lxml import etree
 
-from ..errors import FjdscWarning, RobotModelError, quoted
-from .urdf_values import MOVABLE_TYPES, check_values
+from fjdsc.errors import FjdscWarning, RobotModelError, quoted
+from fjdsc.model.urdf_values import MOVABLE_TYPES, check_values
 
 #: URDF joint types an arm of this package may have.
 SUPPORTED_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import FjdscWarning, RobotModelError, quoted
+from fjdsc.errors import FjdscWarning, RobotModelError, quoted
 
 #: Relative tolerance [-] of the inertia check, of the link's scale max(|largest moment|, m L^2)
 #: (L the link's size): round-off of the exporter's own arithmetic, such as iCub's 1e-20 kg.m^2

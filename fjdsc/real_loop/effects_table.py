@@ -11,11 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import load_experiment
-from ..experiment import build, run
-from .typical_effects import (
-    ALL, ALL_MEASURED, ALL_TEXT, FRICTION_FRACTION, GEAR_RATIO, ONE_COUNT_17, PAPER_ARM_DRIVE, PAYLOADS, typical_effects,
-)
+from fjdsc.config import load_experiment
+from fjdsc.experiment.build import build, run
+from fjdsc.analysis.typical_effects import ALL, ALL_MEASURED, ALL_TEXT, FRICTION_FRACTION, GEAR_RATIO, ONE_COUNT_17, PAPER_ARM_DRIVE, PAYLOADS, typical_effects
 
 
 def effect_row(config: Path, effect: str, sections: dict) -> dict:
@@ -108,12 +106,12 @@ def effects_section(data: dict, table) -> str:
         [r["config"], r["effect"], steady_text(r), peak_text(r)] for r in rows])
     return f"""Each row is one compiled sampled run (the cvodes engine's generated C, the config's own rate and
 duration: 5 s for the paper arm, 4 s for UR5 and Panda) of a `configs/real_loop/*_{{1,4}}khz.yaml` config (gains
-suggested for its rate) with one effect of `fjdsc.real_loop.typical_effects` merged in, or all of them ("all":
+suggested for its rate) with one effect of `fjdsc.analysis.typical_effects` merged in, or all of them ("all":
 {ALL_TEXT}), or all of them but the encoders (the noise kept, velocities measured). A limited torque at its
 limit shows as the limit in the peak column. The sections of every row are in `docs/real_loop.json` (key `effects`); rerun one with
 `fjdsc run CONFIG` after adding them to a copy of the config.
 
-Values and their sources (orders of magnitude; `fjdsc/real_loop/typical_effects.py` and `docs/loop_effects.md`):
+Values and their sources (orders of magnitude; `fjdsc/analysis/typical_effects.py` and `docs/loop_effects.md`):
 
 - torque limit: the URDF's effort limits (UR5 150/28 N.m, Panda 87/12 N.m); for the paper arm, whose URDF states a
   placeholder 10000 N.m, the drive stated above ({'/'.join(f'{v:g}' for v in PAPER_ARM_DRIVE)} N.m);

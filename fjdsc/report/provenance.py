@@ -12,7 +12,7 @@ import sysconfig
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..metrics import Metrics
+from fjdsc.runs.metrics import Metrics
 
 #: The fjdsc package folder (``.../fjdsc``).
 PACKAGE_DIR = Path(__file__).resolve().parents[1]

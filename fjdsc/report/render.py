@@ -10,7 +10,7 @@ import base64
 import html
 import re
 
-from .document import BulletList, Document, Figure, Paragraph, Section, Table
+from fjdsc.report.document import BulletList, Document, Figure, Paragraph, Section, Table
 
 _CODE = re.compile(r"`([^`]+)`")
 _BOLD = re.compile(r"\*\*([^*]+)\*\*")

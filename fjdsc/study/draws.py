@@ -13,7 +13,7 @@ import numpy as np
 from pydantic import field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..config.schema import Section
+from fjdsc.config.schema import Section
 
 #: The distributions a draw may name, and the meaning of their two numbers.
 DISTRIBUTIONS = {

@@ -20,11 +20,11 @@ import stat
 from pathlib import Path
 from typing import Any
 
-from ..errors import RunFolderError
-from ..run_folder import write_file_atomic
-from ..run_paths import check_folder, shown
-from .plan import differences
-from .spec import StudySpec
+from fjdsc.errors import RunFolderError
+from fjdsc.files.folder import write_file_atomic
+from fjdsc.files.paths import check_folder, shown
+from fjdsc.study.plan import differences
+from fjdsc.study.spec import StudySpec
 
 #: The marker of a study folder.
 MARKER = ".fjdsc-study"
@@ -106,7 +106,7 @@ def check_contents(folder: Path) -> None:
         if (folder / name).is_dir():
             for p in sorted((folder / name).iterdir()):  # an image, or a run folder (which fjdsc replaces whole)
                 if name == "runs" and p.name.startswith(".") and p.is_dir() and not p.is_symlink():
-                    continue  # a run folder's temporary sibling (``fjdsc.run_folder``), cleaned when it is rewritten
+                    continue  # a run folder's temporary sibling (``fjdsc.files.folder``), cleaned when it is rewritten
                 _refuse_link_or_special(p, want_dir=name == "runs" and not p.name.endswith(".lock"))
 
 

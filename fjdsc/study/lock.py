@@ -27,8 +27,8 @@ import time
 import warnings
 from pathlib import Path
 
-from ..errors import FjdscWarning, RunFolderError
-from ..run_paths import shown
+from fjdsc.errors import FjdscWarning, RunFolderError
+from fjdsc.files.paths import shown
 
 #: Most bytes read from a lock file (a holder's JSON is under 200).
 MAX_LOCK_BYTES = 4096

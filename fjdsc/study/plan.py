@@ -18,9 +18,9 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, overload
 
-from ..config import load_experiment, merge_overrides, parse_assignment, parse_experiment
-from .draws import draw_values, run_seed
-from .spec import StudySpec
+from fjdsc.config import load_experiment, merge_overrides, parse_assignment, parse_experiment
+from fjdsc.study.draws import draw_values, run_seed
+from fjdsc.study.spec import StudySpec
 
 
 @dataclass(frozen=True)
@@ -193,7 +193,7 @@ def check_first_run(spec: StudySpec, runs: Sequence[PlannedRun]) -> None:
     Raises:
         ConfigError: the first run's config is not valid.
     """
-    from ..experiment import build
+    from fjdsc.experiment.build import build
 
     if not runs:
         return

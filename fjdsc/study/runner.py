@@ -29,13 +29,13 @@ from contextlib import ExitStack, contextmanager, suppress
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import ConfigError
-from .folder import MARKER, STUDY_FILES, check_contents, prepare_folder
-from .lock import StudyLock
-from .plan import Plan, check_first_run, origins_of, plan_runs
-from .spec import StudySpec
-from .table import RowLog, write_tables
-from .worker import Task, error_row, execute, ignore_interrupts
+from fjdsc.errors import ConfigError
+from fjdsc.study.folder import MARKER, STUDY_FILES, check_contents, prepare_folder
+from fjdsc.study.lock import StudyLock
+from fjdsc.study.plan import Plan, check_first_run, origins_of, plan_runs
+from fjdsc.study.spec import StudySpec
+from fjdsc.study.table import RowLog, write_tables
+from fjdsc.study.worker import Task, error_row, execute, ignore_interrupts
 
 #: Seconds between rewrites of table.parquet and table.csv while a study runs.
 TABLE_EVERY = 5.0
@@ -296,7 +296,7 @@ def run_study(spec: StudySpec, folder: Path, workers: int | None = None, schedul
         with StudyLock(folder), made_for_nothing(folder):
             outcome = _run_locked(spec, folder, plan, executor, name, resume, keep_runs)
             if summary:
-                from .summary import write_summary
+                from fjdsc.study.summary import write_summary
 
                 check_contents(folder)  # nothing planted among the figures while the runs ran
                 outcome.summary = write_summary(spec, outcome.rows, folder, outcome.wall_s, outcome.executor,

@@ -32,14 +32,14 @@ from typing import Annotated, Any
 from pydantic import AfterValidator, ValidationError, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..config import resolve_config_path, schema_error
-from ..config.names import check_file_kind
-from ..config.schema import Section
-from ..config.values import PositiveNumber, Text
-from ..config.yaml_file import read_yaml
-from ..errors import ConfigError, quoted
-from ..run_paths import check_run_name
-from .draws import Draw
+from fjdsc.config import resolve_config_path, schema_error
+from fjdsc.config.names import check_file_kind
+from fjdsc.config.schema import Section
+from fjdsc.schema_types.values import PositiveNumber, Text
+from fjdsc.files.yaml_file import read_yaml
+from fjdsc.errors import ConfigError, quoted
+from fjdsc.files.paths import check_run_name
+from fjdsc.study.draws import Draw
 
 #: Most runs one study may plan (a million-run table is a cluster's job, not one file's).
 MAX_RUNS = 1_000_000

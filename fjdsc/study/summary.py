@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from .spec import StudySpec
+from fjdsc.study.spec import StudySpec
 
 #: Headline figures: (label in study.md, per-joint metric column stem, or a scalar column).
 HEADLINES = (("max |e| [rad]", "max_abs_error"), ("steady max |e| [rad]", "steady_max_abs_error"),

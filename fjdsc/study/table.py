@@ -73,7 +73,7 @@ class RowLog:
         Raises:
             RunFolderError: the log is a symbolic link or not a regular file.
         """
-        from .folder import read_regular
+        from fjdsc.study.folder import read_regular
 
         data = read_regular(self.path)
         if data is None:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .table import flatten, metric_values
+from fjdsc.study.table import flatten, metric_values
 
 #: Longest message kept in a row.
 MAX_MESSAGE = 500
@@ -69,7 +69,7 @@ def base_row(task: Task) -> dict[str, Any]:
 
 def error_row(task: Task, error: BaseException, cost_s: float = float("nan")) -> dict[str, Any]:
     """The row of a run that raised: status ``error`` and the exception's one-line message."""
-    from ..errors import FjdscError
+    from fjdsc.errors import FjdscError
 
     text = " ".join(str(error).split()) or "(no message)"
     message = text if isinstance(error, FjdscError) else f"{type(error).__name__}: {text}"
@@ -78,8 +78,8 @@ def error_row(task: Task, error: BaseException, cost_s: float = float("nan")) ->
 
 def execute(task: Task) -> dict[str, Any]:
     """Run one planned run and return its table row (never raises for the run's own failure)."""
-    from ..config import parse_experiment
-    from ..experiment import build, run
+    from fjdsc.config import parse_experiment
+    from fjdsc.experiment.build import build, run
 
     start = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
@@ -104,7 +104,7 @@ def execute(task: Task) -> dict[str, Any]:
 
 def _keep(task: Task, setup, result, metrics) -> None:
     """The run's folder under ``keep_dir`` (``--keep-runs``), named after its index and id, without plots."""
-    from ..run_files import write_run
+    from fjdsc.runs.files import write_run
 
     write_run(Path(task.keep_dir) / f"{task.index:06d}-{task.run_id}", setup, result, metrics, plots=False)
 

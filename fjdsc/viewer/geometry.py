@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ViewerError
+from fjdsc.errors import ViewerError
 
 
 def rgb_int(rgb) -> int:

@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ..errors import RunFolderError, ViewerError
-from ..run_folder import record_files, write_file_atomic
-from .scene import ROOT, ArmScene, load_scene
+from fjdsc.errors import RunFolderError, ViewerError
+from fjdsc.files.folder import record_files, write_file_atomic
+from fjdsc.viewer.scene import ROOT, ArmScene, load_scene
 
 #: Seconds [s, wall time] the last frame is held before the animation starts again.
 HOLD_S = 0.5
@@ -167,7 +167,7 @@ def _css(rgb) -> str:
 
 def html_document(scene: ArmScene, commands: list[bytes], speed: float) -> str:
     """The page: meshcat's script inlined, then the commands, decoded and handled in order."""
-    from .scene import DESIRED_RGBA, LINK_NEEDLE_RGB, MOTOR_NEEDLE_RGB
+    from fjdsc.viewer.scene import DESIRED_RGBA, LINK_NEEDLE_RGB, MOTOR_NEEDLE_RGB
 
     lines = ",\n".join(f'    "{base64.b64encode(c).decode("ascii")}"' for c in commands)
     note = ""

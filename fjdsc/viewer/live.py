@@ -19,10 +19,10 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from ..errors import ViewerError
-from .html import HOLD_S, check_playback
-from .scene import ArmScene, load_scene, scene_path
-from .server import HOST
+from fjdsc.errors import ViewerError
+from fjdsc.viewer.html import HOLD_S, check_playback
+from fjdsc.viewer.scene import ArmScene, load_scene, scene_path
+from fjdsc.viewer.server import HOST
 
 #: Seconds to wait for the server process to report its URLs.
 START_TIMEOUT_S = 30.0

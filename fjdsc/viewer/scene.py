@@ -28,8 +28,8 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ViewerError
-from .geometry import box_corners, material, meshcat_geometry
+from fjdsc.errors import ViewerError
+from fjdsc.viewer.geometry import box_corners, material, meshcat_geometry
 
 #: The meshcat path under which the whole scene lives.
 ROOT = ("meshcat", "fjdsc")
@@ -72,7 +72,7 @@ class RunMotion:
 
 
 def read_motion(run: Any) -> RunMotion:
-    """Take q, q_d and q_m out of a run read by ``fjdsc.run_files.read_run``.
+    """Take q, q_d and q_m out of a run read by ``fjdsc.runs.files.read_run``.
 
     Rows from the first non-finite value on (a diverged run) are dropped.
 
@@ -325,9 +325,9 @@ def load_scene(run_dir: str | Path, *, deflection_scale: float = 1.0) -> ArmScen
         FjdscError: the folder is not a run, its robot cannot be loaded, or its joints differ from the robot's.
         ViewerError: the time series lacks q, q_d or q_m, or the visual geometry cannot be built.
     """
-    from ..config import parse_experiment
-    from ..model.rigid import load_robot
-    from ..run_files import read_run
+    from fjdsc.config import parse_experiment
+    from fjdsc.model.rigid import load_robot
+    from fjdsc.runs.files import read_run
 
     run = read_run(run_dir)
     experiment = parse_experiment(run.config, source=Path(run_dir) / "config.yaml")

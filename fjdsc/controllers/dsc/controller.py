@@ -1,0 +1,238 @@
+"""The adaptive dynamic surface controller of section 3, eqs. (9)-(38).
+
+Internal state x_c = (α1, α2, θ̂1, θ̂2, θ̂3, θ̂4): the two first-order DSC
+filters and the four parameter estimates. The law itself is ``dsc_law``
+(``dsc_law.py``), written once: ``law``, ``signals`` and ``step`` evaluate it
+with numpy and Pinocchio's regressor; ``symbolic_signals`` evaluates the same
+lines on CasADi SX with the regressor of the symbolic model, for the compiled
+engines (``fjdsc.simulation.compiled``).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import fields
+
+import numpy as np
+
+from fjdsc.errors import ConfigError, FjdscWarning
+from fjdsc.model.base_parameters import BaseParameters
+from fjdsc.model.rigid import RigidModel
+from fjdsc.reference import Reference
+from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
+from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
+from fjdsc.controllers.dsc.law import NUMPY, ArrayOps, DSCSignals, GainValues, Projection, casadi_ops, dsc_law, schedule_value
+from fjdsc.controllers.filtered import FilteredState, run_compiled
+
+__all__ = ["AdaptiveDSC", "DSCSignals"]
+
+
+def gain_values(gains: DSCGains, t, ops: ArrayOps = NUMPY) -> GainValues:
+    """The gains at time t [s] (numeric or symbolic) in the namespace ``ops``."""
+    return GainValues(*(
+        ops.const(getattr(gains, f.name)) if f.name.startswith("tau") else schedule_value(getattr(gains, f.name), t, ops)
+        for f in fields(gains)
+    ))
+
+
+class AdaptiveDSC(FilteredState, Controller):
+    """Adaptive DSC of a flexible-joint arm with unknown D, C, G, K and J.
+
+    Args:
+        rigid: the arm's rigid model, used only for the structure of the regressor Y.
+        base: its base-parameter set (θ1 is β over these columns).
+        gains: Λ1..Λ4, τ1, τ2, Γ1..Γ4, η1..η4.
+        theta_hat0: initial estimates θ̂1(0)..θ̂4(0).
+        reference: the desired trajectory used when ``step`` is given none.
+        projection: intervals (lower, upper) to project θ̂ onto (θ̂1..θ̂4 stacked, ±inf where unbounded), or None
+            for the laws of eq. (38) as printed. A θ̂(0) outside them starts clipped into them
+            (with an ``FjdscWarning``): the projection keeps θ̂ in an interval it starts in.
+    """
+
+    #: What the symbolic law never reads (the initial estimates; τ stacked for ``advance``, which the compiled
+    #: sampled loop keys by its factors): runs differing only there share a compiled loop (``fjdsc.simulation.compiled.parameters``).
+    graph_ignored = ("theta_hat0", "_tau")
+
+    def __init__(
+        self,
+        rigid: RigidModel,
+        base: BaseParameters,
+        gains: DSCGains,
+        theta_hat0: ThetaHat,
+        reference: Reference | None = None,
+        projection: Projection | None = None,
+    ) -> None:
+        self.rigid = rigid
+        self.base = base
+        self.n = n = rigid.n
+        self.p = p = base.count
+        self._check_gains(gains, n, p)
+        self.gains = gains
+        x0 = theta_hat0.stacked()
+        if x0.shape != (p + 3 * n,):
+            raise ConfigError(f"theta_hat0 must stack to {p + 3 * n} entries (p={p}, 3n={3 * n}), got {x0.shape[0]}")
+        self.projection = projection = None if projection is None else Projection(*map(np.asarray, projection))
+        self.theta_hat0 = theta_hat0 if projection is None else self._inside(projection, theta_hat0, n, p)
+        self.state_size = 2 * n + p + 3 * n
+        self._columns = np.asarray(base.columns)
+        self._tau = np.concatenate([gains.tau1, gains.tau2])
+        self._constant_gains = gain_values(gains, 0.0) if gains.is_constant else None
+        self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
+        super().__init__(reference)
+
+    @staticmethod
+    def _inside(projection: Projection, theta_hat0: ThetaHat, n: int, p: int) -> ThetaHat:
+        """θ̂(0) clipped into the projection's intervals, with a warning naming what was moved."""
+        x0 = theta_hat0.stacked()
+        if projection.lower.shape != x0.shape or projection.upper.shape != x0.shape:
+            raise ConfigError(f"projection bounds must have {x0.size} entries (θ̂1..θ̂4 stacked), "
+                              f"got {projection.lower.size} and {projection.upper.size}")
+        outside = np.flatnonzero(~projection.contains(x0))
+        if outside.size == 0:
+            return theta_hat0
+        starts = np.array([0, p, p + n, p + 2 * n])
+        where = {}
+        for i in outside:
+            block = int(np.searchsorted(starts, i, side="right"))  # 1..4
+            where.setdefault(f"theta{block}", []).append(str(int(i - starts[block - 1]) + 1))
+        named = "; ".join(f"{k} entries {', '.join(v)}" for k, v in where.items())
+        warnings.warn(f"theta_hat0 lies outside the projection intervals ({named}): it starts clipped into them",
+                      FjdscWarning, stacklevel=4)
+        th = projection.clip(x0)
+        return ThetaHat(th[:p], th[p : p + n], th[p + n : p + 2 * n], th[p + 2 * n :])
+
+    def _check_gains(self, gains: DSCGains, n: int, p: int) -> None:
+        """Sizes and signs of the gains (``DSCGains.check``)."""
+        gains.check(n, p)
+
+    # -- the law, numerically ------------------------------------------------------
+    def _regressor(self, q: np.ndarray, dq: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """Y(q, q̇, v, a) over the base parameters, from Pinocchio (``RigidModel.regressor``)."""
+        return self.rigid.regressor(q, dq, v, a).take(self._columns, axis=1)
+
+    def gains_at(self, t: float) -> GainValues:
+        """The gains at time t [s]."""
+        return self._constant_gains if self._constant_gains is not None else gain_values(self.gains, t)
+
+    def signals(self, t: float, x: np.ndarray, y: Measurement, ref: ReferenceSample) -> DSCSignals:
+        """Eqs. (9)-(38) at time t [s], with every intermediate (new arrays)."""
+        return dsc_law(NUMPY, self._regressor, self.gains_at(t), np.asarray(x, dtype=float), y, ref, self.n, self.p,
+                       self.projection)
+
+    def law(self, t: float, x: np.ndarray, y: Measurement, ref: ReferenceSample) -> LawOutput:
+        s = self.signals(t, x, y, ref)
+        return LawOutput(s.u, s.dx)
+
+    # -- the law for step: compiled C of the same law ----------------------------------
+    def compile_step(self) -> bool:
+        """Build the C form of the law that ``step`` uses (otherwise built at the first ``step``).
+
+        Returns:
+            True when ``step`` runs the compiled law; False when it falls back to numpy (no C compiler).
+        """
+        if self._compiled is None:
+            from fjdsc.controllers.dsc.compiled import compile_law, stacked_gains
+
+            self._compiled = compile_law(self) or False
+            if self._compiled:
+                s, (inputs,) = self.state_size, self._compiled.inputs
+                self._compiled_x = inputs[:s]
+                self._stack_buffer = inputs[s : s + 7 * self.n]
+                self._compiled_gains = inputs[s + 7 * self.n :]
+                self._stacked_gains = stacked_gains
+                if self._constant_gains is not None:
+                    self._compiled_gains[:] = stacked_gains(self._constant_gains)
+        return bool(self._compiled)
+
+    def _law_stacked(self, t: float, x: np.ndarray, s: np.ndarray) -> LawOutput:
+        """The law for ``step``'s checked inputs s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d): compiled when it can be."""
+        if self._compiled is None:
+            self.compile_step()
+        if not self._compiled:
+            return super()._law_stacked(t, x, s)
+        if self._constant_gains is None:
+            self._compiled_gains[:] = self._stacked_gains(gain_values(self.gains, t))
+        return run_compiled(self._compiled, self._compiled_x, self._stack_buffer, x, s, self.n)
+
+    # -- the law, symbolically -------------------------------------------------------
+    def symbolic_gains(self, t) -> GainValues:
+        """The gains at symbolic time t, as CasADi expressions."""
+        return gain_values(self.gains, t, casadi_ops())
+
+    def symbolic_signals(self, t, x, y, ref, symbolic_model) -> DSCSignals:
+        """The same law on CasADi SX: t, x, y, ref symbolic, Y from ``symbolic_model`` (a ``SymbolicRigidModel``)."""
+        columns = self._columns
+
+        def regressor(q, dq, v, a):  # Y as a linear map: Y @ β and Y.T @ r without forming Y
+            return symbolic_model.base_regressor_map(q, dq, v, a, columns)
+
+        return dsc_law(casadi_ops(), regressor, self.symbolic_gains(t), x, y, ref, self.n, self.p, self.projection)
+
+    # -- sampled use ------------------------------------------------------------------
+    def initial_state(self, t: float, y: Measurement, ref: ReferenceSample) -> np.ndarray:
+        """x_c(t0) with α1(0) = ᾱ1(0) (eq. 12) and α2(0) = ᾱ2(0) (eq. 21)."""
+        n = self.n
+        x = np.concatenate([np.zeros(2 * n), self.theta_hat0.stacked()])
+        x[:n] = self.signals(t, x, y, ref).alpha1_bar  # ᾱ1 does not depend on α1, α2
+        x[n : 2 * n] = self.signals(t, x, y, ref).alpha2_bar  # with α̇1 = 0 now
+        return x
+
+    def advance(self, x: np.ndarray, out: LawOutput, h: float) -> np.ndarray:
+        """``FilteredState.advance`` (filters exactly, estimates by one Euler step), then the projection's clip."""
+        return self.clipped(super().advance(x, out, h))
+
+    def clipped(self, x, ops: ArrayOps = NUMPY):
+        """x_c with the estimates clipped into the projection's intervals (x_c itself without projection).
+
+        The sampled advance's Euler step may cross a bound within one period; the clip keeps θ̂ in.
+        """
+        if self.projection is None:
+            return x
+        n = 2 * self.n
+        return ops.concat([x[:n], self.projection.clip(x[n:], ops)])
+
+    def symbolic_clipped(self, x):
+        """``clipped`` on CasADi SX/MX (the compiled sampled engine's advance)."""
+        return self.clipped(x, casadi_ops())
+
+    # -- views of the state ------------------------------------------------------
+    def state_blocks(self) -> tuple[StateBlock, ...]:
+        """x_c = (α1, α2, θ̂1, θ̂2, θ̂3, θ̂4): the filters of eqs. (12), (21) and the estimates of eq. (38)."""
+        n, p = self.n, self.p
+        return (
+            StateBlock("alpha1", n, "rad"),
+            StateBlock("alpha2", n, "rad/s"),
+            StateBlock("theta_hat1", p, "base parameters (kg, kg.m, kg.m^2)", estimate=True),
+            StateBlock("theta_hat2", n, "rad/(N.m)", estimate=True),
+            StateBlock("theta_hat3", n, "N.m/rad", estimate=True),
+            StateBlock("theta_hat4", n, "kg.m^2", estimate=True),
+        )
+
+    def estimates(self, x: np.ndarray) -> np.ndarray:
+        """θ̂1..θ̂4 stacked, from internal states x (shape (..., s)): x_c after α1, α2."""
+        return x[..., 2 * self.n :]
+
+    def initial_estimates(self) -> np.ndarray:
+        """θ̂1(0)..θ̂4(0) stacked."""
+        return self.theta_hat0.stacked()
+
+    # -- diagnostics: the Lyapunov function of eqs. (34)-(37) ---------------------------
+    diagnostic_names = ("V1", "V2", "V3")
+
+    def diagnostics(self, plant, reference, t: np.ndarray, y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """V1, V2, V3 of eqs. (35)-(37) at every sample, shape (N, 3) (``dsc_lyapunov``).
+
+        The true θ is (β of this controller's arm, diag(K⁻¹), diag(K), diag(J) of ``plant``).
+        """
+        from fjdsc.controllers.dsc.lyapunov import lyapunov_terms
+
+        theta_true = np.concatenate([self.base.nominal, *plant.nominal_theta()])
+        ref = np.array([np.concatenate(reference.sample(ti)) for ti in t]).reshape(len(t), 3 * self.n)
+        return lyapunov_terms(self, plant, theta_true, np.asarray(t, dtype=float), y, x, ref)
+
+    def theta_hat(self, x: np.ndarray | None = None) -> ThetaHat:
+        """θ̂1..θ̂4 in state x (default: the state of the last ``step``)."""
+        x = self._x if x is None else x
+        n, p = self.n, self.p
+        th = x[2 * n :]
+        return ThetaHat(th[:p].copy(), th[p : p + n].copy(), th[p + n : p + 2 * n].copy(), th[p + 2 * n :].copy())

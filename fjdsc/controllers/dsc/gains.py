@@ -1,0 +1,103 @@
+"""Gains of the adaptive DSC (section 3) and the initial estimates θ̂(0)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from fjdsc.errors import GainError, quoted
+from fjdsc.controllers.dsc.schedule import Schedule, Sinusoidal
+
+
+@dataclass(frozen=True)
+class DSCGains:
+    """Gains of eqs. (10)-(38); each Λ, Γ, η is a ``Constant`` or a time ``Sinusoidal``.
+
+    Attributes:
+        Lambda1: Λ1 of v1 = q̇_d − Λ1 q̃, per joint [1/s].
+        Lambda2: Λ2 of u_r = Y θ̂1 − Λ2 r1, per joint [N.m.s/rad].
+        Lambda3: Λ3 of ᾱ2 = α̇1 − Λ3 z1, per joint [1/s].
+        Lambda4: Λ4 of u = … − Λ4 z2, per joint [N.m.s/rad].
+        tau1: τ1, time constant of the first filter, eq. (12), per joint [s].
+        tau2: τ2, time constant of the second filter, eq. (21), per joint [s].
+        Gamma1: Γ1, adaptation gain of θ̂1, one entry per base parameter.
+        Gamma2: Γ2 of θ̂2 = K̂⁻¹, per joint.
+        Gamma3: Γ3 of θ̂3 = K̂, per joint.
+        Gamma4: Γ4 of θ̂4 = Ĵ, per joint.
+        eta1: η1, leakage (σ-modification) of θ̂1, a scalar schedule.
+        eta2: η2, scalar.
+        eta3: η3, scalar.
+        eta4: η4, scalar.
+    """
+
+    Lambda1: Schedule
+    Lambda2: Schedule
+    Lambda3: Schedule
+    Lambda4: Schedule
+    tau1: np.ndarray
+    tau2: np.ndarray
+    Gamma1: Schedule
+    Gamma2: Schedule
+    Gamma3: Schedule
+    Gamma4: Schedule
+    eta1: Schedule
+    eta2: Schedule
+    eta3: Schedule
+    eta4: Schedule
+
+    @property
+    def is_constant(self) -> bool:
+        """True when no gain depends on time (the law can skip evaluating schedules)."""
+        return all(getattr(self, f.name).is_constant for f in fields(self) if not f.name.startswith("tau"))
+
+    def at(self, t: float) -> dict[str, np.ndarray]:
+        """Every gain's value at time t [s]."""
+        return {
+            f.name: (getattr(self, f.name) if f.name.startswith("tau") else getattr(self, f.name)(t))
+            for f in fields(self)
+        }
+
+    def check(self, n: int, p: int) -> None:
+        """Check sizes (n joints, p base parameters) and that gains (a schedule's amplitude) are positive.
+
+        Raises:
+            GainError: naming the gain, its expected size and what it got.
+        """
+        for f in fields(self):
+            value = getattr(self, f.name)
+            size = 1 if f.name.startswith("eta") else (p if f.name == "Gamma1" else n)
+            arr = np.asarray(value if f.name.startswith("tau") else value(0.0) if value.is_constant else value.amplitude)
+            if arr.size != size and not (f.name.startswith("eta") and arr.size == 1):
+                raise GainError(f"gain {f.name} must have {size} entries, got {arr.size}", gain=f.name,
+                                expected=f"{size} entries", got=str(arr.size))
+            if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+                what = "amplitude" if isinstance(value, Sinusoidal) else "value"
+                raise GainError(f"gain {f.name} must have a positive {what}, got {quoted(arr.tolist())}", gain=f.name,
+                                expected=f"a positive {what}", got=quoted(arr.tolist()))
+
+
+@dataclass(frozen=True)
+class ThetaHat:
+    """Estimates θ̂1..θ̂4: base inertial parameters, K̂⁻¹, K̂, Ĵ (the diagonals).
+
+    Attributes:
+        theta1: base inertial parameters β̂ (length p, the units of each base parameter).
+        theta2: diag(K̂⁻¹) per joint [rad/(N.m)].
+        theta3: diag(K̂) per joint [N.m/rad].
+        theta4: diag(Ĵ) per joint [kg.m^2].
+    """
+
+    theta1: np.ndarray
+    theta2: np.ndarray
+    theta3: np.ndarray
+    theta4: np.ndarray
+
+    def stacked(self) -> np.ndarray:
+        """(θ̂1, θ̂2, θ̂3, θ̂4) as one vector."""
+        return np.concatenate([self.theta1, self.theta2, self.theta3, self.theta4])
+
+    @classmethod
+    def fraction_of(cls, nominal: "ThetaHat", fraction: float) -> "ThetaHat":
+        """Every estimate at ``fraction`` of its nominal value (the paper's 0 / 50 / 80 %)."""
+        return cls(*(fraction * np.asarray(v, dtype=float) for v in (nominal.theta1, nominal.theta2, nominal.theta3, nominal.theta4)))

@@ -1,0 +1,285 @@
+"""From a checked ``Experiment`` to objects (arm, plant, controller, reference) and a run."""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from fjdsc.simulation import interrupts
+from fjdsc.config import Experiment
+from fjdsc.experiment.sizing import build_gains, vector_for_joints
+from fjdsc.experiment.loop_effects import loop_parts
+from fjdsc.experiment.sizing import build_projection
+from fjdsc.config.schema import InitialStateSection, SuggestedGains
+from fjdsc.controllers import AdaptiveDSC, Controller, ThetaHat, controller_class
+from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
+from fjdsc.loop_effects import LoopEffects
+from fjdsc.runs.loop_metrics import loop_metrics
+from fjdsc.runs.metrics import LoopMetrics, Metrics, compute_metrics
+from fjdsc.model.base_parameters import BaseParameters, compute_base_parameters
+from fjdsc.model.rigid import RigidModel, load_robot
+from fjdsc.plant import FlexibleJointPlant
+from fjdsc.reference import SinusoidDisturbance, SinusoidReference
+from fjdsc.simulation.result import Result
+from fjdsc.simulation.simulate import Progress, simulate
+from fjdsc.controllers.dsc.tuning.defaults import DEFAULT_BANDWIDTH  # of ``gains: {suggest: {}}``, as ``fjdsc gains``
+
+
+@dataclass
+class Setup:
+    """Everything an experiment builds.
+
+    Attributes:
+        experiment: the checked config.
+        rigid: the rigid arm.
+        base: its base parameters (β = the true θ1).
+        plant: the flexible-joint arm with the true K, J.
+        controller: the controller (``Controller``; today the adaptive DSC).
+        reference: the desired trajectory.
+        disturbance: the link-side torque, or None.
+        x0: initial plant state (q, q̇, q_m, q̇_m).
+        nominal: the nominal θ1..θ4 (β, K⁻¹, K, J): the true ones unless ``mismatch`` makes the plant differ.
+        gains_section: the ``controller.gains`` values used (the suggested ones when asked for).
+        nominal_plant: the plant the controller was sized from (``plant`` itself without ``mismatch``).
+        effects: the loop effects between law and plant (``fjdsc.loop_effects``), all off by default.
+    """
+
+    experiment: Experiment
+    rigid: RigidModel
+    base: BaseParameters
+    plant: FlexibleJointPlant
+    controller: Controller
+    reference: SinusoidReference
+    disturbance: SinusoidDisturbance | None
+    x0: np.ndarray
+    nominal: ThetaHat
+    gains_section: dict
+    nominal_plant: FlexibleJointPlant | None = None
+    effects: LoopEffects | None = None
+
+
+
+
+def build(exp: Experiment) -> Setup:
+    """Load the arm and build plant, reference and controller, checking every size against it once.
+
+    What a user should know but that does not stop the run (a reference outside the URDF's
+    joint limits, the gain procedure's notes) is issued as ``FjdscWarning``.
+
+    Raises:
+        ConfigError: a vector whose length does not match the arm, naming the key.
+        RobotModelError: the arm cannot be loaded (a locked joint that does not exist is a
+            ConfigError naming ``robot.locked_joints``).
+    """
+    cfg = exp.config
+    src = exp.source_of
+    rigid = _load_arm(exp)
+    n = rigid.n
+    base = compute_base_parameters(rigid)
+    K = vector_for_joints(cfg.joints.stiffness, n, src("joints.stiffness"), "joints.stiffness")
+    J = vector_for_joints(cfg.joints.motor_inertia, n, src("joints.motor_inertia"), "joints.motor_inertia")
+    plant = FlexibleJointPlant(rigid, K, J)
+
+    r = cfg.reference
+    reference = SinusoidReference(**{
+        k: vector_for_joints(getattr(r, k), n, src(f"reference.{k}"), f"reference.{k}")
+        for k in ("amplitude", "frequency", "phase", "offset")
+    })
+    _warn_outside_limits(rigid, reference, exp)
+    if r.start_ramp > 0.0:  # the smooth start begins where the arm stands: the given q, else the sinusoid's q_d(0)
+        start = initial_state(cfg.initial_state, plant, reference, src)[:n]
+        reference = replace(reference, start_ramp=r.start_ramp, start=start)
+    disturbance = None
+    if (d := cfg.disturbance) is not None:
+        disturbance = SinusoidDisturbance(**{
+            k: vector_for_joints(getattr(d, k), n, src(f"disturbance.{k}"), f"disturbance.{k}")
+            for k in ("amplitude", "frequency", "phase")
+        })
+
+    true_plant, effects = loop_parts(exp, plant)  # loop effects: the true plant (mismatch, friction), the loop's
+    x0 = initial_state(cfg.initial_state, true_plant, reference, src)
+    _warn_initial_outside_limits(rigid, true_plant.split(x0)[0], exp)
+
+    nominal = ThetaHat(base.nominal, *plant.nominal_theta())
+    section = cfg.controller
+    if section.type in ("adaptive_dsc", "dsc_known"):
+        controller, gains_section = _dsc(exp, section, rigid, base, plant, reference, nominal)
+    elif section.type == "rbf_nn_backstepping":
+        controller, gains_section = _rbf(exp, section, rigid, base, plant, reference)
+    else:  # a baseline: its gains from its rule, overridden by the section's keys
+        try:
+            controller = controller_class(section.type).for_arm(rigid, plant, reference, **section.gains.given())
+        except FjdscError as e:
+            key = getattr(e, "key", None) or "controller.gains"
+            raise ConfigError(getattr(e, "message", str(e)), source=src(key), key=key) from e
+        gains_section = controller.gains_used()
+    return Setup(exp, rigid, base, true_plant, controller, reference, disturbance, x0, nominal, gains_section,
+                 nominal_plant=plant, effects=effects)
+
+
+def _dsc(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plant: FlexibleJointPlant,
+         reference: SinusoidReference, nominal: ThetaHat) -> tuple[Controller, dict]:
+    """The adaptive DSC (or ``dsc_known``: the truth held) and the gains section it used."""
+    src, n = exp.source_of, rigid.n
+    gains_cfg = section.gains
+    if isinstance(gains_cfg, SuggestedGains):
+        gains_section = _suggested(exp, gains_cfg, rigid, base, plant, reference)
+        gains = build_gains(gains_section, n, base.count, src("controller.gains"))
+    else:
+        gains_section = exp.raw["controller"]["gains"]
+        gains = build_gains(gains_cfg, n, base.count, src("controller.gains"), source_of=src)
+    try:
+        if section.type == "dsc_known":
+            return controller_class("dsc_known")(rigid, base, gains, nominal, reference), gains_section
+        est = section.theta_hat0
+        if est.fraction is not None:
+            theta_hat0 = ThetaHat.fraction_of(nominal, est.fraction)
+        else:
+            key = "controller.theta_hat0"
+            theta_hat0 = ThetaHat(
+                _exact(est.theta1, base.count, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
+                *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
+            )
+        projection = build_projection(section.projection, nominal, n, base.count, src)
+        return AdaptiveDSC(rigid, base, gains, theta_hat0, reference, projection), gains_section
+    except ConfigError:
+        raise
+    except FjdscError as e:
+        raise ConfigError(str(e), source=src("controller.gains"), key="controller.gains") from e
+
+
+def _suggested(exp: Experiment, gains_cfg: SuggestedGains, rigid: RigidModel, base: BaseParameters,
+               plant: FlexibleJointPlant, reference: SinusoidReference) -> dict:
+    """The DSC gains of ``fjdsc gains`` for this arm and mode (its notes issued as warnings)."""
+    from fjdsc.controllers.dsc.tuning.suggest import suggest_gains
+
+    options = gains_cfg.options()
+    bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
+    sampled = exp.options.mode == "sampled"
+    suggestion = suggest_gains(rigid, plant.stiffness, plant.motor_inertia, reference, bandwidth, base=base,
+                               sample_rate=exp.options.sample_rate if sampled else None, **options)
+    for note in suggestion.notes:
+        warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=4)
+    return suggestion.gains
+
+
+def _rbf(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plant: FlexibleJointPlant,
+         reference: SinusoidReference) -> tuple[Controller, dict]:
+    """The RBF-NN baseline: the DSC's Λ, τ, Γ2, η2 (given or suggested), its networks from the section."""
+    gains_cfg = section.gains
+    if isinstance(gains_cfg, SuggestedGains):  # the DSC's suggestion; η2 by the baseline's own rule
+        gains = {**_suggested(exp, gains_cfg, rigid, base, plant, reference), "eta2": None}
+    else:
+        gains = gains_cfg.model_dump()
+    network = section.network.model_dump(exclude_none=True)
+    try:
+        controller = controller_class("rbf_nn_backstepping").for_arm(rigid, plant, reference, gains, network,
+                                                                     section.theta_hat0.fraction)
+    except FjdscError as e:
+        key = getattr(e, "key", None) or "controller.gains"
+        raise ConfigError(str(e), source=exp.source_of(key), key=key) from e
+    return controller, controller.gains_used()
+
+
+def _load_arm(exp: Experiment) -> RigidModel:
+    """The experiment's arm; a URDF error about a config key (``locked_joints``) names the key."""
+    try:
+        return load_robot(exp.robot)
+    except RobotModelError as e:
+        key = getattr(e, "key", None)
+        if key:
+            raise ConfigError(str(e), source=exp.source_of(f"robot.{key}"), key=f"robot.{key}") from e
+        raise
+
+
+def _warn_outside_limits(rigid: RigidModel, reference: SinusoidReference, exp: Experiment) -> None:
+    """Warn when q_d leaves a joint's URDF range (the arm would hit its stop)."""
+    lower, upper = rigid.position_limits()
+    span = np.abs(reference.amplitude)
+    low, high = reference.offset - span, reference.offset + span
+    bounded = (upper > lower) & (upper - lower < 1e3)  # a joint stated without limits has none here
+    for j in np.flatnonzero(bounded & ((low < lower - 1e-9) | (high > upper + 1e-9))):
+        warnings.warn(
+            f"{exp.name}: reference: joint '{rigid.joint_names[j]}' moves over "
+            f"[{low[j]:.4g}, {high[j]:.4g}], outside its URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]",
+            FjdscWarning, stacklevel=3)
+
+
+def _warn_initial_outside_limits(rigid: RigidModel, q0: np.ndarray, exp: Experiment) -> None:
+    """Warn when the initial link position is outside a joint's URDF range."""
+    lower, upper = rigid.position_limits()
+    bounded = (upper > lower) & (upper - lower < 1e3)
+    for j in np.flatnonzero(bounded & ((q0 < lower - 1e-9) | (q0 > upper + 1e-9))):
+        warnings.warn(f"{exp.name}: initial_state: joint '{rigid.joint_names[j]}' starts at {q0[j]:.4g}, outside its "
+                      f"URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]", FjdscWarning, stacklevel=3)
+
+
+def initial_state(init: InitialStateSection | dict | None, plant: FlexibleJointPlant, reference: SinusoidReference,
+                  source: str | Callable[[str], str] | None = None) -> np.ndarray:
+    """x0 = (q, q̇, q_m, q̇_m) from the ``initial_state`` section; what it leaves out starts on the reference.
+
+    Defaults: q = q_d(0), q̇ = q̇_d(0), q_m = q + K⁻¹G(q) (the springs hold the arm
+    still against gravity), q̇_m = q̇. ``source`` is the file named in errors (or
+    ``key -> file``, as ``Experiment.source_of``).
+    """
+    n = plant.n
+    source_of = source if callable(source) else (lambda key: source)
+    if isinstance(init, dict):
+        init = InitialStateSection.model_validate(init)
+
+    def given(name: str) -> np.ndarray | None:
+        value = getattr(init, name) if init is not None else None
+        key = f"initial_state.{name}"
+        return None if value is None else vector_for_joints(value, n, source_of(key), key)
+
+    q_d0, dq_d0, _ = reference.sample(0.0)
+    q = given("q")
+    q = q_d0 if q is None else q
+    dq = given("dq")
+    dq = dq_d0 if dq is None else dq
+    q_m = given("q_m")
+    q_m = q + plant.rigid.gravity(q) / plant.stiffness if q_m is None else q_m
+    dq_m = given("dq_m")
+    dq_m = dq if dq_m is None else dq_m
+    return np.concatenate([q, dq, q_m, dq_m])
+
+
+def _exact(value, size: int, src: str, key: str, what: str) -> np.ndarray:
+    arr = np.atleast_1d(np.asarray(value, dtype=float))
+    if arr.shape != (size,):
+        raise ConfigError(f"expected {size} entries (one per {what}), got {arr.size}", source=src, key=key)
+    return arr
+
+
+@interrupts.kept()  # an interrupt inside CasADi (the run, its diagnostics) stays an interrupt
+def run(setup: Setup, progress: Progress | None = None, diagnostics: bool = True) -> tuple[Result, Metrics]:
+    """Simulate the experiment and compute its metrics (and the Lyapunov function V(t)).
+
+    Args:
+        setup: what ``build`` made.
+        progress: called with the fraction of the run done.
+        diagnostics: also compute the controller's diagnostics (V(t) of the DSC); a study,
+            which keeps metrics only, leaves them out (they cost more than the run's integration).
+
+    Returns:
+        The run and its metrics (``diverged`` set when it stopped early).
+    """
+    result = simulate(
+        setup.plant, setup.controller, setup.reference, setup.x0,
+        setup.experiment.options, setup.disturbance, progress, setup.effects,
+    )
+    y = np.hstack([result.q, result.dq, result.q_m, result.dq_m])
+    if diagnostics:
+        result.diagnostics = setup.controller.diagnostics(setup.plant, setup.reference, result.t, y,
+                                                          result.controller_state)
+    metrics = compute_metrics(
+        result, setup.reference.amplitude_per_joint(), experiment=setup.experiment.name,
+        base_parameter_count=setup.base.count, nominal_theta=setup.nominal.stacked(),
+        initial_theta_hat=setup.controller.initial_estimates(),
+        effort_limit=setup.rigid.effort_limits(),  # NaN where the URDF states none
+    )
+    metrics.loop = LoopMetrics.from_values(loop_metrics(setup, result))  # none when every effect is off
+    return result, metrics

@@ -1,0 +1,1 @@
+"""The paper's section 4 reproduced: its runs, figures and claims, and the report of ``fjdsc reproduce``."""

@@ -1,0 +1,185 @@
+"""One finished run of a paper experiment, and the window measurements the claims use.
+
+All errors are e = q − q_d [rad]; relative errors are divided by the reference
+amplitude A_j of each joint [rad] (1 rad in the paper's experiments).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fjdsc.controllers.base import Measurement, ReferenceSample
+from fjdsc.experiment.build import Setup
+from fjdsc.runs.metrics import Metrics
+from fjdsc.simulation.result import Result
+
+
+@dataclass
+class RunRecord:
+    """A paper experiment after its run.
+
+    Attributes:
+        name: the experiment name (``baseline``, ``initial_50``, ...).
+        config_path: the YAML file it came from.
+        setup: what ``experiment.build`` made of it.
+        result: the run.
+        metrics: ``experiment.run``'s metrics.
+        run_dir: the folder ``write_run`` wrote, or None.
+        cpu_time_s: CPU time of this process during ``experiment.run`` [s] (integration plus V(t)), or None.
+    """
+
+    name: str
+    config_path: Path
+    setup: Setup
+    result: Result
+    metrics: Metrics
+    run_dir: Path | None = None
+    cpu_time_s: float | None = None
+
+    @property
+    def computing_time_s(self) -> float:
+        """CPU time of the run when measured, else the integrator's wall time [s]."""
+        return self.cpu_time_s if self.cpu_time_s is not None else self.metrics.wall_time_s
+
+    @property
+    def amplitude(self) -> np.ndarray:
+        """Reference amplitude per joint [rad]."""
+        return np.asarray(self.metrics.reference_amplitude, dtype=float)
+
+    @property
+    def duration(self) -> float:
+        """Simulated time reached [s]."""
+        return self.result.sim_time_s
+
+    @property
+    def label(self) -> str:
+        """A short description of what the run changes from the baseline."""
+        exp = self.setup.experiment
+        parts = []
+        if exp.theta_hat0.fraction is not None:
+            parts.append(f"θ̂(0) = {100 * exp.theta_hat0.fraction:g} % of nominal")
+        else:
+            parts.append("θ̂(0) given explicitly")
+        if not self.setup.controller.gains.is_constant:
+            parts.append("Γ, η modulated by sin(t)")
+        if self.setup.disturbance is not None:
+            d = self.setup.disturbance
+            terms = ", ".join(f"{a:g} sin(2π·{f:g}t)" for a, f in zip(d.amplitude, d.frequency))
+            parts.append(f"disturbance [{terms}] N·m")
+        return "; ".join(parts)
+
+
+def window_max_abs(result: Result, values: np.ndarray, t0: float, t1: float) -> np.ndarray:
+    """max |values| per column over samples with t0 ≤ t ≤ t1 (NaN where the window is empty).
+
+    Args:
+        result: the run whose time grid ``values`` is on.
+        values: shape (N, n), on ``result.t``.
+        t0: window start [s].
+        t1: window end [s].
+    """
+    mask = (result.t >= t0 - 1e-12) & (result.t <= t1 + 1e-12)
+    if not np.any(mask):
+        return np.full(values.shape[1], np.nan)
+    return np.max(np.abs(values[mask]), axis=0)
+
+
+def settle_time(result: Result, level: np.ndarray) -> np.ndarray:
+    """Per joint, the last sample time [s] at which |e_j| > level_j (0 if it never is).
+
+    After this time the error stays within the level until the end of the run.
+
+    Args:
+        result: the run.
+        level: per-joint bound [rad].
+    """
+    above = np.abs(result.error) > np.asarray(level, dtype=float)
+    out = np.zeros(result.n)
+    for j in range(result.n):
+        idx = np.flatnonzero(above[:, j])
+        out[j] = result.t[idx[-1]] if idx.size else 0.0
+    return out
+
+
+def error_difference(a: Result, b: Result) -> np.ndarray:
+    """e_a(t) − e_b(t) on a's grid, b interpolated linearly where the grids differ [rad]."""
+    if a.t.shape == b.t.shape and np.allclose(a.t, b.t):
+        return a.error - b.error
+    eb = np.column_stack([np.interp(a.t, b.t, b.error[:, j]) for j in range(b.n)])
+    return a.error - eb
+
+
+def rms(values: np.ndarray) -> np.ndarray:
+    """Root mean square per column."""
+    return np.sqrt(np.mean(np.asarray(values) ** 2, axis=0))
+
+
+def peak_time(result: Result, values: np.ndarray) -> np.ndarray:
+    """Per column, the sample time [s] of max |values|."""
+    return result.t[np.argmax(np.abs(values), axis=0)]
+
+
+def signals_finite(result: Result) -> bool:
+    """True when every recorded signal of the run is finite (V3 may be NaN by definition)."""
+    arrays = (result.q, result.dq, result.q_m, result.dq_m, result.u, result.spring_torque, result.theta_hat)
+    finite = all(bool(np.all(np.isfinite(a))) for a in arrays)
+    if result.lyapunov is not None:
+        finite = finite and bool(np.all(np.isfinite(result.lyapunov[:, :2])))
+    return finite
+
+
+class _CountingModel:
+    """Stands in for a RigidModel and counts the calls of each of its methods, by name."""
+
+    def __init__(self, model) -> None:
+        self._model = model
+        self.calls: dict[str, int] = {}
+
+    def __getattr__(self, name: str):
+        attr = getattr(self._model, name)
+        if not callable(attr):
+            return attr
+
+        def counted(*args, **kwargs):
+            self.calls[name] = self.calls.get(name, 0) + 1
+            return attr(*args, **kwargs)
+
+        return counted
+
+
+#: RigidModel methods that evaluate D, C, G or the dynamics directly (not through the regressor).
+DYNAMICS_METHODS = ("inertia", "coriolis", "gravity", "forward_dynamics", "inverse_dynamics")
+
+
+def count_law_calls(setup: Setup, result: Result, index: int = -1) -> tuple[int, int]:
+    """Calls into the rigid model made by one evaluation of the control law.
+
+    The controller's model is swapped for a counting stand-in for one call of
+    ``law`` at sample ``index`` of the run, then restored. Every method whose
+    name starts with ``regressor`` is one evaluation of Y(q, q̇, v1, a1).
+
+    Args:
+        setup: the experiment's objects.
+        result: its run (for a state to evaluate the law at).
+        index: which sample.
+
+    Returns:
+        (regressor evaluations, calls of D, C, G, forward or inverse dynamics).
+    """
+    ctrl = setup.controller
+    original = ctrl.rigid
+    counter = _CountingModel(original)
+    t = float(result.t[index])
+    y = Measurement(result.q[index], result.dq[index], result.q_m[index], result.dq_m[index])
+    ref = ReferenceSample(*setup.reference.sample(t))
+    try:
+        ctrl.rigid = counter
+        ctrl.law(t, result.controller_state[index], y, ref)
+    finally:
+        ctrl.rigid = original
+    regressor = sum(n for name, n in counter.calls.items() if name.startswith("regressor"))
+    model = sum(n for name, n in counter.calls.items() if name in DYNAMICS_METHODS)
+    return regressor, model

@@ -1,0 +1,1 @@
+"""The sections of the report of ``fjdsc reproduce``, one module each."""

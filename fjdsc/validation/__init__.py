@@ -1,0 +1,7 @@
+"""Checks of the values handed to fjdsc from Python, one helper each.
+
+- ``arguments``: values handed to fjdsc's objects when they are built (plant, gains, tuning);
+- ``runtime``: the numbers a user's own loop hands over at run time (``Controller.step``, loop effects).
+
+Experiment files are checked by the config schema (``fjdsc.config``) before any object is built.
+"""

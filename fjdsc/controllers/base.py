@@ -28,7 +28,7 @@ from fjdsc.errors import MeasurementError, quoted
 from fjdsc.reference import Reference
 from fjdsc.validation.runtime import Refused, real_array, real_number
 
-#: While set, what the CasADi namespace of the laws does with a constant (``dsc_law.casadi_ops().const``):
+#: While set, what the CasADi namespace of the laws does with a constant (``fjdsc.controllers.ops.casadi_ops().const``):
 #: the compiled engines make each constant an input of the loop's graph (``fjdsc.simulation.compiled.parameters``).
 CONSTANT_HOOK: ContextVar = ContextVar("fjdsc_constant_hook", default=None)
 

@@ -1,7 +1,7 @@
 """Controllers without internal state (the baselines' common base), each law written once.
 
 A subclass writes ``torque(ops, dynamics, y, ref)`` against the array operations
-numpy arrays and CasADi SX share (``dsc_law.ArrayOps``) and a ``Dynamics``
+numpy arrays and CasADi SX share (``fjdsc.controllers.ops``) and a ``Dynamics``
 namespace (RNEA and gravity of the true rigid model), so the same lines give
 ``law`` (numpy, Pinocchio: the scipy engine, ``Controller.step``) and
 ``symbolic_signals`` (CasADi, the symbolic model: the compiled engines).
@@ -21,7 +21,7 @@ from fjdsc.errors import ConfigError, GainError
 from fjdsc.model.rigid import RigidModel
 from fjdsc.reference import Reference
 from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample
-from fjdsc.controllers.dsc.law import NUMPY, ArrayOps, casadi_ops
+from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
 
 #: Link bandwidth ω [rad/s] and damping ζ of the baselines' error dynamics when the config gives none: the 20 rad/s
 #: every example gives the DSC's ``gains: suggest`` (README, configs/ur5_fj.yaml), so that the laws are compared at

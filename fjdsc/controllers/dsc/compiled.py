@@ -22,7 +22,8 @@ import numpy as np
 from fjdsc.errors import FjdscWarning
 from fjdsc.native import NativeError, NativeFunction, native
 from fjdsc.controllers.base import Measurement, ReferenceSample
-from fjdsc.controllers.dsc.law import GainValues, casadi_ops, dsc_law
+from fjdsc.controllers.dsc.law import GainValues, dsc_law
+from fjdsc.controllers.ops import casadi_ops
 
 _NOTICE_GIVEN = False
 

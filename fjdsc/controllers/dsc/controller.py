@@ -21,7 +21,8 @@ from fjdsc.model.rigid import RigidModel
 from fjdsc.reference import Reference
 from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
-from fjdsc.controllers.dsc.law import NUMPY, ArrayOps, DSCSignals, GainValues, Projection, casadi_ops, dsc_law, schedule_value
+from fjdsc.controllers.dsc.law import DSCSignals, GainValues, Projection, dsc_law, schedule_value
+from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
 from fjdsc.controllers.filtered import FilteredState, run_compiled
 
 __all__ = ["AdaptiveDSC", "DSCSignals"]

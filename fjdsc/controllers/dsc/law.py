@@ -2,9 +2,10 @@
 
 ``dsc_law`` is the paper's law line by line. It is written against the few
 array operations that numpy arrays and CasADi SX expressions share (``+ − * /``
-elementwise, ``@``, ``.T``, slicing) plus the two in ``ArrayOps``, so the same
-lines evaluate numerically (``Controller.step``, the scipy engine) and build
-the symbolic graph that the compiled engines integrate. Diagonal gain matrices
+elementwise, ``@``, ``.T``, slicing) plus those of ``ArrayOps``
+(``fjdsc.controllers.ops``), so the same lines evaluate numerically
+(``Controller.step``, the scipy engine) and build the symbolic graph that the
+compiled engines integrate. Diagonal gain matrices
 are stored as their diagonals: Λ r is ``Lambda * r``, diag(u_r) θ̂2 is
 ``u_r * theta2``.
 
@@ -26,34 +27,12 @@ of eq. (38) otherwise.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
 from fjdsc.controllers.dsc.schedule import Schedule, Sinusoidal
-from fjdsc.controllers.base import CONSTANT_HOOK
-
-Array = Any  # a numpy array or a CasADi SX column
-
-
-class ArrayOps(NamedTuple):
-    """What the law needs beyond arithmetic: joining vectors, sin, and a constant of the namespace."""
-
-    concat: Callable[[list], Array]
-    sin: Callable[[Array], Array]
-    const: Callable[[np.ndarray], Array]
-    where: Callable[[Array, Array, Array], Array]  # elementwise: a where cond is true (nonzero), b elsewhere
-
-
-NUMPY = ArrayOps(concat=np.concatenate, sin=np.sin, const=np.asarray, where=np.where)
-
-
-def casadi_ops() -> ArrayOps:
-    """The same operations on CasADi SX (imported on first use); constants as ``CONSTANT_HOOK`` says, when set."""
-    import casadi as ca
-
-    const = CONSTANT_HOOK.get() or (lambda v: ca.DM(np.asarray(v, dtype=float)))
-    return ArrayOps(concat=lambda parts: ca.vertcat(*parts), sin=ca.sin, const=const, where=ca.if_else)
+from fjdsc.controllers.ops import NUMPY, Array, ArrayOps
 
 
 class GainValues(NamedTuple):

@@ -15,7 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from fjdsc.controllers.dsc.law import NUMPY, Array, ArrayOps
+from fjdsc.controllers.ops import NUMPY, Array, ArrayOps
 
 
 #: The smallest range of an input signal (its unit) when the ideal motion leaves it still.

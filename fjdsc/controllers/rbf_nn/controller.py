@@ -65,7 +65,7 @@ import numpy as np
 from fjdsc.validation.arguments import per_joint
 from fjdsc.errors import ConfigError, FjdscWarning, GainError
 from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
-from fjdsc.controllers.dsc.law import NUMPY, ArrayOps, casadi_ops
+from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
 from fjdsc.controllers.filtered import FilteredState, run_compiled
 from fjdsc.controllers.rbf_nn.basis import RANGE_FLOOR, GaussianBasis, diagonal_centres, grid_centres, ideal_motion
 from fjdsc.controllers.baselines.stateless import gain_vector

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from fjdsc.config import load_experiment
-from fjdsc.controllers.dsc.law import NUMPY, Projection, casadi_ops, projected
+from fjdsc.controllers.dsc.law import Projection, projected
+from fjdsc.controllers.ops import NUMPY, casadi_ops
 from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.experiment.build import build, run
 

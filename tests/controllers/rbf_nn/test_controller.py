@@ -67,7 +67,7 @@ def _expected(ctrl, x, y, ref):
 
 def test_basis_is_the_gaussian_formula(arms, rng):
     """GaussianBasis gives exp(−Σ (z − c)²/b²) for each centre, numerically and on CasADi SX."""
-    from fjdsc.controllers.dsc.law import NUMPY, casadi_ops
+    from fjdsc.controllers.ops import NUMPY, casadi_ops
     from fjdsc.controllers.rbf_nn.basis import GaussianBasis, grid_centres
 
     basis = GaussianBasis(rng.uniform(-2, 2, (9, 5)), rng.uniform(0.5, 3, 5))

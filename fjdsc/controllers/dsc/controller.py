@@ -19,9 +19,10 @@ from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.model.base_parameters import BaseParameters
 from fjdsc.model.rigid import RigidModel
 from fjdsc.reference import Reference
-from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
+from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock, block_slices
 from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
-from fjdsc.controllers.dsc.law import DSCSignals, GainValues, Projection, dsc_law, schedule_value
+from fjdsc.controllers.dsc.law import (DSCSignals, GainValues, Projection, dsc_law, estimates_slice, schedule_value,
+                                       state_blocks, state_parts)
 from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
 from fjdsc.controllers.filtered import FilteredState, run_compiled
 
@@ -74,7 +75,7 @@ class AdaptiveDSC(FilteredState, Controller):
             raise ConfigError(f"theta_hat0 must stack to {p + 3 * n} entries (p={p}, 3n={3 * n}), got {x0.shape[0]}")
         self.projection = projection = None if projection is None else Projection(*map(np.asarray, projection))
         self.theta_hat0 = theta_hat0 if projection is None else self._inside(projection, theta_hat0, n, p)
-        self.state_size = 2 * n + p + 3 * n
+        self.state_size = sum(b.size for b in state_blocks(n, p))
         self._columns = np.asarray(base.columns)
         self._tau = np.concatenate([gains.tau1, gains.tau2])
         self._constant_gains = gain_values(gains, 0.0) if gains.is_constant else None
@@ -91,16 +92,17 @@ class AdaptiveDSC(FilteredState, Controller):
         outside = np.flatnonzero(~projection.contains(x0))
         if outside.size == 0:
             return theta_hat0
-        starts = np.array([0, p, p + n, p + 2 * n])
+        estimates = [b for b in state_blocks(n, p) if b.estimate]
         where = {}
-        for i in outside:
-            block = int(np.searchsorted(starts, i, side="right"))  # 1..4
-            where.setdefault(f"theta{block}", []).append(str(int(i - starts[block - 1]) + 1))
+        for b, block in zip(estimates, block_slices(estimates).values()):
+            entries = [str(int(i - block.start) + 1) for i in outside if block.start <= i < block.stop]
+            if entries:
+                where[b.name.replace("_hat", "")] = entries
         named = "; ".join(f"{k} entries {', '.join(v)}" for k, v in where.items())
         warnings.warn(f"theta_hat0 lies outside the projection intervals ({named}): it starts clipped into them",
                       FjdscWarning, stacklevel=4)
         th = projection.clip(x0)
-        return ThetaHat(th[:p], th[p : p + n], th[p + n : p + 2 * n], th[p + 2 * n :])
+        return ThetaHat(*(th[block] for block in block_slices(estimates).values()))
 
     def _check_gains(self, gains: DSCGains, n: int, p: int) -> None:
         """Sizes and signs of the gains (``DSCGains.check``)."""
@@ -172,10 +174,11 @@ class AdaptiveDSC(FilteredState, Controller):
     # -- sampled use ------------------------------------------------------------------
     def initial_state(self, t: float, y: Measurement, ref: ReferenceSample) -> np.ndarray:
         """x_c(t0) with α1(0) = ᾱ1(0) (eq. 12) and α2(0) = ᾱ2(0) (eq. 21)."""
-        n = self.n
-        x = np.concatenate([np.zeros(2 * n), self.theta_hat0.stacked()])
-        x[:n] = self.signals(t, x, y, ref).alpha1_bar  # ᾱ1 does not depend on α1, α2
-        x[n : 2 * n] = self.signals(t, x, y, ref).alpha2_bar  # with α̇1 = 0 now
+        x = np.zeros(self.state_size)
+        xc = state_parts(x, self.n, self.p)  # views of x
+        x[estimates_slice(self.n, self.p)] = self.theta_hat0.stacked()
+        xc.alpha1[:] = self.signals(t, x, y, ref).alpha1_bar  # ᾱ1 does not depend on α1, α2
+        xc.alpha2[:] = self.signals(t, x, y, ref).alpha2_bar  # with α̇1 = 0 now
         return x
 
     def advance(self, x: np.ndarray, out: LawOutput, h: float) -> np.ndarray:
@@ -189,8 +192,8 @@ class AdaptiveDSC(FilteredState, Controller):
         """
         if self.projection is None:
             return x
-        n = 2 * self.n
-        return ops.concat([x[:n], self.projection.clip(x[n:], ops)])
+        theta = estimates_slice(self.n, self.p)
+        return ops.concat([x[: theta.start], self.projection.clip(x[theta], ops)])
 
     def symbolic_clipped(self, x):
         """``clipped`` on CasADi SX/MX (the compiled sampled engine's advance)."""
@@ -199,19 +202,11 @@ class AdaptiveDSC(FilteredState, Controller):
     # -- views of the state ------------------------------------------------------
     def state_blocks(self) -> tuple[StateBlock, ...]:
         """x_c = (α1, α2, θ̂1, θ̂2, θ̂3, θ̂4): the filters of eqs. (12), (21) and the estimates of eq. (38)."""
-        n, p = self.n, self.p
-        return (
-            StateBlock("alpha1", n, "rad"),
-            StateBlock("alpha2", n, "rad/s"),
-            StateBlock("theta_hat1", p, "base parameters (kg, kg.m, kg.m^2)", estimate=True),
-            StateBlock("theta_hat2", n, "rad/(N.m)", estimate=True),
-            StateBlock("theta_hat3", n, "N.m/rad", estimate=True),
-            StateBlock("theta_hat4", n, "kg.m^2", estimate=True),
-        )
+        return state_blocks(self.n, self.p)
 
     def estimates(self, x: np.ndarray) -> np.ndarray:
         """θ̂1..θ̂4 stacked, from internal states x (shape (..., s)): x_c after α1, α2."""
-        return x[..., 2 * self.n :]
+        return x[..., estimates_slice(self.n, self.p)]
 
     def initial_estimates(self) -> np.ndarray:
         """θ̂1(0)..θ̂4(0) stacked."""
@@ -233,7 +228,5 @@ class AdaptiveDSC(FilteredState, Controller):
 
     def theta_hat(self, x: np.ndarray | None = None) -> ThetaHat:
         """θ̂1..θ̂4 in state x (default: the state of the last ``step``)."""
-        x = self._x if x is None else x
-        n, p = self.n, self.p
-        th = x[2 * n :]
-        return ThetaHat(th[:p].copy(), th[p : p + n].copy(), th[p + n : p + 2 * n].copy(), th[p + 2 * n :].copy())
+        xc = state_parts(self._x if x is None else x, self.n, self.p)
+        return ThetaHat(xc.theta_hat1.copy(), xc.theta_hat2.copy(), xc.theta_hat3.copy(), xc.theta_hat4.copy())

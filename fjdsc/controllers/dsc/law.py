@@ -27,10 +27,13 @@ of eq. (38) otherwise.
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
 
+from fjdsc.controllers.base import StateBlock, block_slices
+from fjdsc.controllers.dsc.backbone import surfaces, theta2_rate, tracking_errors
 from fjdsc.controllers.dsc.schedule import Schedule, Sinusoidal
 from fjdsc.controllers.ops import NUMPY, Array, ArrayOps
 
@@ -87,6 +90,45 @@ def projected(ops: ArrayOps, theta: Array, dtheta: Array, bounds: Projection) ->
     return ops.where(outward, 0.0 * dtheta, dtheta)
 
 
+def state_blocks(n: int, p: int) -> tuple[StateBlock, ...]:
+    """x_c = (α1, α2, θ̂1, θ̂2, θ̂3, θ̂4): the filters of eqs. (12), (21) and the estimates of eq. (38)."""
+    return (
+        StateBlock("alpha1", n, "rad"),
+        StateBlock("alpha2", n, "rad/s"),
+        StateBlock("theta_hat1", p, "base parameters (kg, kg.m, kg.m^2)", estimate=True),
+        StateBlock("theta_hat2", n, "rad/(N.m)", estimate=True),
+        StateBlock("theta_hat3", n, "N.m/rad", estimate=True),
+        StateBlock("theta_hat4", n, "kg.m^2", estimate=True),
+    )
+
+
+class DSCState(NamedTuple):
+    """x_c by block (``state_blocks``): views of a numpy x_c, or slices of an SX one."""
+
+    alpha1: Array
+    alpha2: Array
+    theta_hat1: Array
+    theta_hat2: Array
+    theta_hat3: Array
+    theta_hat4: Array
+
+
+@lru_cache(maxsize=64)
+def _slices(n: int, p: int) -> tuple[slice, ...]:
+    """Where each block of ``state_blocks(n, p)`` lies in x_c, in order."""
+    return tuple(block_slices(state_blocks(n, p)).values())
+
+
+def state_parts(x: Array, n: int, p: int) -> DSCState:
+    """x_c split into its blocks (``state_blocks``)."""
+    return DSCState(*(x[s] for s in _slices(n, p)))
+
+
+def estimates_slice(n: int, p: int) -> slice:
+    """Where θ̂1..θ̂4, stacked, lie in x_c: from θ̂1 to the end."""
+    return slice(_slices(n, p)[2].start, None)
+
+
 class DSCSignals(NamedTuple):
     """Every intermediate of the law at one instant (for analysis, plots and V(t))."""
 
@@ -131,32 +173,20 @@ def dsc_law(ops: ArrayOps, regressor: Regressor, g: GainValues, x: Array, y, ref
         The signals; ``u`` is the motor torque [N.m], ``dx`` = ẋ_c.
     """
     q, dq, x1, x2 = y
-    q_d, dq_d, ddq_d = ref
-    alpha1, alpha2 = x[:n], x[n : 2 * n]
-    theta1, theta2 = x[2 * n : 2 * n + p], x[2 * n + p : 3 * n + p]
-    theta3, theta4 = x[3 * n + p : 4 * n + p], x[4 * n + p : 5 * n + p]
-
-    q_tilde = q - q_d  # q̃, after eq. (10)
-    v1 = dq_d - g.Lambda1 * q_tilde  # v1 = q̇_d − Λ1 q̃
-    a1 = ddq_d - g.Lambda1 * (dq - dq_d)  # a1 = v̇1
-    r1 = dq - v1  # r1 = q̇ − v1
-    Y = regressor(q, dq, v1, a1)  # Y(q, q̇, v1, a1), property (P4)
-    u_r = Y @ theta1 - g.Lambda2 * r1  # eq. (11)
-    alpha1_bar = q + u_r * theta2  # eq. (9) with K̂⁻¹ u_r = diag(u_r) θ̂2, eq. (16)
-    dalpha1 = (alpha1_bar - alpha1) / g.tau1  # eq. (12): τ1 α̇1 + α1 = ᾱ1
-    z1 = x1 - alpha1  # eq. (13)
-    alpha2_bar = dalpha1 - g.Lambda3 * z1  # eq. (20)
-    dalpha2 = (alpha2_bar - alpha2) / g.tau2  # eq. (21): τ2 α̇2 + α2 = ᾱ2
-    z2 = x2 - alpha2  # eq. (22)
-    u = (x1 - q) * theta3 + dalpha2 * theta4 - g.Lambda4 * z2  # eq. (28)
-    dtheta1 = -g.Gamma1 * (Y.T @ r1) - g.eta1 * g.Gamma1 * theta1  # eq. (38), θ̂1
-    dtheta2 = -g.Gamma2 * (u_r * r1) - g.eta2 * g.Gamma2 * theta2  # eq. (38), θ̂2
-    dtheta3 = -g.Gamma3 * ((x1 - q) * z2) - g.eta3 * g.Gamma3 * theta3  # eq. (38), θ̂3
-    dtheta4 = -g.Gamma4 * (dalpha2 * z2) - g.eta4 * g.Gamma4 * theta4  # eq. (38), θ̂4
+    xc = state_parts(x, n, p)
+    e = tracking_errors(g, y, ref)  # q̃, v1, a1, r1 after eq. (10)
+    Y = regressor(q, dq, e.v1, e.a1)  # Y(q, q̇, v1, a1), property (P4)
+    u_r = Y @ xc.theta_hat1 - g.Lambda2 * e.r1  # eq. (11)
+    s = surfaces(g, y, u_r, xc.theta_hat2, xc.alpha1, xc.alpha2)  # eqs. (9), (12), (13), (20)-(22)
+    u = (x1 - q) * xc.theta_hat3 + s.dalpha2 * xc.theta_hat4 - g.Lambda4 * s.z2  # eq. (28)
+    dtheta1 = -g.Gamma1 * (Y.T @ e.r1) - g.eta1 * g.Gamma1 * xc.theta_hat1  # eq. (38), θ̂1
+    dtheta2 = theta2_rate(g, u_r, e.r1, xc.theta_hat2)  # eq. (38), θ̂2
+    dtheta3 = -g.Gamma3 * ((x1 - q) * s.z2) - g.eta3 * g.Gamma3 * xc.theta_hat3  # eq. (38), θ̂3
+    dtheta4 = -g.Gamma4 * (s.dalpha2 * s.z2) - g.eta4 * g.Gamma4 * xc.theta_hat4  # eq. (38), θ̂4
 
     dtheta = ops.concat([dtheta1, dtheta2, dtheta3, dtheta4])
     if bounds is not None:  # projection of eq. (38) onto the intervals (Ioannou & Sun, sec. 4.4)
-        dtheta = projected(ops, x[2 * n :], dtheta, bounds)
-    dx = ops.concat([dalpha1, dalpha2, dtheta])
-    return DSCSignals(q_tilde, v1, a1, r1, Y, u_r, alpha1, alpha1_bar, dalpha1, z1,
-                      alpha2, alpha2_bar, dalpha2, z2, u, dx)
+        dtheta = projected(ops, x[estimates_slice(n, p)], dtheta, bounds)
+    dx = ops.concat([s.dalpha1, s.dalpha2, dtheta])
+    return DSCSignals(e.q_tilde, e.v1, e.a1, e.r1, Y, u_r, xc.alpha1, s.alpha1_bar, s.dalpha1, s.z1,
+                      xc.alpha2, s.alpha2_bar, s.dalpha2, s.z2, u, dx)

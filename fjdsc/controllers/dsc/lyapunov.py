@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fjdsc.controllers.base import Measurement, ReferenceSample
+from fjdsc.controllers.base import Measurement, ReferenceSample, block_slices
+from fjdsc.controllers.dsc.law import estimates_slice, state_blocks
 
 if TYPE_CHECKING:
     from fjdsc.plant import FlexibleJointPlant
@@ -51,8 +52,9 @@ def lyapunov_function(ctrl: "AdaptiveDSC", plant: "FlexibleJointPlant", theta_tr
     K, J = ca.DM(plant.stiffness), ca.DM(plant.motor_inertia)
     D = sym.inertia(meas.q)  # the true D(q)
     g = ctrl.symbolic_gains(t)
-    err = xc[2 * n :] - ca.DM(theta_true)  # θ̃ = θ̂ − θ
-    e1, e2, e3, e4 = err[:p], err[p : p + n], err[p + n : p + 2 * n], err[p + 2 * n :]
+    err = xc[estimates_slice(n, p)] - ca.DM(theta_true)  # θ̃ = θ̂ − θ
+    estimates = [block for block in state_blocks(n, p) if block.estimate]
+    e1, e2, e3, e4 = (err[where] for where in block_slices(estimates).values())
 
     V1 = 0.5 * s.r1.T @ D @ s.r1 + 0.5 * s.z1.T @ s.z1 + 0.5 * s.z2.T @ (J * s.z2)  # eq. (35)
     s1, s2 = s.alpha1 - s.alpha1_bar, s.alpha2 - s.alpha2_bar  # eq. (30)

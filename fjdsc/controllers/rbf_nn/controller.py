@@ -65,6 +65,7 @@ import numpy as np
 from fjdsc.validation.arguments import per_joint
 from fjdsc.errors import ConfigError, FjdscWarning, GainError
 from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
+from fjdsc.controllers.dsc.backbone import surfaces, theta2_rate, tracking_errors
 from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
 from fjdsc.controllers.filtered import FilteredState, run_compiled
 from fjdsc.controllers.rbf_nn.basis import RANGE_FLOOR, GaussianBasis, diagonal_centres, grid_centres, ideal_motion
@@ -130,6 +131,17 @@ class RBFSignals(NamedTuple):
     dx: Any
 
 
+class BackboneGainValues(NamedTuple):
+    """The gains of the DSC's backbone (``dsc.backbone``) in the law's namespace."""
+
+    Lambda1: Any
+    Lambda3: Any
+    tau1: Any
+    tau2: Any
+    Gamma2: Any
+    eta2: Any
+
+
 def _dot(ops: ArrayOps, a, b, size: int):
     """aᵀ b as a length-1 vector (numpy) or 1×1 SX."""
     return ops.const(np.ones((1, size))) @ (a * b)
@@ -148,38 +160,30 @@ def rbf_law(ops: ArrayOps, link: GaussianBasis, motor: GaussianBasis, g: RBFGain
     """
     c = ops.const
     q, dq, x1, x2 = y
-    q_d, dq_d, ddq_d = ref
     l1, l2 = link.size, motor.size
     alpha1, alpha2, theta2 = x[:n], x[n : 2 * n], x[2 * n : 3 * n]
     w1 = 3 * n  # Ŵ1 column i at w1 + i l1
     w2 = w1 + l1 * n
 
-    q_tilde = q - q_d
-    v1 = dq_d - c(g.Lambda1) * q_tilde
-    a1 = ddq_d - c(g.Lambda1) * (dq - dq_d)
-    r1 = dq - v1
-    S1 = link(ops, ops.concat([q, dq, v1, a1]))  # S1(Z1)
+    b = BackboneGainValues(c(g.Lambda1), c(g.Lambda3), c(g.tau1), c(g.tau2), c(g.Gamma2), c(g.eta2))
+    e = tracking_errors(b, y, ref)  # q̃, v1, a1, r1 as the DSC's
+    S1 = link(ops, ops.concat([q, dq, e.v1, e.a1]))  # S1(Z1)
     W1 = [x[w1 + i * l1 : w1 + (i + 1) * l1] for i in range(n)]
     f1_hat = ops.concat([_dot(ops, W1[i], S1, l1) for i in range(n)])  # Ŵ1ᵀ S1
-    tau_d = f1_hat - c(g.Lambda2) * r1  # replaces eq. (11)
-    alpha1_bar = q + tau_d * theta2  # eq. (9) with K̂⁻¹ τ_d = diag(τ_d) θ̂2
-    dalpha1 = (alpha1_bar - alpha1) / c(g.tau1)  # eq. (12)
-    z1 = x1 - alpha1  # eq. (13)
-    alpha2_bar = dalpha1 - c(g.Lambda3) * z1  # eq. (20)
-    dalpha2 = (alpha2_bar - alpha2) / c(g.tau2)  # eq. (21)
-    z2 = x2 - alpha2  # eq. (22)
+    tau_d = f1_hat - c(g.Lambda2) * e.r1  # replaces eq. (11)
+    s = surfaces(b, y, tau_d, theta2, alpha1, alpha2)  # eqs. (9), (12), (13), (20)-(22) with τ_d for u_r
     delta = x1 - q
-    S2 = [motor(ops, ops.concat([delta[i : i + 1], dalpha2[i : i + 1]])) for i in range(n)]  # S2(Z2_i)
+    S2 = [motor(ops, ops.concat([delta[i : i + 1], s.dalpha2[i : i + 1]])) for i in range(n)]  # S2(Z2_i)
     W2 = [x[w2 + i * l2 : w2 + (i + 1) * l2] for i in range(n)]
     f2_hat = ops.concat([_dot(ops, W2[i], S2[i], l2) for i in range(n)])
-    u = f2_hat - c(g.Lambda4) * z2  # replaces eq. (28)
+    u = f2_hat - c(g.Lambda4) * s.z2  # replaces eq. (28)
 
-    dtheta2 = -c(g.Gamma2) * (tau_d * r1) - c(g.eta2 * g.Gamma2) * theta2  # eq. (38), θ̂2, τ_d for u_r
-    dW1 = [-float(g.Gamma_W1[i]) * (S1 * r1[i : i + 1] + float(g.sigma1[i]) * W1[i]) for i in range(n)]
-    dW2 = [-float(g.Gamma_W2[i]) * (S2[i] * z2[i : i + 1] + float(g.sigma2[i]) * W2[i]) for i in range(n)]
-    dx = ops.concat([dalpha1, dalpha2, dtheta2] + dW1 + dW2)
-    return RBFSignals(q_tilde, v1, a1, r1, S1, f1_hat, tau_d, alpha1_bar, dalpha1, z1, alpha2_bar, dalpha2, z2,
-                      f2_hat, u, dx)
+    dtheta2 = theta2_rate(b, tau_d, e.r1, theta2)  # eq. (38), θ̂2, τ_d for u_r
+    dW1 = [-float(g.Gamma_W1[i]) * (S1 * e.r1[i : i + 1] + float(g.sigma1[i]) * W1[i]) for i in range(n)]
+    dW2 = [-float(g.Gamma_W2[i]) * (S2[i] * s.z2[i : i + 1] + float(g.sigma2[i]) * W2[i]) for i in range(n)]
+    dx = ops.concat([s.dalpha1, s.dalpha2, dtheta2] + dW1 + dW2)
+    return RBFSignals(e.q_tilde, e.v1, e.a1, e.r1, S1, f1_hat, tau_d, s.alpha1_bar, s.dalpha1, s.z1, s.alpha2_bar,
+                      s.dalpha2, s.z2, f2_hat, u, dx)
 
 
 def signal_values(value, names: tuple[str, ...], key: str) -> np.ndarray:

@@ -7,28 +7,15 @@ import pytest
 
 from fjdsc.controllers.base import Measurement, ReferenceSample
 from fjdsc.controllers.dsc.controller import AdaptiveDSC
-from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
+from fjdsc.controllers.dsc.gains import ThetaHat
 from fjdsc.errors import MeasurementError
 from fjdsc.reference import SinusoidReference
-from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
-from tests.oracles.paper_dsc import PlainDSC
-
-
-def _gains(n, p, rng, scheduled=False):
-    c = lambda size, lo, hi: Constant(rng.uniform(lo, hi, size))  # noqa: E731
-    s = lambda size, lo, hi: Sinusoidal(rng.uniform(lo, hi, size), omega=1.3, offset=rng.uniform(lo, hi, size))  # noqa: E731
-    g = s if scheduled else c
-    return DSCGains(
-        Lambda1=g(n, 5, 60), Lambda2=g(n, 5, 60), Lambda3=g(n, 20, 150), Lambda4=g(n, 1, 5),
-        tau1=rng.uniform(1e-3, 5e-3, n), tau2=rng.uniform(1e-3, 5e-3, n),
-        Gamma1=g(p, 1e-5, 1e-4), Gamma2=g(n, 1e-5, 1e-4), Gamma3=g(n, 1e-5, 1e-4), Gamma4=g(n, 1e-5, 1e-4),
-        eta1=g(1, 1e-4, 1e-3), eta2=g(1, 1e-4, 1e-3), eta3=g(1, 1e-4, 1e-3), eta4=g(1, 1e-4, 1e-3),
-    )
+from tests.oracles.paper_dsc import PlainDSC, random_gains
 
 
 def _pair(arm, base, rng, scheduled=False):
     n = arm.n
-    gains = _gains(n, base.count, rng, scheduled)
+    gains = random_gains(n, base.count, rng, scheduled)
     th0 = ThetaHat(0.8 * base.nominal, np.full(n, 0.01), np.full(n, 100.0), np.full(n, 0.02))
     ref = SinusoidReference(np.full(n, 0.4), np.full(n, 0.7), np.zeros(n), np.linspace(-0.5, 0.5, n))
     return AdaptiveDSC(arm, base, gains, th0, ref), PlainDSC(arm, base, gains, th0, ref)

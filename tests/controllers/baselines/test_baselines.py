@@ -103,13 +103,13 @@ def test_default_gains_follow_the_documented_rules(arms, rng, arm_name):
 @pytest.mark.parametrize("arm_name", ARMS)
 def test_dsc_known_is_the_dsc_with_the_truth_held(arms, base_sets, rng, arm_name):
     """dsc_known gives the adaptive DSC's torque and filter rates at θ̂ = θ, and θ̂̇ = 0."""
-    from tests.controllers.dsc.test_law import _gains  # the DSC's random gains
+    from tests.oracles.paper_dsc import random_gains
 
     arm, base = arms[arm_name], base_sets[arm_name]
     n, p = arm.n, base.count
     plant, reference = _setup(arm, rng)
     truth = ThetaHat(base.nominal, *plant.nominal_theta())
-    gains = _gains(n, p, rng)
+    gains = random_gains(n, p, rng)
     known = controller_class("dsc_known")(arm, base, gains, truth, reference)
     adaptive = AdaptiveDSC(arm, base, gains, truth, reference)
     y, ref = _sample(n, rng)

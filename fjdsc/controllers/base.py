@@ -7,8 +7,9 @@ A controller has an internal state x_c (filters, estimates) and a law
 The closed-loop co-simulation integrates x_c together with the plant; ``step``
 holds the law between samples and advances x_c itself (``advance``). Both
 modes evaluate the same law: ``step`` checks its inputs, stacks them in one
-vector and hands them to ``_law_stacked``, which by default unpacks them and
-calls ``law`` (a subclass may evaluate the law on the stack directly).
+vector and hands them to ``_law_stacked``, which runs the C form of the
+controller's symbolic law (``controllers.compiled.CompiledStep``) on it, or,
+without one, unpacks it and calls ``law``.
 
 A controller keeps state and scratch buffers: one controller per loop, not
 shared between threads.
@@ -20,7 +21,7 @@ import math
 from abc import ABC, abstractmethod
 from contextvars import ContextVar
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -105,6 +106,10 @@ class Controller(ABC):
     state_size: int
     #: where ``step`` stacks its checked inputs (length 7 n), or None for a fresh array each call
     _stack_buffer: np.ndarray | None = None
+    #: the compiled law of ``step`` (``controllers.compiled.CompiledStep``): None before it is built, False without one
+    _compiled: Any = None
+    #: whether ``step_parameters`` changes with time (then the compiled step reads it at every step)
+    step_parameters_vary: bool = False
 
     def __init__(self, reference: Reference | None = None) -> None:
         self.reference = reference
@@ -240,11 +245,42 @@ class Controller(ABC):
         self._t, self._x, self._last = t, x, out
         return out.u.copy()
 
-    def _law_stacked(self, t: float, x: np.ndarray, s: np.ndarray) -> LawOutput:
-        """``law`` for the checked inputs stacked as s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d).
+    # -- the compiled step -----------------------------------------------------
+    def step_parameters(self, t: float) -> np.ndarray:
+        """The numbers of the law that its compiled step takes as an input at time t [s], stacked (default: none).
 
-        Subclasses may override it to skip unpacking; the default calls ``law``.
+        ``symbolic_step_signals`` reads them from its ``parameters``; the others are constants of the C.
         """
+        return np.zeros(0)
+
+    def symbolic_step_signals(self, t, x, y, ref, parameters, symbolic_model):
+        """The law on CasADi SX for the compiled step, ``step_parameters`` given as the SX column ``parameters``.
+
+        Default: ``symbolic_signals`` (a controller with no step parameters).
+        """
+        return self.symbolic_signals(t, x, y, ref, symbolic_model)
+
+    def compile_step(self) -> bool:
+        """Build the C form of the law that ``step`` uses (otherwise built at the first ``step``).
+
+        Returns:
+            True when ``step`` runs the compiled law; False when it evaluates ``law`` with numpy (no symbolic
+            law, or no C compiler).
+        """
+        if self._compiled is None:
+            from fjdsc.controllers.compiled import CompiledStep
+
+            self._compiled = CompiledStep.build(self) or False
+            if self._compiled:
+                self._stack_buffer = self._compiled.stack
+        return bool(self._compiled)
+
+    def _law_stacked(self, t: float, x: np.ndarray, s: np.ndarray) -> LawOutput:
+        """``law`` for the checked inputs stacked as s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d): compiled when it can be."""
+        if self._compiled is None:
+            self.compile_step()
+        if self._compiled:
+            return self._compiled(t, x, s)
         n = self.n
         y = Measurement(*(s[i * n : (i + 1) * n] for i in range(4)))
         ref = ReferenceSample(*(s[i * n : (i + 1) * n] for i in range(4, 7)))

@@ -3,8 +3,7 @@
 Both the adaptive DSC and the RBF-NN backstepping start x_c with the two
 first-order filters of eqs. (12) and (21), time constants τ1, τ2, followed by
 estimates (or network weights) that a sampled loop advances by one Euler step.
-``FilteredState`` gives their sampled ``advance``; ``run_compiled`` runs their
-C form of the law for ``Controller.step``.
+``FilteredState`` gives their sampled ``advance``.
 """
 
 from __future__ import annotations
@@ -36,20 +35,3 @@ class FilteredState:
             self._advance_scale = self.advance_factors(h)
             self._advance_h = h
         return x + self._advance_scale * out.dx
-
-
-def run_compiled(law, x_input: np.ndarray, stack_input: np.ndarray, x: np.ndarray, s: np.ndarray, n: int) -> LawOutput:
-    """The C form of a law (``fjdsc.native``) on state x and ``step``'s stacked inputs s; its output split as (u, ẋ_c).
-
-    Args:
-        law: the compiled function; its input buffer holds ``x_input`` (x_c) and ``stack_input`` (s).
-        x_input, stack_input: the views of that buffer the two are copied into (s is not copied when it is
-            already ``stack_input``).
-        n: number of joints.
-    """
-    x_input[:] = x
-    if s is not stack_input:
-        stack_input[:] = s
-    law()
-    out = law.outputs[0].copy()
-    return LawOutput(out[:n], out[n:])

@@ -150,11 +150,9 @@ def test_step_runs_the_compiled_law(paper_arm, base_sets, rng):
 @pytest.mark.parametrize("scheduled", [False, True])
 def test_without_a_compiler_step_falls_back_to_numpy(paper_arm, base_sets, rng, monkeypatch, scheduled):
     """Without a C compiler ``step`` warns once and evaluates the same law with numpy: the plain twin's torques."""
-    import fjdsc.controllers.dsc.compiled as compiled
     from fjdsc.errors import FjdscWarning
 
     monkeypatch.setenv("FJDSC_NO_CC", "1")
-    monkeypatch.setattr(compiled, "_NOTICE_GIVEN", False)
     fast, plain = _pair(paper_arm, base_sets["paper"], rng, scheduled)
     with pytest.warns(FjdscWarning, match="numpy evaluation of the law: no C compiler"):
         assert not fast.compile_step()

@@ -2,10 +2,11 @@
 
 Internal state x_c = (α1, α2, θ̂1, θ̂2, θ̂3, θ̂4): the two first-order DSC
 filters and the four parameter estimates. The law itself is ``dsc_law``
-(``dsc_law.py``), written once: ``law``, ``signals`` and ``step`` evaluate it
-with numpy and Pinocchio's regressor; ``symbolic_signals`` evaluates the same
-lines on CasADi SX with the regressor of the symbolic model, for the compiled
-engines (``fjdsc.simulation.compiled``).
+(``law.py``), written once: ``law`` and ``signals`` evaluate it with numpy and
+Pinocchio's regressor; ``symbolic_signals`` evaluates the same lines on CasADi
+SX with the regressor of the symbolic model, for the compiled engines
+(``fjdsc.simulation.compiled``) and, as C, for ``step``
+(``fjdsc.controllers.compiled``, the gains its input).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
 from fjdsc.controllers.dsc.law import (DSCSignals, GainValues, Projection, dsc_law, estimates_slice, schedule_value,
                                        state_blocks, state_parts)
 from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
-from fjdsc.controllers.filtered import FilteredState, run_compiled
+from fjdsc.controllers.filtered import FilteredState
 
 __all__ = ["AdaptiveDSC", "DSCSignals"]
 
@@ -79,7 +80,7 @@ class AdaptiveDSC(FilteredState, Controller):
         self._columns = np.asarray(base.columns)
         self._tau = np.concatenate([gains.tau1, gains.tau2])
         self._constant_gains = gain_values(gains, 0.0) if gains.is_constant else None
-        self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
+        self.step_parameters_vary = not gains.is_constant
         super().__init__(reference)
 
     @staticmethod
@@ -126,50 +127,36 @@ class AdaptiveDSC(FilteredState, Controller):
         s = self.signals(t, x, y, ref)
         return LawOutput(s.u, s.dx)
 
-    # -- the law for step: compiled C of the same law ----------------------------------
-    def compile_step(self) -> bool:
-        """Build the C form of the law that ``step`` uses (otherwise built at the first ``step``).
+    # -- the law for step: its gains as the compiled step's input ------------------------
+    def step_parameters(self, t: float) -> np.ndarray:
+        """The gains at time t [s] stacked in ``GainValues`` order (``dsc.compiled.gain_layout``)."""
+        from fjdsc.controllers.dsc.compiled import stacked_gains
 
-        Returns:
-            True when ``step`` runs the compiled law; False when it falls back to numpy (no C compiler).
-        """
-        if self._compiled is None:
-            from fjdsc.controllers.dsc.compiled import compile_law, stacked_gains
+        return stacked_gains(self.gains_at(t))
 
-            self._compiled = compile_law(self) or False
-            if self._compiled:
-                s, (inputs,) = self.state_size, self._compiled.inputs
-                self._compiled_x = inputs[:s]
-                self._stack_buffer = inputs[s : s + 7 * self.n]
-                self._compiled_gains = inputs[s + 7 * self.n :]
-                self._stacked_gains = stacked_gains
-                if self._constant_gains is not None:
-                    self._compiled_gains[:] = stacked_gains(self._constant_gains)
-        return bool(self._compiled)
+    def symbolic_step_signals(self, t, x, y, ref, parameters, symbolic_model) -> DSCSignals:
+        """``symbolic_signals`` with the gains read from the SX column ``parameters`` (``step_parameters``)."""
+        from fjdsc.controllers.dsc.compiled import split_gains
 
-    def _law_stacked(self, t: float, x: np.ndarray, s: np.ndarray) -> LawOutput:
-        """The law for ``step``'s checked inputs s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d): compiled when it can be."""
-        if self._compiled is None:
-            self.compile_step()
-        if not self._compiled:
-            return super()._law_stacked(t, x, s)
-        if self._constant_gains is None:
-            self._compiled_gains[:] = self._stacked_gains(gain_values(self.gains, t))
-        return run_compiled(self._compiled, self._compiled_x, self._stack_buffer, x, s, self.n)
+        return self.symbolic_signals(t, x, y, ref, symbolic_model, split_gains(parameters, self.n, self.p))
 
     # -- the law, symbolically -------------------------------------------------------
     def symbolic_gains(self, t) -> GainValues:
         """The gains at symbolic time t, as CasADi expressions."""
         return gain_values(self.gains, t, casadi_ops())
 
-    def symbolic_signals(self, t, x, y, ref, symbolic_model) -> DSCSignals:
-        """The same law on CasADi SX: t, x, y, ref symbolic, Y from ``symbolic_model`` (a ``SymbolicRigidModel``)."""
+    def symbolic_signals(self, t, x, y, ref, symbolic_model, gains: GainValues | None = None) -> DSCSignals:
+        """The same law on CasADi SX: t, x, y, ref symbolic, Y from ``symbolic_model`` (a ``SymbolicRigidModel``).
+
+        ``gains``: the gains as SX, default ``symbolic_gains(t)``.
+        """
         columns = self._columns
 
         def regressor(q, dq, v, a):  # Y as a linear map: Y @ β and Y.T @ r without forming Y
             return symbolic_model.base_regressor_map(q, dq, v, a, columns)
 
-        return dsc_law(casadi_ops(), regressor, self.symbolic_gains(t), x, y, ref, self.n, self.p, self.projection)
+        g = self.symbolic_gains(t) if gains is None else gains
+        return dsc_law(casadi_ops(), regressor, g, x, y, ref, self.n, self.p, self.projection)
 
     # -- sampled use ------------------------------------------------------------------
     def initial_state(self, t: float, y: Measurement, ref: ReferenceSample) -> np.ndarray:

@@ -56,18 +56,17 @@ Choices the sources leave open (each a documented rule, not tuned to a plot):
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from fjdsc.validation.arguments import per_joint
-from fjdsc.errors import ConfigError, FjdscWarning, GainError
+from fjdsc.errors import ConfigError, GainError
 from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from fjdsc.controllers.dsc.backbone import surfaces, theta2_rate, tracking_errors
 from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
-from fjdsc.controllers.filtered import FilteredState, run_compiled
+from fjdsc.controllers.filtered import FilteredState
 from fjdsc.controllers.rbf_nn.basis import RANGE_FLOOR, GaussianBasis, diagonal_centres, grid_centres, ideal_motion
 from fjdsc.controllers.baselines.stateless import gain_vector
 
@@ -218,7 +217,6 @@ class RBFNNBackstepping(FilteredState, Controller):
         self.theta2_0 = np.asarray(theta2_0, dtype=float)
         self.state_size = 3 * n + (link.size + motor.size) * n
         self._tau = np.concatenate([gains.tau1, gains.tau2])
-        self._compiled = None  # the C form of the law for step: None before it is built, False without a compiler
         super().__init__(reference)
 
     @classmethod
@@ -279,27 +277,6 @@ class RBFNNBackstepping(FilteredState, Controller):
         """The same law on CasADi SX (the model is not used: the networks replace it)."""
         return rbf_law(casadi_ops(), self.link, self.motor, self.gains, x, y, ref, self.n)
 
-    def compile_step(self) -> bool:
-        """Build the C form of the same law for ``step`` (as the DSC's ``compile_step``; else at the first step).
-
-        Returns:
-            True when ``step`` runs the compiled law; False when it falls back to numpy (no C compiler).
-        """
-        if self._compiled is None:
-            self._compiled = _compiled_law(self) or False
-            if self._compiled:
-                (inputs,) = self._compiled.inputs
-                self._compiled_x, self._stack_buffer = inputs[: self.state_size], inputs[self.state_size :]
-        return bool(self._compiled)
-
-    def _law_stacked(self, t: float, x: np.ndarray, s: np.ndarray) -> LawOutput:
-        """The law for ``step``'s checked inputs s = (q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d): compiled when it can be."""
-        if self._compiled is None:
-            self.compile_step()
-        if not self._compiled:
-            return super()._law_stacked(t, x, s)
-        return run_compiled(self._compiled, self._compiled_x, self._stack_buffer, x, s, self.n)
-
     # -- sampled use ----------------------------------------------------------------
     def initial_state(self, t: float, y: Measurement, ref: ReferenceSample) -> np.ndarray:
         """x_c(t0): α1(0) = ᾱ1(0), α2(0) = ᾱ2(0), θ̂2(0) = fraction K⁻¹, weights 0."""
@@ -324,25 +301,6 @@ class RBFNNBackstepping(FilteredState, Controller):
     def initial_estimates(self) -> np.ndarray:
         """θ̂2(0), then the weights (0)."""
         return np.concatenate([self.theta2_0, np.zeros((self.link.size + self.motor.size) * self.n)])
-
-
-def _compiled_law(ctrl: RBFNNBackstepping):
-    """The law as native code, input (x_c, q, q̇, q_m, q̇_m, q_d, q̇_d, q̈_d), output (u, ẋ_c); None without a compiler."""
-    import casadi as ca
-
-    from fjdsc.native import NativeError, native
-
-    n = ctrl.n
-    xc, stack = ca.SX.sym("x_c", ctrl.state_size), ca.SX.sym("s", 7 * n)
-    parts = [stack[i * n : (i + 1) * n] for i in range(7)]
-    sig = rbf_law(casadi_ops(), ctrl.link, ctrl.motor, ctrl.gains, xc, Measurement(*parts[:4]),
-                  ReferenceSample(*parts[4:]), n)
-    try:
-        return native(ca.Function("fjdsc_rbf_law", [ca.vertcat(xc, stack)], [ca.vertcat(sig.u, sig.dx)]))
-    except NativeError as e:
-        warnings.warn(f"rbf_nn_backstepping: Controller.step uses the numpy evaluation of the law: {e}", FjdscWarning,
-                      stacklevel=4)
-        return None
 
 
 def _network_gain(value, n: int, name: str) -> np.ndarray:

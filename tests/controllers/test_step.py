@@ -1,4 +1,7 @@
-"""``Controller.step`` in a user's loop: the package's law equals its plain twin, bad inputs leave the state alone."""
+"""``Controller.step`` in a user's loop: the DSC's steps as its plain twin's, bad inputs leave the state alone.
+
+The law and a step sequence against the twin on three arms: ``test_oracles.py``.
+"""
 
 from __future__ import annotations
 
@@ -23,32 +26,6 @@ def _pair(arm, base, rng, scheduled=False):
 
 def _samples(n, rng, count=40, rate=1000.0):
     return [(k / rate, *(rng.uniform(-1, 1, n) for _ in range(4))) for k in range(count)]
-
-
-@pytest.mark.parametrize("name", ["paper", "ur5", "panda"])
-@pytest.mark.parametrize("scheduled", [False, True])
-def test_package_law_equals_plain_twin(arms, base_sets, rng, name, scheduled):
-    """AdaptiveDSC's law and signals give the plain twin's u and ẋ_c at random states (constant or scheduled gains)."""
-    fast, plain = _pair(arms[name], base_sets[name], rng, scheduled)
-    n = fast.n
-    for t in (0.0, 0.7, 2.9):
-        y = Measurement(*(rng.uniform(-1, 1, n) for _ in range(4)))
-        ref = ReferenceSample(*(rng.uniform(-1, 1, n) for _ in range(3)))
-        x = np.concatenate([rng.uniform(-1, 1, 2 * n), fast.theta_hat0.stacked()])
-        want = plain.law(t, x, y, ref)
-        got, sig = fast.law(t, x, y, ref), fast.signals(t, x, y, ref)
-        for out in (got, sig):
-            np.testing.assert_allclose(out.u, want.u, rtol=1e-9, atol=1e-9)
-            np.testing.assert_allclose(out.dx, want.dx, rtol=1e-9, atol=1e-9)
-
-
-@pytest.mark.parametrize("name", ["paper", "ur5", "panda"])
-def test_fast_steps_equal_plain_steps(arms, base_sets, rng, name):
-    """A sequence of ``step`` calls gives the plain implementation's torques and states."""
-    fast, plain = _pair(arms[name], base_sets[name], rng)
-    for t, q, dq, q_m, dq_m in _samples(fast.n, rng):
-        np.testing.assert_allclose(fast.step(t, q, dq, q_m, dq_m), plain.step(t, q, dq, q_m, dq_m), rtol=1e-9, atol=1e-9)
-    np.testing.assert_allclose(fast.state, plain.state, rtol=1e-9, atol=1e-12)
 
 
 def test_signals_are_consistent(paper_arm, base_sets, rng):

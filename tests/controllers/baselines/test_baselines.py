@@ -18,6 +18,7 @@ from fjdsc.experiment.build import build, run
 from fjdsc.model.symbolic import SymbolicRigidModel
 from fjdsc.plant import FlexibleJointPlant
 from fjdsc.reference import SinusoidReference
+from tests.oracles.baselines import baseline_torque
 
 ARMS = ("paper", "ur5", "panda")
 STATELESS = ("computed_torque_rigid", "pd_gravity", "singular_perturbation")
@@ -38,21 +39,6 @@ def _setup(arm, rng):
     return plant, reference
 
 
-def _expected(kind, arm, plant, ctrl, y, ref):
-    """Each law as its source writes it, with the matrices D(q), C(q, q̇) and G(q)."""
-    D, C, G = arm.inertia(y.q), arm.coriolis(y.q, y.dq), arm.gravity(y.q)
-    e, de = y.q - ref.q_d, y.dq - ref.dq_d
-    if kind == "computed_torque_rigid":  # u = D (q̈_d − Kd ė − Kp e) + C q̇ + G
-        return D @ (ref.ddq_d - np.diag(ctrl.Kd) @ de - np.diag(ctrl.Kp) @ e) + C @ y.dq + G
-    if kind == "pd_gravity":  # Tomei 1991: q_md = q_d + K⁻¹ G(q_d), u = Kp (q_md − q_m) + Kd (q̇_d − q̇_m) + G(q_d)
-        G_d = arm.gravity(ref.q_d)
-        q_md = ref.q_d + np.linalg.solve(np.diag(plant.stiffness), G_d)
-        return np.diag(ctrl.Kp) @ (q_md - y.q_m) + np.diag(ctrl.Kd) @ (ref.dq_d - y.dq_m) + G_d
-    # Spong 1987: u = (D + J)(q̈_d − Kd ė − Kp e) + C q̇ + G + Kv (q̇ − q̇_m)
-    a = ref.ddq_d - np.diag(ctrl.Kd) @ de - np.diag(ctrl.Kp) @ e
-    return (D + np.diag(plant.motor_inertia)) @ a + C @ y.dq + G + np.diag(ctrl.Kv) @ (y.dq - y.dq_m)
-
-
 @pytest.mark.parametrize("arm_name", ARMS)
 @pytest.mark.parametrize("kind", STATELESS)
 def test_law_is_its_equation_numerically_symbolically_and_in_step(arms, rng, arm_name, kind):
@@ -68,7 +54,7 @@ def test_law_is_its_equation_numerically_symbolically_and_in_step(arms, rng, arm
     f = ca.Function("u", [ys, rs], [sig.u])
     for k in range(3):
         y, ref = _sample(n, rng)
-        want = _expected(kind, arm, plant, ctrl, y, ref)
+        want = baseline_torque(kind, arm, plant, ctrl, y, ref)
         tol = 1e-9 * (1 + np.max(np.abs(want)))
         out = ctrl.law(0.0, np.zeros(0), y, ref)
         assert out.dx.shape == (0,)

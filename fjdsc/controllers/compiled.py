@@ -24,6 +24,7 @@ law with numpy.
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
 import numpy as np
 
@@ -66,7 +67,7 @@ class CompiledStep:
         model = None if rigid is None else SymbolicRigidModel(rigid.model)
         k = len(np.atleast_1d(controller.step_parameters(0.0)))
         xc, stack, p, t = ca.SX.sym("x_c", controller.state_size), ca.SX.sym("s", 7 * n), ca.SX.sym("p", k), ca.SX.sym("t")
-        parts = [stack[i * n : (i + 1) * n] for i in range(7)]
+        parts: list[Any] = [stack[i * n : (i + 1) * n] for i in range(7)]
         sig = controller.symbolic_step_signals(t, xc, Measurement(*parts[:4]), ReferenceSample(*parts[4:]), p, model)
         name = f"fjdsc_step_{type(controller).__name__}"
         try:

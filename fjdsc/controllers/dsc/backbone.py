@@ -18,14 +18,20 @@ from fjdsc.controllers.ops import Array
 
 
 class BackboneGains(Protocol):
-    """The gains the backbone reads: Λ1 [1/s], Λ3 [1/s], τ1 [s], τ2 [s], Γ2 and η2 of θ̂2's law."""
+    """The gains the backbone reads: Λ1 [1/s], Λ3 [1/s], τ1 [s], τ2 [s], Γ2 and η2 of θ̂2's law (read only)."""
 
-    Lambda1: Array
-    Lambda3: Array
-    tau1: Array
-    tau2: Array
-    Gamma2: Array
-    eta2: Array
+    @property
+    def Lambda1(self) -> Array: ...
+    @property
+    def Lambda3(self) -> Array: ...
+    @property
+    def tau1(self) -> Array: ...
+    @property
+    def tau2(self) -> Array: ...
+    @property
+    def Gamma2(self) -> Array: ...
+    @property
+    def eta2(self) -> Array: ...
 
 
 class TrackingErrors(NamedTuple):

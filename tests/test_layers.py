@@ -154,7 +154,7 @@ def test_public_api_names_no_controller_internals():
     ("fjdsc.experiment.build", "from fjdsc.controllers import gain_values\n", "from fjdsc.controllers"),
     ("fjdsc.model.rigid", "from ..plant import FlexibleJointPlant\n", "back-arrow"),
     ("fjdsc.controllers.base", "from ..simulation import simulate\n", "back-arrow"),
-    ("fjdsc.paper.records", "from .. import cli\n", "command line"),
+    ("fjdsc.paper.runs", "from .. import cli\n", "command line"),
     ("fjdsc.study.plan", "from fjdsc.viewer.scene import Scene\n", "sibling"),
     ("fjdsc.simulation.simulate", "from fjdsc.runs.metrics import Metrics\n", "back-arrow"),
     ("fjdsc.errors", "import fjdsc.model.rigid\n", "back-arrow"),

@@ -12,8 +12,25 @@ from collections.abc import Callable
 import numpy as np
 
 from fjdsc.paper import criteria as c
-from fjdsc.paper.criteria import Evidence, NotCheckable, Outcome, Verdict, need, need_duration, per_link_pct
-from fjdsc.paper.records import RunRecord, error_difference, rms, settle_time, signals_finite, window_max_abs
+from fjdsc.paper.evidence import (
+    Evidence,
+    NotCheckable,
+    Outcome,
+    Verdict,
+    need,
+    need_duration,
+)
+from fjdsc.paper.runs import (
+    RunRecord,
+    beginning_max,
+    error_difference,
+    rms,
+    settle_time,
+    signals_finite,
+    steady_max,
+    window_max_abs,
+)
+from fjdsc.paper.text import per_link_pct
 
 Evaluate = Callable[[Evidence], Outcome]
 
@@ -39,7 +56,7 @@ def about5_small(ev: Evidence) -> Outcome:
     """Baseline steady max |e_j|/A_j ≤ 7.5 % on every link (Figure 2, "very small ... about 5 %")."""
     (b,) = need(ev, c.BASELINE)
     need_duration([b], c.STEADY_MIN_DURATION_S, "a last-second window after the beginning phase")
-    s = c.steady_max(b)
+    s = steady_max(b)
     return Outcome(_verdict(bool(np.all(s <= c.SMALL))), f"steady max |e|/A: {per_link_pct(s)}")
 
 
@@ -51,7 +68,7 @@ def about5_level(ev: Evidence) -> Outcome:
     """
     (b,) = need(ev, c.BASELINE)
     need_duration([b], c.STEADY_MIN_DURATION_S, "a last-second window after the beginning phase")
-    s = c.steady_max(b)
+    s = steady_max(b)
     whole = window_max_abs(b.result, b.result.error, 0.0, b.duration) / b.amplitude
     above, below = s > c.SMALL, s < c.LEVEL_LOW
     verdict = Verdict.DOES_NOT_HOLD if above.any() else (Verdict.BETTER if below.any() else Verdict.HOLDS)
@@ -102,7 +119,7 @@ def beginning(ev: Evidence) -> Outcome:
     need_duration(runs, c.BEGINNING_PHASE_S, "the whole beginning phase")
     parts, ok = [], True
     for r in runs:
-        m = c.beginning_max(r)
+        m = beginning_max(r)
         ok = ok and bool(np.all(m < c.BEGINNING_BOUND))
         parts.append(f"{r.name}: {per_link_pct(m)} (at t = {', '.join(f'{x:.3f}' for x in _peak_t(r))} s)")
     return Outcome(_verdict(ok), "max |e|/A over 0–1 s: " + "; ".join(parts))
@@ -172,7 +189,7 @@ def short_period(ev: Evidence) -> Outcome:
     """Beginning-phase max |e_j| strictly decreases from θ̂(0) = 0 to 50 to 80 % (conclusions)."""
     runs = need(ev, *c.INITIAL_RUNS)
     need_duration(runs, c.BEGINNING_PHASE_S, "the whole beginning phase")
-    values = [c.beginning_max(r) for r in runs]
+    values = [beginning_max(r) for r in runs]
     text = "; ".join(f"{r.name}: {per_link_pct(v)}" for r, v in zip(runs, values))
     return Outcome(_verdict(_strictly_decreasing(values)), "max |e|/A over 0–1 s: " + text)
 
@@ -181,12 +198,12 @@ def fig4_small(ev: Evidence) -> Outcome:
     """With sin(t)-modulated Γ, η: no divergence and steady max |e_j|/A_j ≤ 7.5 % (Figure 4)."""
     v, b = need(ev, c.VARYING_GAINS, c.BASELINE)
     need_duration([v], c.STEADY_MIN_DURATION_S, "a last-second window after the beginning phase")
-    s, sb = c.steady_max(v), c.steady_max(b)
+    s, sb = steady_max(v), steady_max(b)
     ok = (not v.result.diverged) and bool(np.all(s <= c.SMALL))
     return Outcome(
         _verdict(ok),
         f"steady max |e|/A with sin(t) gains: {per_link_pct(s)} "
-        f"(original gains: {per_link_pct(sb)}); over 0–1 s: {per_link_pct(c.beginning_max(v))}",
+        f"(original gains: {per_link_pct(sb)}); over 0–1 s: {per_link_pct(beginning_max(v))}",
     )
 
 
@@ -235,9 +252,9 @@ def insignificant(ev: Evidence) -> Outcome:
     """Every run: not diverged and steady max |e_j|/A_j ≤ 7.5 % (conclusions, "very insignificant")."""
     runs = _all_runs(ev)
     need_duration(runs, c.STEADY_MIN_DURATION_S, "a last-second window after the beginning phase")
-    ok = all(bool(np.all(c.steady_max(r) <= c.SMALL)) and not r.result.diverged for r in runs)
+    ok = all(bool(np.all(steady_max(r) <= c.SMALL)) and not r.result.diverged for r in runs)
     return Outcome(
-        _verdict(ok), "steady max |e|/A: " + "; ".join(f"{r.name}: {per_link_pct(c.steady_max(r))}" for r in runs)
+        _verdict(ok), "steady max |e|/A: " + "; ".join(f"{r.name}: {per_link_pct(steady_max(r))}" for r in runs)
     )
 
 

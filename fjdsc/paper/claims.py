@@ -1,7 +1,7 @@
 """The claims of the paper's section 4 and conclusions, each with a criterion and a computed verdict.
 
 A claim is data: where the paper makes it, its words, the criterion written
-out, and a function (in ``checks``) from the evidence (the finished runs) to
+out, and a function (in ``checks`` or ``comparison_checks``) from the evidence to
 a verdict and the numbers behind it. Thresholds live in ``criteria``.
 Nothing here is adjusted to the numbers: a claim that fails is reported with
 its likely cause (``if_not``), shown only when it does not hold.
@@ -11,10 +11,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from fjdsc.paper import checks
-from fjdsc.paper.sections import comparison
+from fjdsc.paper import checks, comparison_checks
 from fjdsc.paper.checks import Evaluate
-from fjdsc.paper.criteria import BURST_MARGIN, CEILING_RISE, CEILING_TAIL, Evidence, NotCheckable, Outcome, Verdict
+from fjdsc.paper.comparison import DSC, NN
+from fjdsc.paper.criteria import (
+    BURST_MARGIN,
+    CEILING_RISE,
+    CEILING_TAIL,
+    NN_ERROR_LEVEL,
+    NN_TIME_FACTOR,
+)
+from fjdsc.paper.evidence import Evidence, NotCheckable, Outcome, Verdict
 
 _SMALL = "7.5 % of A_j (the paper's own 5 % with ±50 % tolerance on 'about')"
 _STEADY = "steady max |e_j| = max over the last 1 s, t ≥ T − 1 s (needs T ≥ 2 s)"
@@ -276,9 +283,9 @@ CLAIMS: tuple[Claim, ...] = (
         "§4, after Figure 5",
         "In literature [14] ... based on NN; the maximum tracking errors of links are more than 20% of input "
         "amplitude",
-        f"fjdsc's NN method ({comparison.NN}, defaults) on the baseline experiment: max over the run and the links "
-        f"of |e_j| / A_j > {comparison.NN_ERROR_LEVEL:.0%} (or the run diverges).",
-        comparison.nn_error,
+        f"fjdsc's NN method ({NN}, defaults) on the baseline experiment: max over the run and the links "
+        f"of |e_j| / A_j > {NN_ERROR_LEVEL:.0%} (or the run diverges).",
+        comparison_checks.nn_error,
         note=_NN_NOTE,
         if_not="the NN method tracks better than [14] reports; its error depends on its centres, widths and "
                "learning rates (controller.network), set by the documented rule, not tuned.",
@@ -288,9 +295,9 @@ CLAIMS: tuple[Claim, ...] = (
         "§4, after Figure 5",
         "time-consumption is at least twice what this paper suggests",
         f"CPU time of the baseline's closed-loop run (its integration, on a second run once the loop is compiled), "
-        f"{comparison.NN} over {comparison.DSC}, same compiled engine, each timed in the process that ran it: "
-        f"≥ {comparison.NN_TIME_FACTOR:g}.",
-        comparison.nn_time,
+        f"{NN} over {DSC}, same compiled engine, each timed in the process that ran it: "
+        f"≥ {NN_TIME_FACTOR:g}.",
+        comparison_checks.nn_time,
         note=_NN_NOTE + " The run's time includes the integrator's steps, which the loop's stiffness sets.",
         if_not="compiled, the networks' extra arithmetic costs less than the paper's Simulink runs suggested.",
     ),
@@ -299,9 +306,9 @@ CLAIMS: tuple[Claim, ...] = (
         "Abstract",
         "The used method does not need the aid of Neural Network (NN); it is simpler and calculates faster than "
         "the other adaptive methods",
-        f"Against fjdsc's other adaptive method ({comparison.NN}) on the baseline experiment: fewer operations in "
+        f"Against fjdsc's other adaptive method ({NN}) on the baseline experiment: fewer operations in "
         "the law's graph, a faster law evaluation (the same CasADi evaluator for both) and less CPU time for the run.",
-        comparison.simpler_faster,
+        comparison_checks.simpler_faster,
         note=_NN_NOTE,
         if_not="one of the three costs is not lower for the DSC.",
     ),
@@ -309,11 +316,11 @@ CLAIMS: tuple[Claim, ...] = (
         "less_error",
         "Conclusions, 1",
         "Less tracking error, better tracking performance and robustness against model uncertainties",
-        f"Against the other adaptive method ({comparison.NN}) on the baseline experiment: lower max, steady and RMS "
+        f"Against the other adaptive method ({NN}) on the baseline experiment: lower max, steady and RMS "
         "|e_j| on every link, the DSC not diverging. The controllers given the true model are shown for scale "
         "only; the robustness part is judged in rows initial_arbitrary, fig3_decrease, fig4_small, fig5_slight "
         "and insignificant.",
-        comparison.less_error,
+        comparison_checks.less_error,
         note=_NN_NOTE,
         if_not="the NN method tracks at least as well on some link or figure.",
     ),
@@ -332,8 +339,8 @@ CLAIMS: tuple[Claim, ...] = (
         "faster",
         "Conclusions, 3",
         "Shorter computation time to respond",
-        f"As row abstract_faster's cost part: a faster law evaluation and less CPU time per run than {comparison.NN}.",
-        comparison.faster,
+        f"As row abstract_faster's cost part: a faster law evaluation and less CPU time per run than {NN}.",
+        comparison_checks.faster,
         note=_NN_NOTE,
         if_not="the NN method's law or run costs no more than the DSC's.",
     ),

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fjdsc.controllers.base import Measurement, ReferenceSample
 from fjdsc.experiment.build import Setup
+from fjdsc.paper.criteria import BEGINNING_PHASE_S, STEADY_WINDOW_S
 from fjdsc.runs.metrics import Metrics
 from fjdsc.simulation.result import Result
 
@@ -131,55 +131,12 @@ def signals_finite(result: Result) -> bool:
     return finite
 
 
-class _CountingModel:
-    """Stands in for a RigidModel and counts the calls of each of its methods, by name."""
-
-    def __init__(self, model) -> None:
-        self._model = model
-        self.calls: dict[str, int] = {}
-
-    def __getattr__(self, name: str):
-        attr = getattr(self._model, name)
-        if not callable(attr):
-            return attr
-
-        def counted(*args, **kwargs):
-            self.calls[name] = self.calls.get(name, 0) + 1
-            return attr(*args, **kwargs)
-
-        return counted
+def beginning_max(record: RunRecord) -> np.ndarray:
+    """max |e_j| over the beginning phase (``criteria.BEGINNING_PHASE_S``), relative to A_j."""
+    return window_max_abs(record.result, record.result.error, 0.0, BEGINNING_PHASE_S) / record.amplitude
 
 
-#: RigidModel methods that evaluate D, C, G or the dynamics directly (not through the regressor).
-DYNAMICS_METHODS = ("inertia", "coriolis", "gravity", "forward_dynamics", "inverse_dynamics")
-
-
-def count_law_calls(setup: Setup, result: Result, index: int = -1) -> tuple[int, int]:
-    """Calls into the rigid model made by one evaluation of the control law.
-
-    The controller's model is swapped for a counting stand-in for one call of
-    ``law`` at sample ``index`` of the run, then restored. Every method whose
-    name starts with ``regressor`` is one evaluation of Y(q, q̇, v1, a1).
-
-    Args:
-        setup: the experiment's objects.
-        result: its run (for a state to evaluate the law at).
-        index: which sample.
-
-    Returns:
-        (regressor evaluations, calls of D, C, G, forward or inverse dynamics).
-    """
-    ctrl = setup.controller
-    original = ctrl.rigid
-    counter = _CountingModel(original)
-    t = float(result.t[index])
-    y = Measurement(result.q[index], result.dq[index], result.q_m[index], result.dq_m[index])
-    ref = ReferenceSample(*setup.reference.sample(t))
-    try:
-        ctrl.rigid = counter
-        ctrl.law(t, result.controller_state[index], y, ref)
-    finally:
-        ctrl.rigid = original
-    regressor = sum(n for name, n in counter.calls.items() if name.startswith("regressor"))
-    model = sum(n for name, n in counter.calls.items() if name in DYNAMICS_METHODS)
-    return regressor, model
+def steady_max(record: RunRecord) -> np.ndarray:
+    """max |e_j| over the last ``criteria.STEADY_WINDOW_S``, relative to A_j."""
+    t_end = record.result.t[-1]
+    return window_max_abs(record.result, record.result.error, t_end - STEADY_WINDOW_S, t_end) / record.amplitude

@@ -16,11 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
+from fjdsc._resources import configs_dir
 from fjdsc.analysis.linearised import ModeTrack, burst_onsets, linearise, window_peaks
 from fjdsc.config import load_experiment
 from fjdsc.errors import FjdscWarning
 from fjdsc.experiment.build import build, run
-from fjdsc._resources import configs_dir
 
 #: Length of the burst runs [s].
 BURST_DURATION_S = 20.0

@@ -18,17 +18,17 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from fjdsc.runs.plots import heading, steady_window
 from fjdsc.paper.criteria import PAPER_LEVEL, STEADY_WINDOW_S
+from fjdsc.paper.runs import RunRecord
 from fjdsc.report.document import Figure
-from fjdsc.paper.records import RunRecord
+from fjdsc.runs.plots import heading, steady_window
 
 #: Length of the zoomed start-up window [s].
 ZOOM_S = 0.2
 _DPI = 100
 
 
-def _png(fig) -> bytes:
+def png_bytes(fig) -> bytes:
     """The figure as PNG bytes, without the software stamp (so identical runs give identical bytes)."""
     buf = io.BytesIO()
     if fig.get_layout_engine() is None:
@@ -42,7 +42,7 @@ def _zoom(t: np.ndarray) -> np.ndarray:
     return t <= ZOOM_S + 1e-12
 
 
-def _panels(rows: int, cols: int, height: float = 2.5):
+def panels(rows: int, cols: int, height: float = 2.5):
     """rows x cols axes on a constrained-layout figure (legends and titles kept off the panels)."""
     return plt.subplots(rows, cols, figsize=(5.2 * cols, height * rows + 1.0), squeeze=False, layout="constrained")
 
@@ -57,7 +57,7 @@ def figure2(run: RunRecord) -> Figure:
     """Figure 2 (a-d): ideal and tracked trajectory of each link, then its error, its first ``ZOOM_S`` s and its
     steady window."""
     r, n = run.result, run.result.n
-    fig, axes = _panels(4, n)
+    fig, axes = panels(4, n)
     letters = "abcdefghijklmnop"
     z = _zoom(r.t)
     steady, which = steady_window(r.t, STEADY_WINDOW_S)
@@ -84,7 +84,7 @@ def figure2(run: RunRecord) -> Figure:
         f"first {ZOOM_S:g} s; row 4: the steady window ({which}), scaled to its data, where the paper reads its "
         f"'about {100 * PAPER_LEVEL:g} %' (the panel titles give max |e| there as a share of the amplitude A)."
     )
-    return Figure("fig2", "Figure 2: trajectories and tracking errors", caption, _png(fig))
+    return Figure("fig2", "Figure 2: trajectories and tracking errors", caption, png_bytes(fig))
 
 
 def error_comparison(key: str, title: str, caption: str, runs: Sequence[tuple[RunRecord, str]]) -> Figure:
@@ -98,7 +98,7 @@ def error_comparison(key: str, title: str, caption: str, runs: Sequence[tuple[Ru
             the paper's e1/e2 and e11/e22.
     """
     n = runs[0][0].result.n
-    fig, axes = _panels(3, n)
+    fig, axes = panels(3, n)
     styles = ("-", "--", ":", "-.")
     letters = "abcdefghijklmnop"
     which = steady_window(runs[0][0].result.t, STEADY_WINDOW_S)[1]
@@ -121,13 +121,13 @@ def error_comparison(key: str, title: str, caption: str, runs: Sequence[tuple[Ru
             ax.set_xlabel("time t [s]")
             ax.grid(True, alpha=0.3)
     heading(fig, title, axes[0, 0])
-    return Figure(key, title, caption + f" Rows: whole run; first {ZOOM_S:g} s; steady window ({which}).", _png(fig))
+    return Figure(key, title, caption + f" Rows: whole run; first {ZOOM_S:g} s; steady window ({which}).", png_bytes(fig))
 
 
 def torque_figure(run: RunRecord) -> Figure:
     """Motor torque u and spring torque K(q_m − q) per joint, whole run and first ``ZOOM_S`` s, peak marked."""
     r, n = run.result, run.result.n
-    fig, axes = _panels(2, n, height=3.0)
+    fig, axes = panels(2, n, height=3.0)
     peak = np.asarray(run.metrics.max_abs_torque)
     for j in range(n):
         i = int(np.argmax(np.abs(r.u[:, j])))
@@ -154,13 +154,13 @@ def torque_figure(run: RunRecord) -> Figure:
         f"{' / '.join(str(f) for f in flips)} times in the first 0.1 s: an oscillation the grid samples but "
         "does not resolve. The paper does not show torques."
     )
-    return Figure(f"torque_{run.name}", f"Motor and spring torque ({run.name})", caption, _png(fig))
+    return Figure(f"torque_{run.name}", f"Motor and spring torque ({run.name})", caption, png_bytes(fig))
 
 
 def torque_start_all(records: Sequence[RunRecord]) -> Figure:
     """|u_j(t)| over the first ``ZOOM_S`` s of every run, log scale, one panel per joint."""
     n = records[0].result.n
-    fig, axes = _panels(1, n, height=3.2)
+    fig, axes = panels(1, n, height=3.2)
     for j in range(n):
         ax = axes[0, j]
         for k, run in enumerate(records):
@@ -170,7 +170,7 @@ def torque_start_all(records: Sequence[RunRecord]) -> Figure:
         ax.grid(True, which="both", alpha=0.3)
     heading(fig, f"Motor torque in the first {ZOOM_S:g} s, every run", axes[0, 0], ncol=5)
     caption = "|u| on a log scale: the start-up torque of each run, where q̇_d(0) = 2π rad/s meets q̇(0) = 0."
-    return Figure("torque_start", "Start-up motor torque, all runs", caption, _png(fig))
+    return Figure("torque_start", "Start-up motor torque, all runs", caption, png_bytes(fig))
 
 
 #: The DSC's estimate blocks (``AdaptiveDSC.state_blocks``) and their titles.
@@ -204,7 +204,7 @@ def theta_hat_figure(run: RunRecord) -> Figure:
     caption = "Each estimate θ̂ divided by its true value (100 % = the true value). " + (
         f"Entries whose true value is 0 are left out: {', '.join(left_out)}." if left_out else ""
     )
-    return Figure(f"theta_hat_{run.name}", f"Estimates θ̂(t) against nominal ({run.name})", caption, _png(fig))
+    return Figure(f"theta_hat_{run.name}", f"Estimates θ̂(t) against nominal ({run.name})", caption, png_bytes(fig))
 
 
 def _entry_names(run: RunRecord) -> list[str]:
@@ -229,7 +229,7 @@ def theta_error_all(records: Sequence[RunRecord]) -> Figure:
         ax.grid(True, alpha=0.3)
     heading(fig, "Relative estimation error per block, every run", axes[0, 0], ncol=5)
     caption = "100 % = as far from the truth as θ̂ = 0; 0 % = the true value."
-    return Figure("theta_error", "Estimation error, all runs", caption, _png(fig))
+    return Figure("theta_error", "Estimation error, all runs", caption, png_bytes(fig))
 
 
 def lyapunov_figure(records: Sequence[RunRecord], main: RunRecord) -> Figure:
@@ -256,7 +256,7 @@ def lyapunov_figure(records: Sequence[RunRecord], main: RunRecord) -> Figure:
         "with the true D, K, J and θ. Zeros are not drawn on the log scale. V3 is undefined (not drawn) "
         "where a scheduled Γ ≤ 0: in varying_gains at t = 0 and for π ≤ t ≤ 2π."
     )
-    return Figure("lyapunov", "Lyapunov function V(t) and its components", caption, _png(fig))
+    return Figure("lyapunov", "Lyapunov function V(t) and its components", caption, png_bytes(fig))
 
 
 def _legend_beside(ax) -> None:

@@ -11,8 +11,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from fjdsc.paper.runs import RunRecord
 from fjdsc.report.document import Paragraph, Table
-from fjdsc.paper.records import RunRecord
 
 #: θ1..θ4 as printed in section 4.
 PAPER_THETA: dict[int, tuple[str, ...]] = {

@@ -5,13 +5,11 @@ from __future__ import annotations
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from fjdsc.paper.bursts import BURST_FACTOR, SETTLE_S, WINDOW_S, BurstEvidence, BurstRun
+from fjdsc.paper.figures import panels, png_bytes
 from fjdsc.report.document import Figure, Paragraph, Section, Table
-from fjdsc.paper.figures import _panels, _png
-
 
 #: Panels per row of a burst figure: two, so that each panel keeps half the page's width.
 PANEL_COLUMNS = 2
@@ -20,7 +18,7 @@ PANEL_COLUMNS = 2
 def burst_run_figure(r: BurstRun):
     """One linearised run's figure, 2 x 2 panels: growth rate of the 30-300 Hz mode, peak |u| per window, Ĵ/J and
     K̂⁻¹/K⁻¹, bursts marked. A matplotlib figure (``burst_figures`` makes the report's PNGs)."""
-    fig, axes = _panels(2, PANEL_COLUMNS, height=2.8)
+    fig, axes = panels(2, PANEL_COLUMNS, height=2.8)
     ax = axes.ravel()
     tr = r.track
     ax[0].plot(tr.t, tr.growth, "C0", lw=0.6)
@@ -51,7 +49,7 @@ def burst_figures(ev: BurstEvidence) -> list[Figure]:
                "after the first second). Growth: the largest real part of the closed loop's frozen-time eigenvalues "
                "in the band, linearised along the run (exact Jacobian of the loop graph).")
     return [Figure(f"bursts_{r.name.replace('/', '_')}", f"The growing spring-motor mode and the torque bursts: {r.name}",
-                   caption, _png(burst_run_figure(r)))
+                   caption, png_bytes(burst_run_figure(r)))
             for r in ev.runs.values() if r.track is not None and len(r.track.t) > 1]
 
 
@@ -90,18 +88,3 @@ def bursts_section(ev: BurstEvidence | None) -> Section:
         f"Runs of {ev.duration:g} s: the paper's loop (with and without the disturbance) and the projected runs.",
     ))
     return s
-
-
-def corrections_paragraph() -> Paragraph:
-    """The reading of the paper's equations against each other that fjdsc follows."""
-    return Paragraph(
-        "Reading the equations against each other: the definition under eq. (17), (·̃) = (·) − (·̂), is a sign "
-        "slip. Eq. (17) itself (from eq. 15, K(K̂⁻¹ − K⁻¹)u_r = K diag(u_r)θ̃2), eq. (29) ((K̂ − K)(x1 − q) = "
-        "diag(x1 − q)θ̃3), eqs. (39) and (42), and the inequality (44) (2θ̃ᵀθ̂ ≥ θ̃ᵀθ̃ − θᵀθ, true for every θ̂ "
-        "only when θ̃ = θ̂ − θ) all use θ̃ = θ̂ − θ. With it θ̃̇ = θ̂̇, and the laws of eq. (38) as printed cancel "
-        "the cross terms of V̇: eq. (38) is right and fjdsc implements it unchanged. The paper prints explicit "
-        "initial vectors for its 50 % and 80 % runs (fractions of its printed θ1, whose first entry 2.84 its "
-        "own link data give as 2.754, rounded to two digits): `initial_50_literal` and `initial_80_literal` run "
-        "them as printed, beside `initial_50` and `initial_80` (the same fractions of fjdsc's computed β and of "
-        "the true K⁻¹, K, J)."
-    )

@@ -8,9 +8,9 @@ import numpy as np
 
 from fjdsc.paper import figures
 from fjdsc.paper.criteria import BASELINE
-from fjdsc.report.document import BulletList, Paragraph, Section
 from fjdsc.paper.parameters import estimate_progress
-from fjdsc.paper.records import RunRecord
+from fjdsc.paper.runs import RunRecord
+from fjdsc.report.document import BulletList, Paragraph, Section
 
 _BLOCKS = ((0, "θ1 (inertial)"), (1, "θ2 = K⁻¹"), (2, "θ3 = K"), (3, "θ4 = J"))
 

@@ -8,8 +8,6 @@ from pathlib import Path
 
 from fjdsc.cli.arguments import positive_int
 
-#: Where ``fjdsc reproduce`` writes by default (also the default of ``reproduce.reproduce``).
-
 
 def register(subparsers) -> None:
     """Add ``reproduce`` to the ``fjdsc`` command line.
@@ -36,9 +34,9 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     Returns:
         0, or 3 when a run diverged (the report is written either way).
     """
-    from fjdsc.errors import EXIT_DIVERGED
-    from fjdsc.cli.summary import summary_line
     from fjdsc.cli.progress import terminal_progress
+    from fjdsc.cli.summary import summary_line
+    from fjdsc.errors import EXIT_DIVERGED
     from fjdsc.paper.reproduce import DEFAULT_OUT, reproduce, verdict_counts
 
     out = Path(args.out) if args.out is not None else DEFAULT_OUT

@@ -27,31 +27,34 @@ from pathlib import Path
 
 import numpy as np
 
-from fjdsc.config import load_experiment
-from fjdsc.errors import FjdscError, ReproduceError
-from fjdsc.experiment.build import build, run
 from fjdsc._resources import configs_dir
-from fjdsc.runs.files import write_run
-from fjdsc.files.folder import check_run_name, prepare_output, write_file_atomic, write_marker
-from fjdsc.simulation.result import Result
-from fjdsc.simulation.simulate import Progress
+from fjdsc.config import load_experiment
+from fjdsc.errors import ReproduceError
+from fjdsc.experiment.build import build, run
+from fjdsc.files.folder import (
+    check_run_name,
+    prepare_output,
+    write_file_atomic,
+    write_marker,
+)
+from fjdsc.paper.builder import STYLE, ReportInputs, build_document, figure_section
 from fjdsc.paper.bursts import BURST_DURATION_S, BurstEvidence, burst_runs, long_run
 from fjdsc.paper.claims import ClaimResult, evaluate_claims
-from fjdsc.paper.sections.comparison import compare_baseline
-from fjdsc.paper.content import ReportInputs, build_document, figure_section
-from fjdsc.paper.criteria import BASELINE, ConvergenceCheck, Evidence, LawCount, Verdict
-from fjdsc.report.provenance import package_versions, source_state
-from fjdsc.report.document import Section
+from fjdsc.paper.comparison import compare_baseline
+from fjdsc.paper.convergence import convergence_check, tight_run
+from fjdsc.paper.criteria import BASELINE
+from fjdsc.paper.evidence import Evidence, Verdict
+from fjdsc.paper.law_count import count_law_calls
 from fjdsc.paper.parallel import InProcess, check_jobs, executor
-from fjdsc.paper.records import RunRecord, count_law_calls, window_max_abs
+from fjdsc.paper.runs import RunRecord
+from fjdsc.report.document import Section
+from fjdsc.report.provenance import package_versions, source_state
 from fjdsc.report.render import render_html, render_markdown
+from fjdsc.runs.files import write_run
+from fjdsc.simulation.simulate import Progress
 
 #: The paper's order of its experiments (Figures 2, 3, 3, 4, 5); other configs follow alphabetically.
 PAPER_ORDER = ("baseline", "initial_50", "initial_80", "varying_gains", "disturbance")
-#: Default output folder.
-#: The tolerance check: its length [s] and how much tighter its tolerances are.
-CONVERGENCE_DURATION_S = 0.3
-CONVERGENCE_FACTOR = 100.0
 
 ProgressFactory = Callable[[int, int, str], "Progress | None"]
 
@@ -174,41 +177,6 @@ def _collected(futures: list[cf.Future], on_run: Callable[[RunRecord], None] | N
     return records
 
 
-def tight_run(record: RunRecord, duration: float = CONVERGENCE_DURATION_S,
-              factor: float = CONVERGENCE_FACTOR) -> Result:
-    """The start of a run again with rtol, atol ``factor`` times smaller (``duration`` s at most its own length)."""
-    opts = record.setup.experiment.options
-    exp = load_experiment(record.config_path, {"simulation": {"duration": min(duration, record.duration),
-                                                              "rtol": opts.rtol / factor, "atol": opts.atol / factor}})
-    tight, _ = run(build(exp), diagnostics=False)
-    return tight
-
-
-def convergence_check(
-    record: RunRecord, duration: float = CONVERGENCE_DURATION_S, factor: float = CONVERGENCE_FACTOR,
-    tight: Result | None = None,
-) -> ConvergenceCheck:
-    """Compare max |e| and peak |u| over the start of a run with its ``tight_run``.
-
-    Args:
-        record: the run to check (its config is loaded again).
-        duration: how much of its start to re-run [s] (at most its own length).
-        factor: tolerance reduction.
-        tight: its ``tight_run`` when made already (elsewhere), else it is made here.
-    """
-    span = min(duration, record.duration)
-    tight = tight if tight is not None else tight_run(record, duration, factor)
-    r = record.result
-    return ConvergenceCheck(
-        duration=span,
-        factor=factor,
-        max_abs_error=window_max_abs(r, r.error, 0.0, span),
-        max_abs_error_tight=window_max_abs(tight, tight.error, 0.0, span),
-        peak_abs_torque=window_max_abs(r, r.u, 0.0, span),
-        peak_abs_torque_tight=window_max_abs(tight, tight.u, 0.0, span),
-    )
-
-
 def reproduce(
     out_dir: str | Path = DEFAULT_OUT,
     duration: float | None = None,
@@ -283,9 +251,9 @@ def _reproduce_in(pool: cf.Executor, configs: list[Path], out_dir: Path, tmp: Pa
     comparison = compare_baseline(main, tmp / "compare", duration, shown_dir=out_dir / "compare", executor=pool)
     if status is not None:
         status("checking claims and writing the report")
-    regressor, model = count_law_calls(main.setup, main.result)
     convergence = convergence_check(main, tight=tight.result()) if tight is not None else None
-    evidence = Evidence({r.name: r for r in records}, LawCount(regressor, model), convergence, comparison, bursts)
+    evidence = Evidence({r.name: r for r in records}, count_law_calls(main.setup, main.result), convergence,
+                        comparison, bursts)
     claims = evaluate_claims(evidence)
     inputs = ReportInputs(records, claims, comparison, command, package_versions(), source_state(),
                           evidence.convergence, duration, time.perf_counter() - start, bursts)
@@ -299,7 +267,7 @@ def write_report(out_dir: Path, inputs: ReportInputs, drawn: dict[str, Section] 
     Args:
         out_dir: the folder to write into.
         inputs: the runs, claims and checks.
-        drawn: figure sections already drawn (``content.figure_section``), by key.
+        drawn: figure sections already drawn (``builder.figure_section``), by key.
     """
     doc = build_document(inputs, drawn)
     figure_dir = out_dir / "figures"
@@ -308,7 +276,7 @@ def write_report(out_dir: Path, inputs: ReportInputs, drawn: dict[str, Section] 
         write_file_atomic(figure_dir / f"{fig.key}.png", fig.png)
     write_marker(figure_dir, (p.name for p in figure_dir.iterdir()), kind="figures")
     write_file_atomic(out_dir / "report.md", render_markdown(doc))
-    write_file_atomic(out_dir / "report.html", render_html(doc))
+    write_file_atomic(out_dir / "report.html", render_html(doc, STYLE))
     write_file_atomic(out_dir / "claims.json",
                       json.dumps(claims_as_json(inputs.claims), indent=2, ensure_ascii=False) + "\n")
 

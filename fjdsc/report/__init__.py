@@ -1,16 +1,14 @@
-"""The reproduction report of the paper's section 4 (``fjdsc reproduce``).
+"""A small document model, written as Markdown or as one self-contained HTML page.
 
-Modules, in the order the data flows:
+Build a ``document.Document`` of sections holding paragraphs, bullet lists, tables and figures (PNG
+bytes), then write it with ``render.render_markdown`` or ``render.render_html``; ``provenance``
+gives what a reader needs to make a report again (package versions, the git state, file digests,
+paths shown relative to a folder). Nothing here knows what the document is about: fjdsc's
+reproduction of the paper (``fjdsc.paper``) is one user of it.
 
-- ``records``: one finished run (setup, result, metrics) and window measurements on it.
-- ``criteria``: the thresholds and windows every verdict depends on, fixed before the runs.
-- ``checks``: one measurement per claim, evidence in, verdict and numbers out.
-- ``claims``: the paper's claims as data (words, criterion, check, likely cause).
-- ``parameters``: the paper's θ1..θ4 beside fjdsc's true values and final estimates.
-- ``figures``: the paper's Figures 2-5 remade, and the signals the paper leaves out.
-- ``signals``, ``content``: the report's sections, as a ``document.Document``.
-- ``provenance``: versions, digests of configs and metrics, the git state.
-- ``render``: Markdown, and one self-contained HTML page.
-- ``reproduce``: runs every paper experiment and writes runs and report.
-- ``commands``: the ``fjdsc reproduce`` subcommand.
+Modules:
+
+- ``document``: the blocks and sections of a document, as data.
+- ``render``: Markdown, and one self-contained HTML page (inline style, figures as data URIs).
+- ``provenance``: versions, digests of files and metrics, the git state, paths shown portably.
 """

@@ -10,7 +10,14 @@ import base64
 import html
 import re
 
-from fjdsc.report.document import BulletList, Document, Figure, Paragraph, Section, Table
+from fjdsc.report.document import (
+    BulletList,
+    Document,
+    Figure,
+    Paragraph,
+    Section,
+    Table,
+)
 
 _CODE = re.compile(r"`([^`]+)`")
 _BOLD = re.compile(r"\*\*([^*]+)\*\*")
@@ -33,9 +40,6 @@ code { background: #f3f3f5; padding: 0 .25em; border-radius: 3px; font-size: .92
 pre { white-space: pre-wrap; overflow-wrap: anywhere; }
 figure { margin: 1.2em 0 2em; } img { max-width: 100%; height: auto; } figure img { border: 1px solid #ddd; }
 figcaption { font-size: .9em; color: #444; } nav ol { columns: 2; }
-td.holds, td.ok { background: #e3f5e1; } td.does-not-hold, td.bad { background: #fbe3e1; }
-td.cannot-be-checked { background: #eeeeee; } td.better-than-the-paper-s { background: #dfeefb; }
-td.verdict { white-space: nowrap; overflow-wrap: normal; }  /* a verdict is a few words: one line, never squeezed */
 """
 
 
@@ -132,12 +136,17 @@ def _html_section(section: Section) -> str:
     return f'<section id="{section.key}">\n<h2>{inline_html(section.title)}</h2>\n{body}\n</section>'
 
 
-def render_html(doc: Document) -> str:
-    """The document as one self-contained HTML page (inline style, figures as data URIs)."""
+def render_html(doc: Document, css: str = "") -> str:
+    """The document as one self-contained HTML page (inline style, figures as data URIs).
+
+    Args:
+        doc: the document.
+        css: style rules of the document's own (the classes its table cells name), after the base style.
+    """
     toc = "".join(f'<li><a href="#{s.key}">{inline_html(s.title)}</a></li>' for s in doc.sections)
     sections = "\n".join(_html_section(s) for s in doc.sections)
     return (
         '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
-        f"<title>{html.escape(doc.title)}</title>\n<style>{_CSS}</style>\n</head>\n<body>\n"
+        f"<title>{html.escape(doc.title)}</title>\n<style>{_CSS}{css}</style>\n</head>\n<body>\n"
         f"<h1>{inline_html(doc.title)}</h1>\n<nav><ol>{toc}</ol></nav>\n{sections}\n</body>\n</html>\n"
     )

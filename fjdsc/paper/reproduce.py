@@ -21,7 +21,7 @@ import concurrent.futures as cf
 import json
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -281,7 +281,7 @@ def write_report(out_dir: Path, inputs: ReportInputs, drawn: dict[str, Section] 
                       json.dumps(claims_as_json(inputs.claims), indent=2, ensure_ascii=False) + "\n")
 
 
-def claims_as_json(claims: list[ClaimResult]) -> list[dict]:
+def claims_as_json(claims: Sequence[ClaimResult]) -> list[dict]:
     """The verdicts as plain data: key, where, criterion, measured, verdict."""
     return [
         {

@@ -51,10 +51,10 @@ def tracking_section(records: Sequence[RunRecord]) -> Section:
             "Tracking, per link (link 1 / link 2). A = reference amplitude (1 rad).",
         )
     )
-    rows = []
+    effort = []
     for r in records:
         m, st = r.metrics, r.metrics.solver
-        rows.append(
+        effort.append(
             (
                 r.name,
                 pair(m.max_abs_torque, "{:.3g}"),
@@ -82,7 +82,7 @@ def tracking_section(records: Sequence[RunRecord]) -> Section:
                 "wall / simulated",
                 "integrator",
             ),
-            tuple(rows),
+            tuple(effort),
             "Effort and cost, per joint (1 / 2). Peak |u| is over the output grid and every "
             "integrator step; wall time depends on the machine and its load.",
         )

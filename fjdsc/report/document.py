@@ -67,7 +67,7 @@ Block = Paragraph | BulletList | Table | Figure
 
 @dataclass
 class Section:
-    """A titled section; ``key`` is its anchor (``claims`` → ``#claims``)."""
+    """A titled section; ``key`` is its anchor (``results`` → ``#results``)."""
 
     key: str
     title: str

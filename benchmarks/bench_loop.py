@@ -43,7 +43,7 @@ from plain_dsc import PlainDSC  # noqa: E402  (the plain twin of the tests)
 from fjdsc.config import load_experiment  # noqa: E402
 from fjdsc.controllers.base import Measurement, ReferenceSample  # noqa: E402
 from fjdsc.experiment.build import build  # noqa: E402
-from fjdsc.simulation.simulate import simulate  # noqa: E402
+from fjdsc.simulation import simulate  # noqa: E402
 
 CONFIGS = ROOT / "configs"
 PLANAR = False

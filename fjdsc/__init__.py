@@ -57,8 +57,8 @@ _EXPORTS: dict[str, str] = {
     "compute_metrics": "fjdsc.runs.metrics",
     "Constant": "fjdsc.controllers.dsc.schedule",
     "Sinusoidal": "fjdsc.controllers.dsc.schedule",
-    "SimulationOptions": "fjdsc.simulation.simulate",
-    "simulate": "fjdsc.simulation.simulate",
+    "SimulationOptions": "fjdsc.simulation",
+    "simulate": "fjdsc.simulation",
 }
 
 __all__ = sorted(_EXPORTS)
@@ -90,4 +90,4 @@ if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerl
     from fjdsc.runs.metrics import Metrics, compute_metrics
     from fjdsc.simulation.result import Result
     from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
-    from fjdsc.simulation.simulate import SimulationOptions, simulate
+    from fjdsc.simulation import SimulationOptions, simulate

@@ -11,6 +11,7 @@ link-side torque (the paper's joint disturbances).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -60,18 +61,42 @@ class FlexibleJointPlant:
         """K (q_m − q) [N.m]: the torque the joint spring puts on the link."""
         return self.stiffness * (q_m - q)
 
-    def derivative(self, x: np.ndarray, u: np.ndarray, tau_ext: np.ndarray | None = None) -> np.ndarray:
-        """ẋ for motor torque u [N.m] and link-side torque τ_ext [N.m], eqs. (1)-(2)."""
+    def derivative(self, x: Any, u: Any, tau_ext: Any = None, ops: Any = None, dynamics: Any = None) -> Any:
+        """ẋ for motor torque u [N.m] and link-side torque τ_ext [N.m], eqs. (1)-(2).
+
+        Args:
+            x: the state (q, q̇, q_m, q̇_m), numbers or symbols.
+            u: the motor torque [N.m].
+            tau_ext: the link-side torque [N.m], or None.
+            ops: the array operations (``concat``, ``const``) of the law's namespaces, e.g. CasADi's
+                (``fjdsc.controllers.dsc.law.casadi_ops``); None: numpy.
+            dynamics: what gives q̈ (``forward_dynamics(q, q̇, τ)``), e.g. the symbolic model; None: ``rigid``.
+        """
+        concat, const = (np.concatenate, np.asarray) if ops is None else (ops.concat, ops.const)
+        rigid = self.rigid if dynamics is None else dynamics
         q, dq, q_m, dq_m = self.split(x)
-        spring = self.stiffness * (q_m - q)
+        stiffness, motor_inertia = const(self.stiffness), const(self.motor_inertia)
+        spring = stiffness * (q_m - q)
         tau = spring if tau_ext is None else spring + tau_ext
         motor = u - spring
-        if self.friction is not None:  # loop effect: friction (fjdsc.loop_effects.friction)
-            tau = tau - self.friction.link_torque(dq)
-            motor = motor - self.friction.motor_torque(dq_m)
-        ddq = self.rigid.forward_dynamics(q, dq, tau)  # eq. (1)
-        ddq_m = motor / self.motor_inertia  # eq. (2)
-        return np.concatenate((dq, ddq, dq_m, ddq_m))
+        if self.friction is not None:  # loop effect: friction (fjdsc.loop_effects.friction), on numpy or CasADi
+            lib = np if ops is None else _casadi()
+            tau = tau - self.friction.link_torque(dq, lib)
+            motor = motor - self.friction.motor_torque(dq_m, lib)
+        ddq = rigid.forward_dynamics(q, dq, tau)  # eq. (1)
+        ddq_m = motor / motor_inertia  # eq. (2)
+        return concat([dq, ddq, dq_m, ddq_m])
+
+    def integrate_held(self, x: np.ndarray, u: np.ndarray, h: float, substeps: int = 1, t: float = 0.0,
+                       tau_ext: Callable[[float], np.ndarray] | None = None) -> np.ndarray:
+        """The state after h [s] from x at time t [s] with u [N.m] held, by ``substeps`` RK4 steps (``integrate_held``).
+
+        ``tau_ext``: the link-side torque [N.m] as a function of time, or None.
+        """
+        def f(ti: float, xi: np.ndarray) -> np.ndarray:
+            return self.derivative(xi, u, None if tau_ext is None else tau_ext(ti))
+
+        return integrate_held(f, t, x, h / substeps, substeps)
 
     def energy(self, x: np.ndarray) -> float:
         """Total energy [J]: link and motor kinetic, spring and gravity potential."""
@@ -87,3 +112,25 @@ class FlexibleJointPlant:
     def nominal_theta(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The true θ2 = diag(K⁻¹), θ3 = diag(K), θ4 = diag(J) of section 3.1."""
         return 1.0 / self.stiffness, self.stiffness.copy(), self.motor_inertia.copy()
+
+
+def integrate_held(derivative: Callable[[Any, Any], Any], t: Any, x: Any, dt: float, substeps: int = 1) -> Any:
+    """x after ``substeps`` classic RK4 steps of dt [s] from time t [s] of ẋ = derivative(t, x).
+
+    The input is held (zero-order hold) inside ``derivative``; numbers or symbols (CasADi) alike.
+    """
+    for i in range(substeps):
+        ti = t + i * dt
+        k1 = derivative(ti, x)
+        k2 = derivative(ti + 0.5 * dt, x + 0.5 * dt * k1)
+        k3 = derivative(ti + 0.5 * dt, x + 0.5 * dt * k2)
+        k4 = derivative(ti + dt, x + dt * k3)
+        x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return x
+
+
+def _casadi() -> Any:
+    """The CasADi module (imported on first symbolic use)."""
+    import casadi
+
+    return casadi

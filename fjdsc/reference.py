@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -11,13 +12,18 @@ from fjdsc.errors import ConfigError, quoted
 
 
 class Reference(ABC):
-    """A desired trajectory; ``sample(t)`` gives (q_d, q̇_d, q̈_d) [rad, rad/s, rad/s^2]."""
+    """A desired trajectory; ``sample(t)`` gives (q_d, q̇_d, q̈_d) [rad, rad/s, rad/s^2].
+
+    ``sample(t, ops)`` evaluates the same expressions in another namespace of array operations (those of
+    the law's ``ArrayOps``, ``concat``, ``sin``, ``const``, ``where``, and ``cos``), e.g. on CasADi symbols:
+    the compiled engines run any reference that implements it (``fjdsc.simulation.compiled.graph``).
+    """
 
     n: int
 
     @abstractmethod
-    def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """q_d(t), q̇_d(t), q̈_d(t), each of length n."""
+    def sample(self, t: Any, ops: Any = None) -> tuple[Any, Any, Any]:
+        """q_d(t), q̇_d(t), q̈_d(t), each of length n; numbers when ``ops`` is None, else in ``ops``' namespace."""
 
     def amplitude_per_joint(self) -> np.ndarray:
         """Half the peak-to-peak range of q_d per joint [rad] over 10 s, the scale of relative errors."""
@@ -78,22 +84,31 @@ class SinusoidReference(Reference):
         if self.start_ramp > 0.0 and self.start is None:
             object.__setattr__(self, "start", self.sinusoid(0.0)[0])
 
-    def sinusoid(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The sinusoid alone at t (no start ramp)."""
-        w = 2.0 * np.pi * self.frequency
-        arg = w * t + self.phase
-        s, c = np.sin(arg), np.cos(arg)
-        return self.offset + self.amplitude * s, self.amplitude * w * c, -self.amplitude * w * w * s
+    def sinusoid(self, t: Any, ops: Any = None) -> tuple[Any, Any, Any]:
+        """The sinusoid alone at t (no start ramp); numbers, or in the namespace ``ops``."""
+        const, sin, cos = _functions(ops)
+        amplitude, w = const(self.amplitude), 2.0 * np.pi * const(self.frequency)
+        arg = w * t + const(self.phase)
+        s, c = sin(arg), cos(arg)
+        return const(self.offset) + amplitude * s, amplitude * w * c, -amplitude * w * w * s
 
     @property
     def n(self) -> int:  # type: ignore[override]
         return len(self.amplitude)
 
-    def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        base = self.sinusoid(t)
-        if self.start_ramp <= 0.0 or t >= self.start_ramp:
+    def sample(self, t: Any, ops: Any = None) -> tuple[Any, Any, Any]:
+        base = self.sinusoid(t, ops)
+        T = float(self.start_ramp)
+        if T <= 0.0:
             return base
-        return ramped(np.asarray(self.start, dtype=float), self.start_ramp, max(t, 0.0) / self.start_ramp, *base)
+        if ops is None:  # numbers: the ramp before T, the sinusoid from T on
+            if t >= T:
+                return base
+            return ramped(np.asarray(self.start, dtype=float), T, max(t, 0.0) / T, *base)
+        x = t / T  # symbols: both, chosen elementwise (w(t/T) with t/T clipped to [0, 1])
+        tau = ops.where(x > 1.0, 0.0 * x + 1.0, ops.where(x < 0.0, 0.0 * x, x))
+        blend = ramped(ops.const(self.start), T, tau, *base)
+        return tuple(ops.where(t >= T, b, r) for b, r in zip(base, blend))  # type: ignore[return-value]
 
     def amplitude_per_joint(self) -> np.ndarray:
         return np.abs(self.amplitude)
@@ -107,5 +122,15 @@ class SinusoidDisturbance:
     frequency: np.ndarray
     phase: np.ndarray
 
-    def __call__(self, t: float) -> np.ndarray:
-        return self.amplitude * np.sin(2.0 * np.pi * self.frequency * t + self.phase)
+    def __call__(self, t: Any, ops: Any = None) -> Any:
+        """τ_ext(t) [N.m]; numbers, or in the namespace ``ops`` (as ``Reference.sample``)."""
+        const, sin, _ = _functions(ops)
+        w = 2.0 * np.pi * const(self.frequency)
+        return const(self.amplitude) * sin(w * t + const(self.phase))
+
+
+def _functions(ops: Any) -> tuple[Any, Any, Any]:
+    """(const, sin, cos) of the namespace ``ops`` (numpy when None)."""
+    if ops is None:
+        return (lambda v: v), np.sin, np.cos
+    return ops.const, ops.sin, ops.cos

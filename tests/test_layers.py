@@ -156,7 +156,7 @@ def test_public_api_names_no_controller_internals():
     ("fjdsc.controllers.base", "from ..simulation import simulate\n", "back-arrow"),
     ("fjdsc.paper.runs", "from .. import cli\n", "command line"),
     ("fjdsc.study.plan", "from fjdsc.viewer.scene import Scene\n", "sibling"),
-    ("fjdsc.simulation.simulate", "from fjdsc.runs.metrics import Metrics\n", "back-arrow"),
+    ("fjdsc.simulation", "from fjdsc.runs.metrics import Metrics\n", "back-arrow"),
     ("fjdsc.errors", "import fjdsc.model.rigid\n", "back-arrow"),
 ])
 def test_the_check_catches_a_violation(module, source, what):

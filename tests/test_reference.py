@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from fjdsc.config import load_experiment
-from fjdsc.simulation.compiled.graph import symbolic_reference
+from fjdsc.simulation.compiled.graph import symbolic_ops
 from fjdsc.errors import ConfigError
 from fjdsc.experiment.build import build
 from fjdsc.reference import SinusoidReference
@@ -57,7 +57,7 @@ def test_derivatives_are_the_finite_differences(ramped):
 def test_symbolic_reference_agrees(ramped):
     """The compiled engines' q_d(t) is the numeric one, inside and after the ramp."""
     t = ca.SX.sym("t")
-    f = ca.Function("ref", [t], list(symbolic_reference(ramped, t)))
+    f = ca.Function("ref", [t], list(ramped.sample(t, symbolic_ops())))
     for tk in (0.0, 0.013, 0.2, T - 1e-9, T, 0.9, 2.5):
         for a, b in zip(f(tk), ramped.sample(tk)):
             assert np.allclose(np.array(a).ravel(), b, rtol=1e-13, atol=1e-13)

@@ -37,7 +37,7 @@ import numpy as np
 
 from fjdsc.errors import ConfigError, SimulationError, quoted
 from fjdsc.loop_effects import LoopEffects
-from fjdsc.simulation.simulate import simulate
+from fjdsc.simulation import simulate
 from fjdsc.analysis.bisect import Boundary, check_bracket, geometric_bisect
 
 #: Default criterion: link errors within this factor of the continuous loop's.

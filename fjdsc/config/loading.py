@@ -20,7 +20,7 @@ from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, GainError, quote
 from fjdsc.model.rigid import RobotSpec
 from fjdsc._resources import arm_gravity
 from fjdsc.files.paths import check_run_name
-from fjdsc.simulation.simulate import SimulationOptions
+from fjdsc.simulation import SimulationOptions
 from fjdsc.config.names import check_file_kind, resolve_config_path
 from fjdsc.config.schema import DEFAULT_CONTROLLER_TYPE, GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
 from fjdsc.files.yaml_file import parse_yaml, read_yaml

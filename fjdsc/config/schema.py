@@ -9,9 +9,10 @@ format in one place. See ``configs/paper/baseline.yaml`` for a commented file.
 
 from __future__ import annotations
 
+from dataclasses import fields
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, StrictBool, model_validator
+from pydantic import Field, StrictBool, create_model, model_validator
 from pydantic_core import PydanticCustomError
 
 from fjdsc.config.controller_schema import (  # noqa: F401 - re-exported: the schema's names in one place
@@ -20,6 +21,7 @@ from fjdsc.config.controller_schema import (  # noqa: F401 - re-exported: the sc
 )
 from fjdsc.config.loop_schema import ActuatorSection, DelaySection, FrictionSection, MismatchSection, SensorsSection
 from fjdsc.schema_types.section import Section
+from fjdsc.simulation.options import POSITIVE, POSITIVE_OR_INF, SimulationOptions
 from fjdsc.schema_types.values import Gravity, NameList, NonNegativeNumber, NumberList, PositiveNumber, PositiveOrInf, PositiveVector, RobotName, RunName, Text, Vector
 
 #: Most samples a run records (rows of timeseries.csv): 1e6 rows of ~100 columns is ~0.8 GB in memory.
@@ -86,24 +88,11 @@ class DisturbanceSection(Section):
     phase: Vector = 0.0
 
 
-class SimulationSection(Section):
-    """``simulation``: the fields of ``fjdsc.simulation.simulate.SimulationOptions`` (a test holds the two equal)."""
-
-    duration: PositiveNumber = 5.0
-    mode: Literal["continuous", "sampled"] = "continuous"
-    engine: Literal["cvodes", "scipy"] = "cvodes"
-    method: Literal["BDF", "Radau", "LSODA"] = "BDF"
-    rtol: PositiveNumber = 1e-6
-    atol: PositiveNumber = 1e-8
-    max_step: PositiveOrInf = float("inf")
-    output_rate: PositiveNumber = 1000.0
-    sample_rate: PositiveNumber = 1000.0
-    plant_substep: PositiveNumber = 1e-4
-    divergence_limit: PositiveNumber = 1e4
-    max_wall_time: PositiveOrInf = 600.0
+class _SimulationLimits(Section):
+    """The checks of the ``simulation`` section beyond each option's own: the work a run may ask for."""
 
     @model_validator(mode="after")
-    def _bounded_work(self) -> "SimulationSection":
+    def _bounded_work(self) -> "_SimulationLimits":
         rows = self.duration * self.output_rate
         if rows < 1:
             raise PydanticCustomError(
@@ -126,6 +115,23 @@ class SimulationSection(Section):
                 "fjdsc", "duration x sample_rate is {n} control samples, at most {most}: lower sample_rate",
                 {"n": f"{self.duration * self.sample_rate:.3g}", "most": f"{MAX_CONTROL_SAMPLES:.0e}"})
         return self
+
+
+#: Pydantic's type of each kind of ``SimulationOptions`` value (``fjdsc.simulation.options``).
+_OPTION_TYPES: dict[str, Any] = {POSITIVE: PositiveNumber, POSITIVE_OR_INF: PositiveOrInf}
+
+
+def _option_type(values: Any) -> Any:
+    """The section's type of an option: one of its strings, or a number of its kind."""
+    return Literal[values] if isinstance(values, tuple) else _OPTION_TYPES[values]
+
+
+#: ``simulation``: the fields, defaults and values of ``fjdsc.simulation.SimulationOptions``, declared there once.
+SimulationSection = create_model(
+    "SimulationSection", __base__=_SimulationLimits, __module__=__name__,
+    __doc__="``simulation``: the options of ``fjdsc.simulation.SimulationOptions`` (its fields, defaults and values).",
+    **{f.name: (_option_type(f.metadata["values"]), f.default) for f in fields(SimulationOptions)},
+)
 
 
 class ExperimentConfig(Section):

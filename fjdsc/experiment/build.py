@@ -24,7 +24,7 @@ from fjdsc.model.rigid import RigidModel, load_robot
 from fjdsc.plant import FlexibleJointPlant
 from fjdsc.reference import SinusoidDisturbance, SinusoidReference
 from fjdsc.simulation.result import Result
-from fjdsc.simulation.simulate import Progress, simulate
+from fjdsc.simulation import Progress, simulate
 from fjdsc.controllers.dsc.tuning.defaults import DEFAULT_BANDWIDTH  # of ``gains: {suggest: {}}``, as ``fjdsc gains``
 
 

@@ -51,7 +51,7 @@ from fjdsc.report.document import Section
 from fjdsc.report.provenance import package_versions, source_state
 from fjdsc.report.render import render_html, render_markdown
 from fjdsc.runs.files import write_run
-from fjdsc.simulation.simulate import Progress
+from fjdsc.simulation import Progress
 
 #: The paper's order of its experiments (Figures 2, 3, 3, 4, 5); other configs follow alphabetically.
 PAPER_ORDER = ("baseline", "initial_50", "initial_80", "varying_gains", "disturbance")

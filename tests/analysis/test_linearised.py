@@ -8,7 +8,7 @@ import pytest
 from fjdsc.analysis.linearised import burst_onsets, jacobian_function, linearise, mode_of, state_names, window_peaks
 from fjdsc.config import load_experiment
 from fjdsc.experiment.build import build, run
-from fjdsc.simulation.simulate import _Loop
+from fjdsc.simulation import ClosedLoop
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +26,7 @@ def _states(result) -> np.ndarray:
 def test_jacobian_matches_finite_differences_of_the_numeric_loop(disturbed):
     """The graph's exact Jacobian equals central differences of the numpy/Pinocchio right-hand side."""
     setup, result = disturbed
-    loop = _Loop(setup.plant, setup.controller, setup.reference, setup.disturbance)
+    loop = ClosedLoop(setup.plant, setup.controller, setup.reference, setup.disturbance)
     jac = jacobian_function(setup.plant, setup.controller, setup.reference, setup.disturbance)
     y_all = _states(result)
     for i in (50, 150, 290):

@@ -19,7 +19,7 @@ from fjdsc.errors import ConfigError
 from fjdsc.experiment.build import build
 from fjdsc.analysis.bisect import check_bracket, geometric_bisect
 from fjdsc.analysis.min_rate import _ScaledTorque
-from fjdsc.simulation.simulate import simulate
+from fjdsc.simulation import simulate
 
 
 @settings(max_examples=60, deadline=None)
@@ -124,7 +124,7 @@ def test_slow_rates_generate_bounded_code_with_the_same_numbers():
     import casadi as ca
 
     import fjdsc.simulation.compiled.sampled as sampled
-    from fjdsc.simulation.compiled.graph import _shared
+    from fjdsc.simulation import LoopCache
 
     setup = build(load_experiment("paper/baseline"))
     functions = loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance)
@@ -136,13 +136,12 @@ def test_slow_rates_generate_bounded_code_with_the_same_numbers():
     options = dataclasses.replace(setup.experiment.options, mode="sampled", sample_rate=500.0, duration=0.2)
     runs = []
     for unrolled in (sampled.UNROLLED_SUBSTEPS, 1000):  # 20 substeps per sample: folded, then inlined
-        _shared().clear()
         old, sampled.UNROLLED_SUBSTEPS = sampled.UNROLLED_SUBSTEPS, unrolled
         try:
-            runs.append(simulate(setup.plant, setup.controller, setup.reference, setup.x0, options, setup.disturbance))
+            runs.append(simulate(setup.plant, setup.controller, setup.reference, setup.x0, options, setup.disturbance,
+                                 cache=LoopCache()))
         finally:
             sampled.UNROLLED_SUBSTEPS = old
-    _shared().clear()
     assert "20 substeps" in runs[0].stats.method
     assert np.array_equal(runs[0].q, runs[1].q) and np.array_equal(runs[0].controller_state, runs[1].controller_state)
 

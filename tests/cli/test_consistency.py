@@ -254,7 +254,7 @@ def test_the_progress_line_names_the_engine_used(tmp_path, capsys):
     assert "(continuous, CVODES (BDF, exact Jacobian))" in capsys.readouterr().err
 
     from fjdsc.cli.progress import run_description
-    from fjdsc.simulation.simulate import SimulationOptions
+    from fjdsc.simulation import SimulationOptions
 
     assert run_description(SimulationOptions(engine="scipy", method="Radau")) == "continuous, scipy Radau"
     sampled = run_description(SimulationOptions(mode="sampled", sample_rate=1000.0))

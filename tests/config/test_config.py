@@ -164,7 +164,7 @@ def test_schema_simulation_keys_are_the_simulation_options():
     from dataclasses import fields
 
     from fjdsc.config.schema import SimulationSection
-    from fjdsc.simulation.simulate import SimulationOptions
+    from fjdsc.simulation import SimulationOptions
 
     assert list(SimulationSection.model_fields) == [f.name for f in fields(SimulationOptions)]
     assert SimulationOptions(**SimulationSection().model_dump()) == SimulationOptions()

@@ -74,7 +74,7 @@ def test_reference_engine_agrees_about_the_boundary():
     """
     import dataclasses
 
-    from fjdsc.simulation.simulate import simulate
+    from fjdsc.simulation import simulate
 
     (data,) = [r for r in DATA["rates"] if r["gains"] == "paper" and r["ramp"] == 0.0]
     s = build(load_experiment(PAPER))

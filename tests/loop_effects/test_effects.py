@@ -12,7 +12,7 @@ import yaml
 
 from fjdsc.config import merge_overrides, parse_experiment
 from fjdsc.controllers import Measurement, ReferenceSample
-from fjdsc.simulation.compiled.graph import plant_derivative
+from fjdsc.simulation.compiled.graph import symbolic_ops
 from fjdsc.errors import ConfigError, MeasurementError
 from fjdsc.experiment.build import build, run
 from fjdsc.loop_effects import DelayLine, Friction, LoopEffects, Sensors, saturate, torque_limits
@@ -191,7 +191,7 @@ def test_symbolic_plant_with_friction_equals_numeric(paper_arm, rng):
     plant = FlexibleJointPlant(paper_arm, K, J, friction)
     sym = SymbolicRigidModel(paper_arm.model)
     x, u = ca.SX.sym("x", 8), ca.SX.sym("u", 2)
-    f = ca.Function("f", [x, u], [plant_derivative(sym, K, J, x, u, ca.DM.zeros(2), friction)])
+    f = ca.Function("f", [x, u], [plant.derivative(x, u, ca.DM.zeros(2), symbolic_ops(), sym)])
     for _ in range(5):
         xv, uv = rng.uniform(-1, 1, 8), rng.uniform(-5, 5, 2)
         np.testing.assert_allclose(np.array(f(xv, uv)).ravel(), plant.derivative(xv, uv), rtol=1e-10, atol=1e-10)

@@ -8,12 +8,13 @@ import pytest
 from fjdsc.config import load_experiment
 from fjdsc.errors import FjdscError
 from fjdsc.experiment.build import build
-from fjdsc.simulation.simulate import SimulationOptions, simulate
+from fjdsc.simulation import DEFAULT_CACHE, LoopCache, SimulationOptions, simulate
 
 
-def _run(config, **simulation):
+def _run(config, cache: LoopCache = DEFAULT_CACHE, **simulation):
     setup = build(load_experiment(config, {"simulation": simulation}))
-    return simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options, setup.disturbance)
+    return simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options, setup.disturbance,
+                    cache=cache)
 
 
 def test_unknown_engine_rejected():
@@ -77,14 +78,12 @@ def test_compiled_sampled_divergence_is_caught():
 
 
 def test_compiled_sampled_mode_without_a_compiler(monkeypatch):
-    """Without a C compiler the sampled mode says so once and runs in CasADi's virtual machine, with the same samples."""
-    import fjdsc.simulation.compiled.sampled as sampled
+    """Without a C compiler the sampled mode says so and runs in CasADi's virtual machine, with the same samples."""
     from fjdsc.errors import FjdscWarning
 
     monkeypatch.setenv("FJDSC_NO_CC", "1")
-    monkeypatch.setattr(sampled, "_NOTICE_GIVEN", False)
     with pytest.warns(FjdscWarning, match="virtual machine"):
-        a = _run("configs/sampled/paper_arm_1khz.yaml", duration=0.1, engine="cvodes")
+        a = _run("configs/sampled/paper_arm_1khz.yaml", LoopCache(), duration=0.1, engine="cvodes")
     monkeypatch.delenv("FJDSC_NO_CC")
     b = _run("configs/sampled/paper_arm_1khz.yaml", duration=0.1, engine="scipy")
     np.testing.assert_allclose(a.q, b.q, rtol=1e-9, atol=1e-12)
@@ -102,11 +101,9 @@ def test_config_engine_key_is_checked():
         load_experiment("paper/baseline", {"simulation": {"engine": 7}})
 
 
-def test_cvodes_failure_keeps_what_was_computed(monkeypatch):
+def test_cvodes_failure_keeps_what_was_computed():
     """An integrator failure at t* stops the run there, diverged, keeping every output sample before t*."""
-    import fjdsc.simulation.compiled.cvodes as cvodes
-
-    t_fail, build = 0.7234, cvodes._integrator
+    t_fail = 0.7234
 
     class FailsAcross:
         """A CVODES call that fails when its window contains t_fail (as CasADi raises a CVODES error)."""
@@ -123,8 +120,14 @@ def test_cvodes_failure_keeps_what_was_computed(monkeypatch):
         def stats(self):
             return self.F.stats()
 
-    monkeypatch.setattr(cvodes, "_integrator", lambda f, rtol, atol, max_step, times: FailsAcross(build(f, rtol, atol, max_step, times), times))
-    result = _run("paper/baseline", duration=2.0)
+    class FailingCache(LoopCache):
+        """A cache whose CVODES integrators fail across t_fail."""
+
+        def kept(self, store, key, build):
+            built = super().kept(store, key, build)
+            return FailsAcross(built, np.frombuffer(key[-1])) if key[0] == "cvodes" else built
+
+    result = _run("paper/baseline", FailingCache(), duration=2.0)
     assert result.diverged and "integrator failed at t=0.723 s: CV_CONV_FAILURE" in result.message
     np.testing.assert_allclose(result.t, np.arange(724) / 1000.0)
     reference = _run("paper/baseline", duration=0.723)

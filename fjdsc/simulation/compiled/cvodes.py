@@ -27,8 +27,9 @@ import numpy as np
 
 from fjdsc.simulation import interrupts
 from fjdsc.simulation.result import SolverStats
-from fjdsc.simulation.simulate import output_grid
+from fjdsc.simulation.compiled.cache import DEFAULT_CACHE, LoopCache
 from fjdsc.simulation.compiled.graph import columns_as_rows, loop_functions, on_grid, torque_on_grid
+from fjdsc.simulation.loop import ClosedLoop, output_grid
 
 #: Simulated length of the chunks a failed call is retraced in [s].
 CHUNK = 0.5
@@ -40,33 +41,35 @@ _COUNTERS = {"nsteps": "steps", "nfevals": "nfev", "n_call_jacF": "njev", "nlins
 
 
 @functools.cache
-def single_threaded_lapack() -> bool:
-    """Run the LAPACK that CasADi ships (its own OpenBLAS, not numpy's) on one thread; True when it could (once
-    per process: the setting stays).
-
-    The Newton matrices are dense and small (24-400 states): OpenBLAS's threads cost
-    more than they give there, and on a loaded 2-core machine they made Panda's
-    4 s run 3x slower (0.5-0.67 s against 0.19 s of integration, measured).
-    """
-
+def _casadi_openblas() -> ctypes.CDLL | None:
+    """The OpenBLAS that CasADi ships for its LAPACK (not numpy's), or None when there is none."""
     try:
         for path in sorted(Path(ca.__file__).parent.glob("libcasadi-tp-openblas.so*")):
-            ctypes.CDLL(str(path)).openblas_set_num_threads(1)
-            return True
+            library = ctypes.CDLL(str(path))
+            library.openblas_set_num_threads  # noqa: B018 - present, or AttributeError
+            return library
     except (OSError, AttributeError):
         pass
-    return False
+    return None
 
 
-def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.ndarray) -> ca.Function:
+def set_lapack_threads(threads: int | None) -> bool:
+    """Run CasADi's LAPACK on ``threads`` threads (``LoopCache.lapack_threads``; None: leave it); True when set."""
+    library = _casadi_openblas() if threads is not None else None
+    if library is None:
+        return False
+    library.openblas_set_num_threads(int(threads))
+    return True
+
+
+def _integrator(functions, rtol: float, atol: float, max_step: float, times: np.ndarray,
+                cache: LoopCache) -> ca.Function:
     """CVODES over local times ``times``; its parameter is (chunk start, the loop's p), see ``_parameter``.
 
-    Built once per structure, tolerances and times, and kept in ``functions.cache``.
+    Built once per structure, tolerances and times, and kept in ``functions.cache`` (``LoopCache.kept``).
     """
     key = ("cvodes", rtol, atol, max_step, np.asarray(times, dtype=float).tobytes())
-    if key not in functions.cache:
-        functions.cache[key] = _new_integrator(functions, rtol, atol, max_step, times)
-    return functions.cache[key]
+    return cache.kept(functions.cache, key, lambda: _new_integrator(functions, rtol, atol, max_step, times))
 
 
 def _parameter(functions, start: float) -> np.ndarray:
@@ -86,13 +89,16 @@ def _new_integrator(functions, rtol: float, atol: float, max_step: float, times:
     return ca.integrator("closed_loop", "cvodes", dae, 0.0, list(times), opts)
 
 
-def run_cvodes(loop, x0: np.ndarray, options, progress, clock=time.perf_counter):
+def run_cvodes(loop: ClosedLoop, x0: np.ndarray, options, progress, clock=time.perf_counter,
+               cache: LoopCache = DEFAULT_CACHE):
     """The continuous-mode run on CVODES; returns (grid, states on it, u on it, stats, diverged, message).
 
-    ``clock`` [s] is read for the wall-time budget ``options.max_wall_time`` and the stats' wall time.
+    ``clock`` [s] is read for the wall-time budget ``options.max_wall_time`` and the stats' wall time;
+    ``cache`` keeps the loop's functions and integrators.
     """
-    functions = loop_functions(loop.plant, loop.controller, loop.reference, loop.disturbance, loop.effects_or_none)
-    single_threaded_lapack()
+    functions = loop_functions(loop.plant, loop.controller, loop.reference, loop.disturbance, loop.effects_or_none,
+                               cache)
+    set_lapack_threads(cache.lapack_threads)
     y0 = np.concatenate([x0, loop.controller.initial_state(0.0, *loop.inputs(0.0, x0))])
     dt = 1.0 / options.output_rate
     grid = output_grid(options.duration, options.output_rate)
@@ -114,7 +120,7 @@ def run_cvodes(loop, x0: np.ndarray, options, progress, clock=time.perf_counter)
         uniform = dt * np.arange(1, max(length, j - i) + 1)
         key = len(uniform) if np.allclose(local, uniform[: j - i], rtol=0.0, atol=1e-9 * dt) else tuple(local)
         times = uniform if isinstance(key, int) else local
-        F = _integrator(functions, options.rtol, options.atol, options.max_step, times)
+        F = _integrator(functions, options.rtol, options.atol, options.max_step, times, cache)
         if mark:
             Path(mark).touch()
         try:
@@ -173,8 +179,8 @@ def run_cvodes(loop, x0: np.ndarray, options, progress, clock=time.perf_counter)
     wall, cpu = clock() - start, time.process_time() - cpu_start
     grid, y = grid[: len(states)], np.array(states)
     with np.errstate(all="ignore"):
-        u = torque_on_grid(functions, grid, y)
-        u_peaks = _refined_peaks(functions, grid, y, u, options)
+        u = torque_on_grid(functions, grid, y, cache.native_after)
+        u_peaks = _refined_peaks(functions, grid, y, u, options, cache)
     stats = SolverStats(method="CVODES (BDF, exact Jacobian)", wall_time_s=wall, cpu_time_s=cpu,
                         message=message or "reached the end of the run", **counts)
     return grid, y, u, u_peaks, stats, diverged, message
@@ -186,7 +192,8 @@ PEAK_INTERVALS, PEAK_REFINEMENT = 2, 50
 SHARP = 0.02
 
 
-def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, options) -> np.ndarray:
+def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, options,
+                   cache: LoopCache) -> np.ndarray:
     """u [N.m] at ``PEAK_REFINEMENT`` points inside the output intervals next to each joint's largest |u|.
 
     A torque burst of the paper's loop lasts about a millisecond: the output grid alone
@@ -205,7 +212,7 @@ def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, op
     for i in starts:
         h = round(grid[i + 1] - grid[i], 12)
         fine_times = h * np.arange(1, PEAK_REFINEMENT + 1) / PEAK_REFINEMENT
-        F = _integrator(functions, options.rtol, options.atol, options.max_step, fine_times)
+        F = _integrator(functions, options.rtol, options.atol, options.max_step, fine_times, cache)
         try:
             fine = columns_as_rows(F(x0=y[i], p=_parameter(functions, grid[i]))["xf"])
         except RuntimeError:

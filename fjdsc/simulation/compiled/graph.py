@@ -2,12 +2,12 @@
 
 State ``y = (q, q̇, q_m, q̇_m, x_c)`` at time t:
 
-- the reference and the disturbance as expressions of t (``SinusoidReference``,
-  ``SinusoidDisturbance``);
+- the reference and the disturbance as expressions of t: their own ``sample(t, ops)`` and
+  ``disturbance(t, ops)`` evaluated on SX (any reference that implements it);
 - the law: the package's one ``dsc_law``, evaluated on SX
   (``AdaptiveDSC.symbolic_signals``) with the regressor of the symbolic model;
-- the plant, eqs. (1)-(2), with the rigid dynamics of the symbolic model
-  (generated from the Pinocchio model, true inertial parameters).
+- the plant, eqs. (1)-(2): ``FlexibleJointPlant.derivative`` evaluated on SX with the rigid
+  dynamics of the symbolic model (generated from the Pinocchio model, true inertial parameters).
 
 CasADi differentiates the graph exactly (the integrator's Jacobian) and
 evaluates it in its SX virtual machine: no C compiler is needed.
@@ -15,15 +15,16 @@ evaluates it in its SX virtual machine: no C compiler is needed.
 The loop's numbers (K, J, the reference's and disturbance's, the law's gains) are an
 input ``p`` of every function, not constants of the graph (``fjdsc.simulation.compiled.parameters``):
 the functions of one structure are built once per thread and shared by every run of that
-structure, each run with its own ``LoopFunctions.values``; what is built from them
-(integrators, mapped functions, native code) is kept in ``LoopFunctions.cache``.
+structure, each run with its own ``LoopFunctions.values``, in the ``LoopCache`` passed in; what is
+built from them (integrators, mapped functions, native code) is kept in ``LoopFunctions.cache``.
 """
 
 from __future__ import annotations
 
-import threading
-from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from types import SimpleNamespace
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -32,64 +33,38 @@ from fjdsc.controllers.base import CONSTANT_HOOK, Measurement, ReferenceSample
 from fjdsc.errors import SimulationError
 from fjdsc.native import NativeError, compiler, native
 from fjdsc.model.symbolic import SymbolicRigidModel
-from fjdsc.reference import SinusoidDisturbance, SinusoidReference, ramped
+from fjdsc.simulation.compiled.cache import DEFAULT_CACHE, LoopCache
 from fjdsc.simulation.compiled.parameters import Recorder, values, walk
-
-#: Structures whose functions each thread keeps (least recently used dropped first).
-SHARED_LOOPS = 16
-#: Whether loops are shared: False bakes every number into each run's own graph (CasADi then folds products
-#: of constants, e.g. 60 * (2 x) -> 120 x, so continuous runs differ from shared ones in the last bits,
-#: within the integrator's tolerance; sampled runs are bit-identical either way).
-SHARE = True
-#: From this run of one structure and grid length on, the torque on the output grid is native code (built
-#: once, kept on disk); a lone run keeps CasADi's virtual machine and needs no C build.
-NATIVE_AFTER = 2
-
 
 def _dm(value) -> ca.DM:
     return ca.DM(np.asarray(value, dtype=float))
 
 
-def symbolic_reference(reference, t, const=_dm) -> ReferenceSample:
-    """(q_d, q̇_d, q̈_d) at symbolic time t, as ``SinusoidReference.sample`` computes them (numbers via ``const``)."""
-    if not isinstance(reference, SinusoidReference):
-        raise SimulationError(f"the compiled engines know sinusoid references only, not {type(reference).__name__}; "
-                              "use simulation.engine: scipy")
-    A, w = const(reference.amplitude), 2.0 * np.pi * const(reference.frequency)
-    arg = w * t + const(reference.phase)
-    s, c = ca.sin(arg), ca.cos(arg)
-    base = (const(reference.offset) + A * s, A * w * c, -A * w * w * s)
-    T = float(reference.start_ramp)  # a scalar of the walk: part of the sharing key
-    if T <= 0.0:
-        return ReferenceSample(*base)
-    blend = ramped(const(reference.start), T, ca.fmin(ca.fmax(t / T, 0.0), 1.0), *base)  # the smooth start
-    return ReferenceSample(*(ca.if_else(t >= T, b, r) for b, r in zip(base, blend)))
+def symbolic_ops(const: Callable[[Any], Any] = _dm) -> SimpleNamespace:
+    """The array operations on CasADi SX that the plant, references and disturbances are written against
+    (the law's ``ArrayOps`` and ``cos``); numbers through ``const``."""
+    return SimpleNamespace(concat=lambda parts: ca.vertcat(*parts), sin=ca.sin, cos=ca.cos, const=const,
+                           where=ca.if_else)
 
 
-def symbolic_disturbance(disturbance, t, n: int, const=_dm):
-    """τ_ext at symbolic time t [N.m] (zero without a disturbance; numbers via ``const``)."""
+def symbolic_reference(reference, t, ops: SimpleNamespace) -> ReferenceSample:
+    """(q_d, q̇_d, q̈_d) at symbolic time t: the reference's own ``sample(t, ops)``."""
+    try:
+        return ReferenceSample(*reference.sample(t, ops))
+    except TypeError as e:  # a sample(t) of numbers only
+        raise SimulationError(f"the compiled engines need {type(reference).__name__}.sample(t, ops) on CasADi "
+                              f"symbols ({e}); implement it, or use simulation.engine: scipy") from e
+
+
+def symbolic_disturbance(disturbance, t, n: int, ops: SimpleNamespace):
+    """τ_ext at symbolic time t [N.m]: the disturbance's own ``disturbance(t, ops)`` (zero without one)."""
     if disturbance is None:
         return ca.DM.zeros(n, 1)
-    if not isinstance(disturbance, SinusoidDisturbance):
-        raise SimulationError(f"the compiled engines know sinusoid disturbances only, not {type(disturbance).__name__}; "
-                              "use simulation.engine: scipy")
-    w = 2.0 * np.pi * const(disturbance.frequency)
-    return const(disturbance.amplitude) * ca.sin(w * t + const(disturbance.phase))
-
-
-def plant_derivative(sym: SymbolicRigidModel, K, J, x, u, tau_ext, friction=None):
-    """ẋ of the flexible-joint plant, eqs. (1)-(2), for state x = (q, q̇, q_m, q̇_m) (SX), with the plant's
-    friction (``fjdsc.loop_effects.Friction``) when given."""
-    n = sym.n
-    q, dq, q_m, dq_m = x[:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 4 * n]
-    K, J = (v if isinstance(v, (ca.SX, ca.DM)) else _dm(v) for v in (K, J))
-    spring = K * (q_m - q)
-    tau, motor = spring + tau_ext, u - spring
-    if friction is not None:  # loop effect: friction (fjdsc.loop_effects.friction)
-        tau, motor = tau - friction.link_torque(dq, ca), motor - friction.motor_torque(dq_m, ca)
-    ddq = sym.forward_dynamics(q, dq, tau)  # eq. (1)
-    ddq_m = motor / J  # eq. (2)
-    return ca.vertcat(dq, ddq, dq_m, ddq_m)
+    try:
+        return disturbance(t, ops)
+    except TypeError as e:
+        raise SimulationError(f"the compiled engines need the disturbance {type(disturbance).__name__} as a "
+                              f"function of (t, ops) on CasADi symbols ({e}); use simulation.engine: scipy") from e
 
 
 @dataclass
@@ -134,16 +109,8 @@ class _Shared:
     fixed: str
 
 
-_LOCAL = threading.local()  # per thread: shape key -> [_Shared, ...] (native code has buffers of its own)
-
-
-def _shared() -> "OrderedDict[str, list[_Shared]]":
-    if not hasattr(_LOCAL, "loops"):
-        _LOCAL.loops = OrderedDict()
-    return _LOCAL.loops
-
-
-def loop_functions(plant, controller, reference, disturbance, effects=None) -> LoopFunctions:
+def loop_functions(plant, controller, reference, disturbance, effects=None,
+                   cache: LoopCache = DEFAULT_CACHE) -> LoopFunctions:
     """The closed loop's functions with this run's numbers as ``values``: built on first use of a structure.
 
     The loop effects' numbers (limits, encoder steps, filter gain, delay), the plant's friction and the
@@ -152,34 +119,37 @@ def loop_functions(plant, controller, reference, disturbance, effects=None) -> L
     With ``effects`` (``fjdsc.loop_effects.LoopEffects``), ``rhs`` and ``torque`` give the plant the saturated
     torque; ``law`` stays the law's own command (a sampled loop applies the effects itself).
 
+    ``cache`` keeps the loops of each structure and says whether they are shared (``LoopCache``).
+
     Raises:
         SimulationError: a controller without a symbolic form, or a reference or
             disturbance the graph does not know.
     """
     walked = walk((plant, controller, reference, disturbance, effects))
     key = walked.shape_key()
-    loops = _shared()
+    loops = cache.loops()
     for entry in loops.get(key, []):
         if entry.fixed == walked.fixed_digest(entry.inputs):
             loops.move_to_end(key)
             return replace(entry.functions, values=values(walked, entry.leaf_places))
-    functions, recorder = _build(plant, controller, reference, disturbance, effects, walked)
+    functions, recorder = _build(plant, controller, reference, disturbance, effects, walked, bake=not cache.share)
     if recorder.shareable:
         inputs = frozenset(recorder.leaf_places)
         loops.setdefault(key, []).append(_Shared(functions, recorder.leaf_places, inputs, walked.fixed_digest(inputs)))
         loops.move_to_end(key)
-        while len(loops) > SHARED_LOOPS:
+        while len(loops) > cache.max_structures:
             loops.popitem(last=False)
     return functions
 
 
-def _build(plant, controller, reference, disturbance, effects, walked) -> tuple[LoopFunctions, Recorder]:
+def _build(plant, controller, reference, disturbance, effects, walked, bake: bool) -> tuple[LoopFunctions, Recorder]:
     """Trace the loop with its numbers as symbols (``parameters.Recorder``) and build its functions."""
     if not hasattr(controller, "symbolic_signals"):
         raise SimulationError(f"{type(controller).__name__} has no symbolic law; use simulation.engine: scipy")
     n, k = plant.n, plant.state_size
-    recorder = Recorder(walked, bake=not SHARE)
+    recorder = Recorder(walked, bake=bake)
     const = recorder.const
+    ops = symbolic_ops(const)
     sym = SymbolicRigidModel(plant.rigid.model)
     t = ca.SX.sym("t")
     y = ca.SX.sym("y", k + controller.state_size)
@@ -189,16 +159,14 @@ def _build(plant, controller, reference, disturbance, effects, walked) -> tuple[
     law_sym = sym if nominal is None or nominal.model is plant.rigid.model else SymbolicRigidModel(nominal.model)
     token = CONSTANT_HOOK.set(const)
     try:
-        sig = controller.symbolic_signals(t, xc, meas, symbolic_reference(reference, t, const), law_sym)
+        sig = controller.symbolic_signals(t, xc, meas, symbolic_reference(reference, t, ops), law_sym)
         xc_in = ca.SX.sym("xc", controller.state_size)
         clip = _clip_function(controller, xc_in)
     finally:
         CONSTANT_HOOK.reset(token)
-    tau_ext = symbolic_disturbance(disturbance, t, n, const)
-    K, J = const(plant.stiffness), const(plant.motor_inertia)
-    friction = getattr(plant, "friction", None)
+    tau_ext = symbolic_disturbance(disturbance, t, n, ops)
     u = sig.u if effects is None else effects.applied_symbolic(sig.u)  # loop effect: saturation
-    xdot = plant_derivative(sym, K, J, x, u, tau_ext, friction)
+    xdot = plant.derivative(x, u, tau_ext, ops, sym)
     p = recorder.parameter()
     u_held = ca.SX.sym("u", n)
     x_plant = ca.SX.sym("x", k)
@@ -207,7 +175,7 @@ def _build(plant, controller, reference, disturbance, effects, walked) -> tuple[
         torque=ca.Function("torque", [t, y, p], [u]),
         law=ca.Function("law", [t, y, p], [sig.u, sig.dx]),
         plant=ca.Function("plant", [t, x_plant, u_held, p],
-                          [plant_derivative(sym, K, J, x_plant, u_held, tau_ext, friction)]),
+                          [plant.derivative(x_plant, u_held, tau_ext, ops, sym)]),
         t=t, y=y, p=p, signals=sig, sym=sym, values=values(walked, recorder.leaf_places),
         clip=None if clip is None else ca.Function("clip", [xc_in, p], [clip]),
     )
@@ -251,13 +219,13 @@ def columns_as_rows(matrix: ca.DM) -> np.ndarray:
     return np.array(matrix).T
 
 
-def torque_on_grid(functions: LoopFunctions, t: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """u [N.m] at every row of (t, y), shape (N, n): native code once a structure has run ``NATIVE_AFTER`` times
+def torque_on_grid(functions: LoopFunctions, t: np.ndarray, y: np.ndarray, native_after: int) -> np.ndarray:
+    """u [N.m] at every row of (t, y), shape (N, n): native code once a structure has run ``native_after`` times
     on this grid length (a study), CasADi's mapped virtual machine before (or without a C compiler)."""
     uses_key, native_key = ("torque uses", len(t)), ("torque native", len(t), compiler())
     functions.cache[uses_key] = uses = functions.cache.get(uses_key, 0) + 1
     fn = functions.cache.get(native_key)
-    if fn is None and uses >= NATIVE_AFTER and len(t) and native_key[2] is not None:
+    if fn is None and uses >= native_after and len(t) and native_key[2] is not None:
         try:
             fn = native(_mapped_with_p(functions.torque, len(t)), ("-O1",))
         except NativeError:

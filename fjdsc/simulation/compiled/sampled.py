@@ -28,8 +28,11 @@ import numpy as np
 from fjdsc.controllers.base import Measurement
 from fjdsc.errors import FjdscWarning
 from fjdsc.native import NativeError, compiler, native
-from fjdsc.simulation.result import SolverStats
+from fjdsc.plant import integrate_held
+from fjdsc.simulation.compiled.cache import DEFAULT_CACHE, LoopCache
 from fjdsc.simulation.compiled.graph import loop_functions
+from fjdsc.simulation.loop import ClosedLoop
+from fjdsc.simulation.result import SolverStats
 
 #: Samples per compiled call (bounds are checked between calls), fewer for a long carried state:
 CHUNK = 2000
@@ -37,9 +40,6 @@ CHUNK = 2000
 CHUNK_VALUES = 1_000_000
 #: Most plant substeps per sample written out in line; more run as a loop (generated C stays bounded).
 UNROLLED_SUBSTEPS = 16
-
-
-_NOTICE_GIVEN = False
 
 
 def sample_period_function(functions, controller, n: int, k: int, h: float, substeps: int, sym=ca.SX,
@@ -60,8 +60,8 @@ def sample_period_function(functions, controller, n: int, k: int, h: float, subs
     dt = h / substeps
     if substeps > UNROLLED_SUBSTEPS:
         x = _substeps_folded(functions, k, n, dt, substeps)(x, t, u, p)
-    for i in range(substeps if substeps <= UNROLLED_SUBSTEPS else 0):  # RK4 on the plant, u held
-        x = _rk4(functions, x, t + i * dt, u, p, dt)
+    else:  # RK4 on the plant, u held
+        x = integrate_held(_held(functions, u, p), t, x, dt, substeps)
     xc = xc + ca.DM(controller.advance_factors(h)) * dxc  # Controller.advance
     if functions.clip is not None:  # the estimates kept in their projection intervals, as advance does
         xc = functions.clip(xc, p)
@@ -81,13 +81,9 @@ def sample_period_function(functions, controller, n: int, k: int, h: float, subs
     return ca.Function("fjdsc_period", inputs, [ca.vertcat(x, xc, dxc_next, u_next, line, est)])
 
 
-def _rk4(functions, x, ti, u, p, dt: float):
-    """One RK4 step of the plant from time ti [s], u held."""
-    k1 = functions.plant(ti, x, u, p)
-    k2 = functions.plant(ti + 0.5 * dt, x + 0.5 * dt * k1, u, p)
-    k3 = functions.plant(ti + 0.5 * dt, x + 0.5 * dt * k2, u, p)
-    k4 = functions.plant(ti + dt, x + dt * k3, u, p)
-    return x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+def _held(functions, u, p):
+    """ẋ = f(t, x) of the compiled plant with u held and the loop's numbers p."""
+    return lambda t, x: functions.plant(t, x, u, p)
 
 
 def _substeps_folded(functions, k: int, n: int, dt: float, substeps: int) -> ca.Function:
@@ -96,7 +92,7 @@ def _substeps_folded(functions, k: int, n: int, dt: float, substeps: int) -> ca.
     x, i, t = ca.MX.sym("x", k), ca.MX.sym("i"), ca.MX.sym("t")
     u, p = ca.MX.sym("u", n), ca.MX.sym("p", functions.p.size1())
     carried = ca.vertcat(x, i, t, u, p)  # the step's index i counts up exactly: t_i = t + i dt as unrolled
-    step = ca.Function("fjdsc_rk4_step", [carried], [ca.vertcat(_rk4(functions, x, t + i * dt, u, p, dt), i + 1, t, u, p)])
+    step = ca.Function("fjdsc_rk4_step", [carried], [ca.vertcat(integrate_held(_held(functions, u, p), t + i * dt, x, dt), i + 1, t, u, p)])
     xs, ts, us, ps = (ca.MX.sym(name, size) for name, size in (("x", k), ("t", 1), ("u", n), ("p", functions.p.size1())))
     out = step.fold(substeps)(ca.vertcat(xs, 0, ts, us, ps))
     return ca.Function("fjdsc_substeps", [xs, ts, us, ps], [out[:k]])
@@ -131,14 +127,12 @@ def chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int,
 
 
 def _new_chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int, effects=None):
-    global _NOTICE_GIVEN
     period = sample_period_function(functions, controller, n, k, h, substeps, ca.MX, effects)
     try:
         fn = native(_samples(period), ("-O1",))
     except NativeError as e:
-        if not _NOTICE_GIVEN:
-            warnings.warn(f"sampled mode runs in CasADi's virtual machine (slower): {e}", FjdscWarning, stacklevel=5)
-            _NOTICE_GIVEN = True
+        # once per calling line, as warnings go
+        warnings.warn(f"sampled mode runs in CasADi's virtual machine (slower): {e}", FjdscWarning, stacklevel=5)
         vm_period = sample_period_function(functions, controller, n, k, h, substeps, ca.SX, effects)
         vm = vm_period.mapaccum("fjdsc_samples", chunk_length(vm_period))
 
@@ -161,15 +155,17 @@ def _new_chunk_runner(functions, controller, n: int, k: int, h: float, substeps:
     return run
 
 
-def run_sampled_compiled(loop, x0: np.ndarray, options, progress, clock=time.perf_counter):
+def run_sampled_compiled(loop: ClosedLoop, x0: np.ndarray, options, progress, clock=time.perf_counter,
+                         cache: LoopCache = DEFAULT_CACHE):
     """The sampled-mode run, compiled; returns (kept times, states, u there, u at every sample, stats, diverged, message).
 
-    ``clock`` [s] is read for the wall-time budget ``options.max_wall_time`` and the stats' wall time.
+    ``clock`` [s] is read for the wall-time budget ``options.max_wall_time`` and the stats' wall time;
+    ``cache`` keeps the loop's functions and its compiled chunks.
     """
     controller, plant = loop.controller, loop.plant
     n, k, s = plant.n, plant.state_size, controller.state_size
     effects = loop.effects_or_none
-    functions = loop_functions(plant, controller, loop.reference, loop.disturbance, effects)
+    functions = loop_functions(plant, controller, loop.reference, loop.disturbance, effects, cache)
     h = 1.0 / options.sample_rate
     n_samples = int(round(options.duration * options.sample_rate))
     substeps = max(1, int(np.ceil(h / options.plant_substep - 1e-9)))

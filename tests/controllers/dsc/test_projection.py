@@ -138,7 +138,7 @@ def test_bad_bounds_are_refused_naming_the_key(projection, key):
 def test_dsc_known_runs_unchanged():
     """dsc_known (which inherits the adaptive DSC) still builds and runs, with no projection."""
     from fjdsc.controllers import controller_class
-    from fjdsc.simulation.simulate import simulate
+    from fjdsc.simulation import simulate
 
     setup = _setup(None, duration=0.05)
     known = controller_class("dsc_known")(setup.rigid, setup.base, setup.controller.gains, setup.nominal)

@@ -8,9 +8,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import fjdsc.simulation.compiled.graph as graph
 from fjdsc.config import load_experiment
-from fjdsc.experiment.build import build, run
+from fjdsc.experiment.build import build
+from fjdsc.simulation import LoopCache, simulate
+from fjdsc.simulation.compiled.graph import loop_functions
 
 #: Numbers of the paper's run that the compiled loop takes as inputs.
 OTHER_NUMBERS = {
@@ -25,20 +26,26 @@ def setup_of(config: str, overrides: dict | None = None, duration: float = 0.3):
     return build(load_experiment(config, {**(overrides or {}), "simulation": {"duration": duration}}))
 
 
-def functions_of(setup):
-    return graph.loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance)
+def functions_of(setup, cache: LoopCache):
+    return loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance, cache=cache)
 
 
-def fresh(setup):
-    """The run on a loop built for it alone (the thread's shared loops emptied first)."""
-    graph._shared().clear()
-    return run(setup, diagnostics=False)[0]
+def run_in(setup, cache: LoopCache):
+    """The run of ``setup`` on the loops of ``cache``."""
+    return simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options,
+                    setup.disturbance, effects=setup.effects, cache=cache)
+
+
+def fresh(setup, cache: LoopCache | None = None):
+    """The run on a loop built for it alone (in a cache of its own)."""
+    return run_in(setup, cache or LoopCache())
 
 
 def test_runs_that_differ_in_numbers_share_one_loop():
     """Other K, J, reference and gains: the same compiled functions, other input values."""
-    a = functions_of(setup_of("paper/baseline"))
-    b = functions_of(setup_of("paper/baseline", OTHER_NUMBERS))
+    cache = LoopCache()
+    a = functions_of(setup_of("paper/baseline"), cache)
+    b = functions_of(setup_of("paper/baseline", OTHER_NUMBERS), cache)
     assert a.rhs is b.rhs and a.cache is b.cache
     assert a.values.shape == b.values.shape and not np.array_equal(a.values, b.values)
 
@@ -49,12 +56,11 @@ def test_a_run_on_a_shared_loop_equals_the_run_on_its_own_loop(config, mode):
     """The second run on the first run's loop gives the samples it gives on a loop built for it, exactly."""
     extra = {"simulation": {"mode": mode, "sample_rate": 50000.0}} if mode == "sampled" else {}
     numbers = {k: v for k, v in OTHER_NUMBERS.items() if "suggest" not in str(load_experiment(config).raw) or k != "controller"}
-    first = setup_of(config, extra)
-    graph._shared().clear()
-    run(first, diagnostics=False)
+    first, cache = setup_of(config, extra), LoopCache()
+    run_in(first, cache)
     second = setup_of(config, {**numbers, **extra})
-    shared = run(second, diagnostics=False)[0]
-    assert functions_of(second).rhs is functions_of(first).rhs
+    shared = run_in(second, cache)
+    assert functions_of(second, cache).rhs is functions_of(first, cache).rhs
     alone = fresh(setup_of(config, {**numbers, **extra}))
     np.testing.assert_array_equal(shared.q, alone.q)
     np.testing.assert_array_equal(shared.u, alone.u)
@@ -68,8 +74,9 @@ def test_a_run_on_a_shared_loop_equals_the_run_on_its_own_loop(config, mode):
 ])
 def test_what_the_inputs_do_not_cover_builds_another_loop(config, change):
     """Another arm, a scheduled gain where there was a constant, a disturbance where there was none: other functions."""
-    base = functions_of(setup_of("paper/baseline"))
-    assert functions_of(setup_of(config, change)).rhs is not base.rhs
+    cache = LoopCache()
+    base = functions_of(setup_of("paper/baseline"), cache)
+    assert functions_of(setup_of(config, change), cache).rhs is not base.rhs
 
 
 def test_a_gain_schedule_frequency_is_part_of_the_key():
@@ -77,7 +84,8 @@ def test_a_gain_schedule_frequency_is_part_of_the_key():
     def gains(omega):
         return {"controller": {"gains": {"Gamma1": {"schedule": "sin", "amplitude": 5e-5, "omega": omega}}}}
 
-    a, b = functions_of(setup_of("paper/baseline", gains(1.0))), functions_of(setup_of("paper/baseline", gains(2.0)))
+    cache = LoopCache()
+    a, b = (functions_of(setup_of("paper/baseline", gains(omega)), cache) for omega in (1.0, 2.0))
     assert a.rhs is not b.rhs
 
 
@@ -91,13 +99,13 @@ def test_a_gain_schedule_frequency_is_part_of_the_key():
     # (60 * (2 x) -> 120 x) differ in the last bit, and the loop amplifies it (5e-8 rad, 1.5e-5 of u measured)
     ("paper/baseline", {"simulation": {"mode": "sampled", "sample_rate": 50000.0}}, 1e-5, 1e-3),
 ])
-def test_inputs_instead_of_constants_keep_the_results(monkeypatch, config, overrides, q_tol, u_tol):
+def test_inputs_instead_of_constants_keep_the_results(config, overrides, q_tol, u_tol):
     """The loop with its numbers as inputs gives the run of the loop with them baked in, to the last bit or
     within a small fraction of the integrator's tolerance (rtol 1e-6) where CasADi folded constants."""
     shared = fresh(setup_of(config, overrides, duration=1.0))
-    monkeypatch.setattr(graph, "SHARE", False)
-    baked = fresh(setup_of(config, overrides, duration=1.0))
-    assert functions_of(setup_of(config, overrides)).p.size1() == 0  # nothing an input: every number baked
+    baking = LoopCache(share=False)
+    baked = fresh(setup_of(config, overrides, duration=1.0), baking)
+    assert functions_of(setup_of(config, overrides), baking).p.size1() == 0  # nothing an input: every number baked
     np.testing.assert_allclose(shared.q, baked.q, rtol=0, atol=q_tol * np.max(np.abs(baked.q)))
     np.testing.assert_allclose(shared.u, baked.u, rtol=0, atol=u_tol * np.max(np.abs(baked.u)))
 
@@ -106,9 +114,9 @@ def test_inputs_instead_of_constants_keep_the_results(monkeypatch, config, overr
 EFFECTS = "configs/sampled/paper_arm_1khz_effects.yaml"
 
 
-def effects_functions_of(setup):
+def effects_functions_of(setup, cache: LoopCache):
     effects = setup.effects if setup.effects is not None and setup.effects.active else None
-    return graph.loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance, effects)
+    return loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance, effects, cache)
 
 
 @pytest.mark.parametrize("change", [
@@ -122,9 +130,10 @@ def effects_functions_of(setup):
 ])
 def test_baked_numbers_of_effects_ramp_and_nominal_model_are_part_of_the_key(change):
     """A limit, encoder step, filter, delay, friction, true plant or start ramp baked into the graph: another loop."""
-    base = effects_functions_of(setup_of(EFFECTS))
-    assert effects_functions_of(setup_of(EFFECTS)).rhs is base.rhs  # the same effects share
-    assert effects_functions_of(setup_of(EFFECTS, change)).rhs is not base.rhs
+    cache = LoopCache()
+    base = effects_functions_of(setup_of(EFFECTS), cache)
+    assert effects_functions_of(setup_of(EFFECTS), cache).rhs is base.rhs  # the same effects share
+    assert effects_functions_of(setup_of(EFFECTS, change), cache).rhs is not base.rhs
 
 
 @pytest.mark.parametrize("config, base, numbers", [
@@ -139,12 +148,11 @@ def test_baked_numbers_of_effects_ramp_and_nominal_model_are_part_of_the_key(cha
 ])
 def test_a_sampled_run_under_effects_ramp_or_projection_on_a_shared_loop_equals_its_own(config, base, numbers):
     """Effects (noise an input after p), a ramped reference or projection bounds: shared and alone agree exactly."""
-    first = setup_of(config, base)
-    graph._shared().clear()
-    run(first, diagnostics=False)
+    first, cache = setup_of(config, base), LoopCache()
+    run_in(first, cache)
     second = setup_of(config, numbers)
-    shared = run(second, diagnostics=False)[0]
-    assert effects_functions_of(second).rhs is effects_functions_of(first).rhs
+    shared = run_in(second, cache)
+    assert effects_functions_of(second, cache).rhs is effects_functions_of(first, cache).rhs
     alone = fresh(setup_of(config, numbers))
     np.testing.assert_array_equal(shared.q, alone.q)
     np.testing.assert_array_equal(shared.u, alone.u)

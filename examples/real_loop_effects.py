@@ -35,19 +35,14 @@ if __name__ == "__main__":
 
     q_d0, dq_d0, ddq_d0 = reference.sample(0.0)
     x = np.concatenate([q_d0, dq_d0, q_d0 + rigid.gravity(q_d0) / K, dq_d0])  # (q, dq, q_m, dq_m)
-    dt, errors, saturated = h / substeps, [], 0
+    errors, saturated = [], 0
     for k in range(int(round(duration * rate))):
         t = k * h
         q, dq, q_m, dq_m = sensors.measure(x, k)  # what the encoders and the estimator give [rad, rad/s]
         u = saturate(line.push(controller.step(t, q, dq, q_m, dq_m)), limit)  # applied torque [N.m]
         saturated += bool(np.any(np.abs(u) >= limit))
         errors.append(x[:n] - reference.sample(t)[0])
-        for _ in range(substeps):  # the arm moves for one period with u held (RK4)
-            k1 = plant.derivative(x, u)
-            k2 = plant.derivative(x + 0.5 * dt * k1, u)
-            k3 = plant.derivative(x + 0.5 * dt * k2, u)
-            k4 = plant.derivative(x + dt * k3, u)
-            x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        x = plant.integrate_held(x, u, h, substeps)  # the arm moves for one period with u held (RK4 substeps)
         if k % 1000 == 0:
             print(f"t = {t:4.2f} s  |q - q_d| = {np.round(np.abs(errors[-1]), 5)} rad  u = {np.round(u, 2)} N.m")
     last_second = np.abs(np.array(errors[-int(rate):])).max(axis=0)

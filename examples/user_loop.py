@@ -64,7 +64,6 @@ if __name__ == "__main__":
 
     u = np.zeros(n)
     errors, step_times, rejected = [], [], 0
-    dt = h / substeps
     for k in range(int(round(duration * rate))):
         t = k * h
         q, dq, q_m, dq_m = (v.copy() for v in plant.split(x))  # read the encoders [rad, rad/s]
@@ -78,12 +77,7 @@ if __name__ == "__main__":
             print(f"t = {t:.3f} s: sample rejected ({e}); holding the previous torque")
         step_times.append(time.perf_counter() - start)
         errors.append(q - reference.sample(t)[0])
-        for _ in range(substeps):  # the arm moves for one period with u held (RK4)
-            k1 = plant.derivative(x, u)
-            k2 = plant.derivative(x + 0.5 * dt * k1, u)
-            k3 = plant.derivative(x + 0.5 * dt * k2, u)
-            k4 = plant.derivative(x + dt * k3, u)
-            x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        x = plant.integrate_held(x, u, h, substeps)  # the arm moves for one period with u held (RK4 substeps)
         if not np.all(np.isfinite(x)) or np.max(np.abs(x)) > 1e4:
             print(f"t = {t:.3f} s: the arm left its bounds; stopping")
             break

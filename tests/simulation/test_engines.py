@@ -8,6 +8,7 @@ import pytest
 from fjdsc.config import load_experiment
 from fjdsc.errors import FjdscError
 from fjdsc.experiment.build import build
+from fjdsc.reference import Reference
 from fjdsc.simulation import DEFAULT_CACHE, LoopCache, SimulationOptions, simulate
 
 
@@ -182,3 +183,46 @@ def test_run_ignores_the_real_clock_when_given_one(engine, mode):
     assert not still.diverged and still.t[-1] == pytest.approx(BUDGET_RUNS[engine, mode][1]["duration"])
     assert still.stats.wall_time_s == 0.0
 
+
+
+class RationalReference(Reference):
+    """q_d = A t² / (1 + t²) per joint [rad]: no sinusoid, written once for numbers and for ``ops``."""
+
+    def __init__(self, amplitude: np.ndarray) -> None:
+        self.amplitude = np.asarray(amplitude, dtype=float)
+        self.n = len(self.amplitude)
+
+    def sample(self, t, ops=None):
+        a = self.amplitude if ops is None else ops.const(self.amplitude)
+        d = 1.0 + t * t
+        return a * t * t / d, a * 2.0 * t / (d * d), a * (2.0 - 6.0 * t * t) / (d * d * d)
+
+
+@pytest.mark.parametrize("mode", ["continuous", "sampled"])
+def test_any_reference_with_sample_on_ops_runs_on_both_engines(mode):
+    """A Reference subclass that is no sinusoid runs on the compiled engine and on scipy, and the two agree."""
+    runs = []
+    for engine in ("cvodes", "scipy"):
+        setup = build(load_experiment("configs/sampled/paper_arm_1khz.yaml" if mode == "sampled" else "paper/baseline",
+                                      {"simulation": {"duration": 0.3, "engine": engine, "rtol": 1e-9, "atol": 1e-11}}))
+        reference = RationalReference([0.8, -0.5])
+        runs.append(simulate(setup.plant, setup.controller, reference, setup.x0, setup.experiment.options,
+                             cache=LoopCache()))
+    compiled, python = runs
+    assert not compiled.diverged and not python.diverged
+    np.testing.assert_allclose(compiled.q_d, python.q_d, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(compiled.q, python.q, atol=1e-7)
+    np.testing.assert_allclose(compiled.u, python.u, atol=1e-5 * np.max(np.abs(python.u)))
+
+
+def test_a_reference_of_numbers_only_is_refused_by_the_compiled_engine():
+    """A Reference whose sample takes no ``ops`` is refused by the cvodes engine, naming what to implement."""
+    class NumbersOnly(Reference):
+        n = 2
+
+        def sample(self, t):  # type: ignore[override]
+            return np.zeros(2), np.zeros(2), np.zeros(2)
+
+    setup = build(load_experiment("paper/baseline", {"simulation": {"duration": 0.1}}))
+    with pytest.raises(FjdscError, match=r"NumbersOnly.sample\(t, ops\)"):
+        simulate(setup.plant, setup.controller, NumbersOnly(), setup.x0, setup.experiment.options, cache=LoopCache())

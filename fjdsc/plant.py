@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from fjdsc.validation.arguments import per_joint
 from fjdsc.model.rigid import RigidModel
+from fjdsc.validation.arguments import per_joint
 
 
 @dataclass
@@ -36,6 +36,9 @@ class FlexibleJointPlant:
     stiffness: np.ndarray
     motor_inertia: np.ndarray
     friction: Any = None
+
+    #: The numbers that are inputs of a compiled loop (the model and friction are its structure).
+    __parameters__ = ("stiffness", "motor_inertia")
 
     def __post_init__(self) -> None:
         n = self.rigid.n

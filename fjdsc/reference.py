@@ -78,6 +78,9 @@ class SinusoidReference(Reference):
     start_ramp: float = 0.0
     start: np.ndarray | None = None
 
+    #: The numbers that are inputs of a compiled loop (the ramp's length T is its structure).
+    __parameters__ = ("amplitude", "frequency", "phase", "offset", "start")
+
     def __post_init__(self) -> None:
         if not (np.isfinite(self.start_ramp) and self.start_ramp >= 0.0):
             raise ConfigError("expected a finite duration >= 0 [s]", key="reference.start_ramp", got=quoted(self.start_ramp))
@@ -121,6 +124,9 @@ class SinusoidDisturbance:
     amplitude: np.ndarray
     frequency: np.ndarray
     phase: np.ndarray
+
+    #: The numbers that are inputs of a compiled loop.
+    __parameters__ = ("amplitude", "frequency", "phase")
 
     def __call__(self, t: Any, ops: Any = None) -> Any:
         """τ_ext(t) [N.m]; numbers, or in the namespace ``ops`` (as ``Reference.sample``)."""

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from fjdsc.config import load_experiment
-from fjdsc.simulation.compiled.graph import symbolic_ops
 from fjdsc.errors import ConfigError
 from fjdsc.experiment.build import build
 from fjdsc.reference import SinusoidReference
+from fjdsc.simulation.compiled.graph import symbolic_ops
 
 T = 0.4
 

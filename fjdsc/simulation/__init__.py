@@ -94,7 +94,9 @@ def simulate(
         run = run_sampled if options.mode == "sampled" else run_continuous
         return run(loop, x0, options, progress, clock)
     if options.mode == "sampled":
-        from fjdsc.simulation.compiled.sampled import run_sampled_compiled as run_compiled
+        from fjdsc.simulation.compiled.sampled import (
+            run_sampled_compiled as run_compiled,
+        )
     else:
         from fjdsc.simulation.compiled.cvodes import run_cvodes as run_compiled
     grid, y, u, u_more, stats, diverged, message = run_compiled(loop, x0, options, progress, clock, cache)

@@ -63,8 +63,8 @@ def test_initial_state_defaults_start_on_the_reference_at_equilibrium(tmp_path):
     """Without initial_state the arm starts at q_d(0), q̇_d(0) with q_m = q + K⁻¹G(q) (springs balance gravity)."""
     import yaml
 
-    from fjdsc.experiment.build import initial_state
     from fjdsc._resources import configs_dir
+    from fjdsc.experiment.build import initial_state
 
     data = yaml.safe_load((configs_dir() / "paper" / "baseline.yaml").read_text())
     data["robot"] = {"name": "two_link_fj", "gravity": [0.0, -9.8, 0.0]}

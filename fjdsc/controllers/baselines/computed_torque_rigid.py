@@ -28,6 +28,9 @@ class ComputedTorqueRigid(StatelessController):
         reference: the desired trajectory used when ``step`` is given none.
     """
 
+    #: The numbers that are inputs of a compiled loop (``fjdsc.simulation.compiled.parameters``).
+    __parameters__ = ("Kp", "Kd")
+
     def __init__(self, rigid, Kp, Kd, reference=None) -> None:
         self.Kp, self.Kd = link_gains(rigid.n, Kp=Kp, Kd=Kd)
         super().__init__(rigid, reference)

@@ -58,6 +58,9 @@ class PDGravity(StatelessController):
         reference: the desired trajectory used when ``step`` is given none.
     """
 
+    #: The numbers that are inputs of a compiled loop (``fjdsc.simulation.compiled.parameters``).
+    __parameters__ = ("Kp", "Kd", "stiffness")
+
     def __init__(self, rigid, stiffness, Kp, Kd, reference=None) -> None:
         n = rigid.n
         self.stiffness = per_joint(stiffness, n, "stiffness K", "N.m/rad", positive=True)

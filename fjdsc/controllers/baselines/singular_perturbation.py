@@ -39,6 +39,9 @@ class SingularPerturbation(StatelessController):
         reference: the desired trajectory used when ``step`` is given none.
     """
 
+    #: The numbers that are inputs of a compiled loop (``fjdsc.simulation.compiled.parameters``).
+    __parameters__ = ("Kp", "Kd", "Kv", "motor_inertia")
+
     GAIN_NAMES = ("Kp", "Kd", "Kv")
 
     def __init__(self, rigid, motor_inertia, Kp, Kd, Kv, reference=None) -> None:

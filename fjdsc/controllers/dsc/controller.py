@@ -55,6 +55,9 @@ class AdaptiveDSC(FilteredState, Controller):
     #: What the symbolic law never reads (the initial estimates; τ stacked for ``advance``, which the compiled
     #: sampled loop keys by its factors): runs differing only there share a compiled loop (``fjdsc.simulation.compiled.parameters``).
     graph_ignored = ("theta_hat0", "_tau")
+    #: The numbers that are inputs of a compiled loop: the gains (and their values at t = 0 that the law reads
+    #: when none is scheduled) and the projection's bounds; the model and the sizes are its structure.
+    __parameters__ = ("gains", "_constant_gains", "projection")
 
     def __init__(
         self,

@@ -209,6 +209,9 @@ class RBFNNBackstepping(FilteredState, Controller):
         reference: the desired trajectory used when ``step`` is given none.
     """
 
+    #: The numbers that are inputs of a compiled loop (``fjdsc.simulation.compiled.parameters``).
+    __parameters__ = ("gains",)
+
     def __init__(self, n: int, gains: RBFGains, link: GaussianBasis, motor: GaussianBasis, theta2_0,
                  reference=None) -> None:
         self.n = n

@@ -37,7 +37,7 @@ class LoopCache:
     lapack_threads: int | None = 1
     _local: threading.local = field(default_factory=threading.local, init=False, repr=False, compare=False)
 
-    def loops(self) -> "OrderedDict[str, list[Any]]":
+    def loops(self) -> OrderedDict[str, list[Any]]:
         """This thread's loops: structure key -> the shared loops of that key, least recently used first."""
         if not hasattr(self._local, "loops"):
             self._local.loops = OrderedDict()

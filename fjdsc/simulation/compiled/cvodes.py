@@ -26,10 +26,15 @@ import casadi as ca
 import numpy as np
 
 from fjdsc.simulation import interrupts
-from fjdsc.simulation.result import SolverStats
 from fjdsc.simulation.compiled.cache import DEFAULT_CACHE, LoopCache
-from fjdsc.simulation.compiled.graph import columns_as_rows, loop_functions, on_grid, torque_on_grid
+from fjdsc.simulation.compiled.graph import (
+    columns_as_rows,
+    loop_functions,
+    on_grid,
+    torque_on_grid,
+)
 from fjdsc.simulation.loop import ClosedLoop, output_grid
+from fjdsc.simulation.result import SolverStats
 
 #: Simulated length of the chunks a failed call is retraced in [s].
 CHUNK = 0.5

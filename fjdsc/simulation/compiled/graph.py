@@ -31,10 +31,16 @@ import numpy as np
 
 from fjdsc.controllers.base import CONSTANT_HOOK, Measurement, ReferenceSample
 from fjdsc.errors import SimulationError
-from fjdsc.native import NativeError, compiler, native
 from fjdsc.model.symbolic import SymbolicRigidModel
+from fjdsc.native import NativeError, compiler, native
 from fjdsc.simulation.compiled.cache import DEFAULT_CACHE, LoopCache
-from fjdsc.simulation.compiled.parameters import Recorder, values, walk
+from fjdsc.simulation.compiled.parameters import (
+    Recorder,
+    undeclared_leaves,
+    values,
+    walk,
+)
+
 
 def _dm(value) -> ca.DM:
     return ca.DM(np.asarray(value, dtype=float))
@@ -147,7 +153,7 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
     if not hasattr(controller, "symbolic_signals"):
         raise SimulationError(f"{type(controller).__name__} has no symbolic law; use simulation.engine: scipy")
     n, k = plant.n, plant.state_size
-    recorder = Recorder(walked, bake=bake)
+    recorder = Recorder(walked, bake=bake, fixed=undeclared_leaves((plant, controller, reference, disturbance, effects)))
     const = recorder.const
     ops = symbolic_ops(const)
     sym = SymbolicRigidModel(plant.rigid.model)

@@ -1,23 +1,24 @@
 """The numbers of a closed loop as inputs of its compiled functions, and the key of its structure.
 
-While ``graph.loop_functions`` traces a loop, each number it reads becomes an SX
-symbol, one entry of an input ``p`` of the compiled functions, instead of a constant
-baked into them: the plant's K and J, the reference's and the disturbance's amplitudes,
-frequencies, phases and offsets, and every constant the controller's law reads through
-``ops.const`` (``fjdsc.controllers.dsc.law.CONSTANT_HOOK``: the gains of every
-controller). Two runs whose loops differ only in those numbers share one compiled loop
-(its graph, CVODES integrators with their Jacobians, native code), each run giving its
-own ``p``.
+Each part of a loop (plant, reference, disturbance, controller) declares in ``__parameters__``
+the attributes whose numbers are inputs of a compiled loop: ``FlexibleJointPlant`` its K and J,
+``SinusoidReference`` its amplitude, frequency, phase, offset and start, ``SinusoidDisturbance``
+its amplitude, frequency and phase, each controller its gains (and projection bounds). While
+``graph.loop_functions`` traces a loop, each declared number it reads through ``ops.const`` becomes
+an SX symbol, one entry of an input ``p`` of the compiled functions, instead of a constant baked
+into them; a part's other numbers are constants of the graph. Two runs whose loops differ only in
+declared numbers share one compiled loop (its graph, CVODES integrators with their Jacobians,
+native code), each run giving its own ``p``.
 
-Which loops may share is decided by ``walk``: the loop's objects (plant, controller,
-reference, disturbance) are walked attribute by attribute; numpy arrays are the leaves,
-and each constant of the trace is matched to its leaf by identity. The key of a loop is
-the walk's shape (types, attribute names, array shapes, scalars, aliasing), the
-fingerprint of each Pinocchio model met (inertias, placements, joint types, gravity) and
-the values of every leaf that is NOT an input. So a number the law uses without
-``ops.const`` is part of the key, never a stale constant: at worst the loop is built
-again. A constant the trace reads that is none of the leaves (computed on the fly)
-makes the loop unshareable; it is then built for its run alone, as before.
+Which loops may share is decided by ``walk``: the loop's objects (fjdsc's, and any that declares
+``__parameters__``) are walked attribute by attribute; numpy arrays are the leaves, and each
+constant of the trace is matched to its leaf. The key of a loop is the walk's shape (types,
+attribute names, array shapes, scalars, aliasing), the fingerprint of each Pinocchio model met
+(inertias, placements, joint types, gravity) and the values of every leaf that is NOT an input.
+So a number the law uses without ``ops.const``, or does not declare, is part of the key, never a
+stale constant: at worst the loop is built again. A constant the trace reads that is none of the
+leaves (computed on the fly) makes the loop unshareable; it is then built for its run alone. A
+part that declares nothing (a loop effect) keeps every array it holds as a possible input.
 
 Attributes a law never reads may be named in the class attribute ``graph_ignored`` of
 their object (``AdaptiveDSC.graph_ignored = ("theta_hat0",)``: the initial estimates are
@@ -43,12 +44,14 @@ class Walk:
     Attributes:
         shape: the walk's items (type names, attribute names, array shapes, scalars, aliases).
         leaves: the numpy arrays met, in order.
+        paths: where each leaf was met (``plant.stiffness``, ``controller.gains.Lambda1.value``).
         index: ``id(leaf)`` -> its place in ``leaves``.
         scalar_ids: ids of the scalars met (their values are in ``shape``).
     """
 
     shape: list = field(default_factory=list)
     leaves: list = field(default_factory=list)
+    paths: list = field(default_factory=list)
     index: dict = field(default_factory=dict)
     scalar_ids: set = field(default_factory=set)
 
@@ -78,13 +81,20 @@ def model_digest(model) -> str:
     return h.hexdigest()
 
 
+def _walked(obj: Any) -> bool:
+    """Whether ``walk`` goes into ``obj``'s attributes: an fjdsc object, or any that declares ``__parameters__``."""
+    declares = hasattr(type(obj), "__parameters__")
+    return hasattr(obj, "__dict__") and (type(obj).__module__.startswith("fjdsc") or declares)
+
+
 def walk(root: Any) -> Walk:
-    """Walk ``root`` (and what it holds): fjdsc objects by attribute, containers by item, arrays as leaves."""
+    """Walk ``root`` (and what it holds): fjdsc objects and declared parts by attribute, containers by item,
+    arrays as leaves."""
     import pinocchio as pin
 
     out, seen = Walk(), {}
 
-    def visit(obj: Any) -> None:
+    def visit(obj: Any, path: str) -> None:
         if isinstance(obj, _SCALARS):
             out.scalar_ids.add(id(obj))
             out.shape.append(("s", type(obj).__name__, repr(obj)))
@@ -97,6 +107,7 @@ def walk(root: Any) -> Walk:
             if obj.dtype.kind in "biuf":
                 out.index[id(obj)] = len(out.leaves)
                 out.leaves.append(obj)
+                out.paths.append(path)
                 out.shape.append(("a", obj.dtype.str, obj.shape))
             else:
                 out.shape.append(("array", obj.dtype.str, obj.shape, repr(obj.tolist())))
@@ -104,30 +115,51 @@ def walk(root: Any) -> Walk:
             out.shape.append(("model", model_digest(obj)))
         elif isinstance(obj, (list, tuple)):
             out.shape.append(("seq", type(obj).__name__, len(obj)))
-            for item in obj:
-                visit(item)
+            for i, item in enumerate(obj):
+                visit(item, f"{path}[{i}]")
         elif isinstance(obj, dict):
             keys = sorted(obj, key=repr)
             out.shape.append(("dict", tuple(map(repr, keys))))
             for key in keys:
-                visit(obj[key])
-        elif type(obj).__module__.startswith("fjdsc") and hasattr(obj, "__dict__"):
+                visit(obj[key], f"{path}[{key!r}]")
+        elif _walked(obj):
             ignored = getattr(type(obj), "graph_ignored", ())
             names = sorted(k for k in vars(obj) if k not in ignored)
             out.shape.append(("obj", type(obj).__module__, type(obj).__qualname__, tuple(names)))
             for name in names:
-                visit(vars(obj)[name])
+                visit(vars(obj)[name], f"{path}.{name}")
         else:  # pinocchio Data, CasADi or ctypes objects: caches, not numbers of the law
             out.shape.append(("foreign", type(obj).__module__, type(obj).__qualname__))
 
-    visit(root)
+    visit(root, "")
     return out
+
+
+def undeclared_leaves(parts: tuple[Any, ...]) -> frozenset[int]:
+    """Ids of the arrays of parts that declare ``__parameters__`` but do not list them there.
+
+    A part (plant, reference, disturbance, controller) names in ``__parameters__`` the attributes whose
+    numbers are inputs of a compiled loop (every array under them); its other arrays are baked into the graph
+    as constants, their values part of the loop's key. A part that declares nothing keeps every array it holds
+    as a possible input.
+    """
+    declared: set[int] = set()
+    owned: set[int] = set()
+    for part in parts:
+        names = getattr(type(part), "__parameters__", None)
+        if names is None:
+            continue
+        owned.update(map(id, walk(part).leaves))
+        for name in names:
+            declared.update(map(id, walk(getattr(part, name)).leaves))
+    return frozenset(owned - declared)
 
 
 class Recorder:
     """``ops.const`` while a loop is traced: a leaf becomes a symbol (an input), anything else a constant.
 
-    With ``bake``, every number is a constant of the graph (nothing shared), as before loops were shared.
+    With ``bake``, every number is a constant of the graph (nothing shared), as before loops were shared;
+    the arrays in ``fixed`` (``undeclared_leaves``) are constants always.
 
     Attributes:
         symbols: the inputs' SX symbols, in order.
@@ -135,9 +167,10 @@ class Recorder:
         shareable: False once a constant was read that is not a leaf nor a scalar of the walk.
     """
 
-    def __init__(self, walked: Walk, bake: bool = False) -> None:
+    def __init__(self, walked: Walk, bake: bool = False, fixed: frozenset[int] = frozenset()) -> None:
         self._walk = walked
         self._bake = bake
+        self._fixed = fixed
         self._by_leaf: dict[int, ca.SX] = {}
         self.symbols: list[ca.SX] = []
         self.leaf_places: list[int] = []
@@ -145,6 +178,8 @@ class Recorder:
 
     def const(self, value: Any):
         """A symbol standing for ``value`` when it is a leaf of the walk; else ``ca.DM(value)``."""
+        if id(value) in self._fixed and not self._bake:  # a declared structure's number: a constant, in the key
+            return ca.DM(np.asarray(value, dtype=float))
         place = None if self._bake else self._walk.index.get(id(value))
         if place is None:
             if self._bake or id(value) not in self._walk.scalar_ids:

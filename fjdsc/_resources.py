@@ -13,7 +13,8 @@ from pathlib import Path
 
 from fjdsc.errors import ConfigError, FjdscError, RobotModelError
 
-_PACKAGE_DIR = Path(__file__).resolve().parent
+#: The installed package folder; the bundled folders sit beside it (a checkout) or in it (a wheel).
+PACKAGE_DIR = Path(__file__).resolve().parent
 
 #: Short names of example-robot-data arms, mapped to their URDF inside ``robots/``.
 EXAMPLE_ROBOT_ARMS: dict[str, str] = {
@@ -62,35 +63,35 @@ def arm_gravity(name: str | None = None, urdf: str | Path | None = None) -> tupl
     return DEFAULT_GRAVITY, "the default, base z up"
 
 
-def _bundled_dir(name: str, error: type[FjdscError]) -> Path:
-    for candidate in (_PACKAGE_DIR.parent / name, _PACKAGE_DIR / "bundled" / name):
+def _bundled_dir(name: str, error: type[FjdscError], package_dir: Path) -> Path:
+    for candidate in (package_dir.parent / name, package_dir / "bundled" / name):
         if candidate.is_dir():
             return candidate
-    raise error(f"fjdsc's bundled '{name}/' folder is missing from {_PACKAGE_DIR}: reinstall fjdsc")
+    raise error(f"fjdsc's bundled '{name}/' folder is missing from {package_dir}: reinstall fjdsc")
 
 
-def urdf_dir() -> Path:
-    """The folder of the bundled URDFs (the paper's two-link arm).
+def urdf_dir(package_dir: Path = PACKAGE_DIR) -> Path:
+    """The folder of the bundled URDFs (the paper's two-link arm), beside or inside ``package_dir``.
 
     Raises:
         RobotModelError: the folder is missing (a broken install).
     """
-    return _bundled_dir("urdf", RobotModelError)
+    return _bundled_dir("urdf", RobotModelError, package_dir)
 
 
-def configs_dir() -> Path:
-    """The folder of the bundled experiment configs (``paper/*.yaml``, arm configs).
+def configs_dir(package_dir: Path = PACKAGE_DIR) -> Path:
+    """The folder of the bundled experiment configs (``paper/*.yaml``, arm configs), beside or inside ``package_dir``.
 
     Raises:
         ConfigError: the folder is missing (a broken install).
     """
-    return _bundled_dir("configs", ConfigError)
+    return _bundled_dir("configs", ConfigError, package_dir)
 
 
-def bundled_urdf(stem: str) -> Path | None:
+def bundled_urdf(stem: str, package_dir: Path = PACKAGE_DIR) -> Path | None:
     """The bundled URDF ``<stem>.urdf``, or None when fjdsc bundles no such file (or no URDF folder)."""
     try:
-        candidate = urdf_dir() / f"{stem}.urdf"
+        candidate = urdf_dir(package_dir) / f"{stem}.urdf"
     except RobotModelError:
         return None
     return candidate if candidate.is_file() else None

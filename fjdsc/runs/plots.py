@@ -134,7 +134,7 @@ def plot_run(result: Result, out_dir: Path, title: str = "", units: JointUnits |
         ax.plot(t, result.q_d[:, j], "k--", lw=1.2, label="ideal $q_d$")
         ax.plot(t, result.q[:, j], "C0", lw=1.0, label="tracked $q$")
     heading(fig, f"{title}: ideal and tracked link trajectories", axes[0])
-    paths.append(_save(fig, out_dir / "tracking.png"))
+    paths.append(save_figure(fig, out_dir / "tracking.png"))
 
     steady, which = steady_window(t)
     fig, axes = joint_axes(n, [f"e{j + 1} [{p}]" for j, (p, _) in enumerate(pairs)], cols=2)
@@ -146,7 +146,7 @@ def plot_run(result: Result, out_dir: Path, title: str = "", units: JointUnits |
         peak = np.max(np.abs(result.error[steady, j]))
         axes[j, 1].set_title(f"joint {j + 1}, {which}: max |e| = {peak:.3g} {pairs[j][0]}", fontsize=9)
     axes[0, 0].set_title("whole run", fontsize=9)
-    paths.append(_save(fig, out_dir / "error.png"))
+    paths.append(save_figure(fig, out_dir / "error.png"))
 
     word = "torque" if all(e == "N·m" for _, e in pairs) else "effort"
     fig, axes = joint_axes(n, [f"joint {j + 1} [{e}]" for j, (_, e) in enumerate(pairs)])
@@ -161,11 +161,12 @@ def plot_run(result: Result, out_dir: Path, title: str = "", units: JointUnits |
             ax.set_title(f"peak |u| = {result.peak_abs_torque[j]:.4g} {pairs[j][1]} near t = {t[peak]:.3g} s "
                          "(off scale)", fontsize=8, loc="right")
     heading(fig, f"{title}: motor {word} u and spring {word} K(q_m − q)", axes[0])
-    paths.append(_save(fig, out_dir / "torque.png"))
+    paths.append(save_figure(fig, out_dir / "torque.png"))
     return paths
 
 
-def _save(fig, path: Path) -> Path:
+def save_figure(fig, path: Path) -> Path:
+    """Write a figure as PNG at 110 dpi and close it; returns the path."""
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

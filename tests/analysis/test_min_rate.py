@@ -135,13 +135,9 @@ def test_slow_rates_generate_bounded_code_with_the_same_numbers():
     assert len(generator.dump()) < 300_000
     options = dataclasses.replace(setup.experiment.options, mode="sampled", sample_rate=500.0, duration=0.2)
     runs = []
-    for unrolled in (sampled.UNROLLED_SUBSTEPS, 1000):  # 20 substeps per sample: folded, then inlined
-        old, sampled.UNROLLED_SUBSTEPS = sampled.UNROLLED_SUBSTEPS, unrolled
-        try:
-            runs.append(simulate(setup.plant, setup.controller, setup.reference, setup.x0, options, setup.disturbance,
-                                 cache=LoopCache()))
-        finally:
-            sampled.UNROLLED_SUBSTEPS = old
+    for unrolled in (16, 1000):  # 20 substeps per sample: folded, then inlined
+        runs.append(simulate(setup.plant, setup.controller, setup.reference, setup.x0, options, setup.disturbance,
+                             cache=LoopCache(unrolled_substeps=unrolled)))
     assert "20 substeps" in runs[0].stats.method
     assert np.array_equal(runs[0].q, runs[1].q) and np.array_equal(runs[0].controller_state, runs[1].controller_state)
 

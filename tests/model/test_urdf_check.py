@@ -130,17 +130,18 @@ def test_joint_named_like_a_link_can_be_locked(tmp_path):
     assert load_robot(RobotSpec(urdf=str(path), locked_joints=("grip",))).joint_names == ("j1",)
 
 
-def test_missing_bundled_folder_is_a_fjdsc_error(tmp_path, monkeypatch):
+def test_missing_bundled_folder_is_a_fjdsc_error(tmp_path):
     """A broken install without the bundled urdf/ or configs/ folder raises fjdsc's own errors, naming the folder."""
     from fjdsc import _resources as resources
     from fjdsc.errors import ConfigError
 
-    monkeypatch.setattr(resources, "_PACKAGE_DIR", tmp_path / "fjdsc")
+    broken = tmp_path / "fjdsc"
     with pytest.raises(RobotModelError, match="bundled 'urdf/' folder is missing"):
-        resources.urdf_dir()
+        resources.urdf_dir(broken)
     with pytest.raises(ConfigError, match="bundled 'configs/' folder is missing"):
-        resources.configs_dir()
-    assert resources.bundled_urdf("two_link_fj") is None
+        resources.configs_dir(broken)
+    assert resources.bundled_urdf("two_link_fj", broken) is None
+    assert resources.bundled_urdf("two_link_fj") is not None
 
 
 def test_package_mesh_found_in_a_workspace_above_the_urdf(tmp_path):

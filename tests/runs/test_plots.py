@@ -87,8 +87,8 @@ def steady_fill(fig) -> list[float]:
 def drawn(monkeypatch):
     """Every matplotlib figure ``plots`` and ``report.figures`` save, kept after saving."""
     kept = []
-    save, png = plots._save, figures.png_bytes
-    monkeypatch.setattr(plots, "_save", lambda fig, path: (kept.append(fig), save(fig, path))[1])
+    save, png = plots.save_figure, figures.png_bytes
+    monkeypatch.setattr(plots, "save_figure", lambda fig, path: (kept.append(fig), save(fig, path))[1])
     monkeypatch.setattr(figures, "png_bytes", lambda fig: (kept.append(fig), png(fig))[1])
     return kept
 

@@ -29,12 +29,15 @@ class LoopCache:
         lapack_threads: threads of the LAPACK that CasADi ships (its own OpenBLAS) while CVODES runs, or None to
             leave them; one, as the Newton matrices are small and dense (24-400 states) and on a loaded 2-core
             machine OpenBLAS's threads made Panda's 4 s run 3x slower (measured).
+        unrolled_substeps: most plant substeps per sample a sampled loop writes out in line; more run as a loop
+            (the same numbers, bit for bit; 1000 substeps inlined were 2.6 MB of C).
     """
 
     max_structures: int = 16
     share: bool = True
     native_after: int = 2
     lapack_threads: int | None = 1
+    unrolled_substeps: int = 16
     _local: threading.local = field(default_factory=threading.local, init=False, repr=False, compare=False)
 
     def loops(self) -> OrderedDict[str, list[Any]]:

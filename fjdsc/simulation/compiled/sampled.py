@@ -38,27 +38,29 @@ from fjdsc.simulation.result import SolverStats
 CHUNK = 2000
 #: at most this many numbers of z per call's output (a delay line of 10^5 samples made 3 GB outputs).
 CHUNK_VALUES = 1_000_000
-#: Most plant substeps per sample written out in line; more run as a loop (generated C stays bounded).
+#: Most plant substeps per sample written out in line by default (``LoopCache.unrolled_substeps``); more run as a
+#: loop, so that generated C stays bounded.
 UNROLLED_SUBSTEPS = 16
 
 
 def sample_period_function(functions, controller, n: int, k: int, h: float, substeps: int, sym=ca.SX,
-                           effects=None) -> ca.Function:
+                           effects=None, unrolled_substeps: int = UNROLLED_SUBSTEPS) -> ca.Function:
     """z_(k+1) from z_k = (x, x_c, ẋ_c, u), the sample time t_k [s] and the loop's numbers p.
 
     With ``sym=ca.MX`` the plant and the law stay calls (their code appears once in generated C);
     with ``ca.SX`` they are inlined (faster in CasADi's virtual machine). With loop ``effects``
     (``fjdsc.loop_effects.LoopEffects``), z also carries the delay line and the velocity estimator, u is the
     applied torque, and with sensors the function takes the next sample's noise as a fourth input (after p).
+    More than ``unrolled_substeps`` plant substeps per sample run as a loop (a fold) instead of in line.
     """
     s = controller.state_size
     c = effects.carried_size(n) if effects is not None else 0
-    if substeps > UNROLLED_SUBSTEPS:
+    if substeps > unrolled_substeps:
         sym = ca.MX  # the substeps as a loop (a fold), not inlined
     z, t, p = sym.sym("z", k + 2 * s + n + c), sym.sym("t"), sym.sym("p", functions.p.size1())
     x, xc, dxc, u = z[:k], z[k : k + s], z[k + s : k + 2 * s], z[k + 2 * s : k + 2 * s + n]
     dt = h / substeps
-    if substeps > UNROLLED_SUBSTEPS:
+    if substeps > unrolled_substeps:
         x = _substeps_folded(functions, k, n, dt, substeps)(x, t, u, p)
     else:  # RK4 on the plant, u held
         x = integrate_held(_held(functions, u, p), t, x, dt, substeps)
@@ -113,27 +115,30 @@ def _samples(period: ca.Function, sym=ca.MX) -> ca.Function:
     return ca.Function("fjdsc_samples", [z, times, p, *noise], [accumulated])
 
 
-def chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int, effects=None):
+def chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int, effects=None,
+                 unrolled_substeps: int = UNROLLED_SUBSTEPS):
     """A function (z_0, times of N sample starts, p[, their next samples' noise, shape (N, 4 n)]) -> z after
     each of them, shape (N, len(z)); N is its ``count`` attribute (``chunk_length``).
 
     Native or not; built once per structure (effects included), period, substeps and filter factors
     (``functions.cache``).
     """
-    key = ("samples", h, substeps, np.asarray(controller.advance_factors(h), dtype=float).tobytes(), compiler())
+    key = ("samples", h, substeps, unrolled_substeps, np.asarray(controller.advance_factors(h), dtype=float).tobytes(),
+           compiler())
     if key not in functions.cache:
-        functions.cache[key] = _new_chunk_runner(functions, controller, n, k, h, substeps, effects)
+        functions.cache[key] = _new_chunk_runner(functions, controller, n, k, h, substeps, effects, unrolled_substeps)
     return functions.cache[key]
 
 
-def _new_chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int, effects=None):
-    period = sample_period_function(functions, controller, n, k, h, substeps, ca.MX, effects)
+def _new_chunk_runner(functions, controller, n: int, k: int, h: float, substeps: int, effects=None,
+                      unrolled_substeps: int = UNROLLED_SUBSTEPS):
+    period = sample_period_function(functions, controller, n, k, h, substeps, ca.MX, effects, unrolled_substeps)
     try:
         fn = native(_samples(period), ("-O1",))
     except NativeError as e:
         # once per calling line, as warnings go
         warnings.warn(f"sampled mode runs in CasADi's virtual machine (slower): {e}", FjdscWarning, stacklevel=5)
-        vm_period = sample_period_function(functions, controller, n, k, h, substeps, ca.SX, effects)
+        vm_period = sample_period_function(functions, controller, n, k, h, substeps, ca.SX, effects, unrolled_substeps)
         vm = vm_period.mapaccum("fjdsc_samples", chunk_length(vm_period))
 
         def run_vm(z0: np.ndarray, times: np.ndarray, p: np.ndarray, *noise: np.ndarray) -> np.ndarray:
@@ -170,7 +175,7 @@ def run_sampled_compiled(loop: ClosedLoop, x0: np.ndarray, options, progress, cl
     n_samples = int(round(options.duration * options.sample_rate))
     substeps = max(1, int(np.ceil(h / options.plant_substep - 1e-9)))
     stride = max(1, int(round(options.sample_rate / options.output_rate)))
-    run_chunk = chunk_runner(functions, controller, n, k, h, substeps, effects)
+    run_chunk = chunk_runner(functions, controller, n, k, h, substeps, effects, cache.unrolled_substeps)
     sensors = effects.sensors if effects is not None else None
 
     start, cpu_start = clock(), time.process_time()

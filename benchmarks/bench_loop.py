@@ -15,7 +15,7 @@ Printed, with the machine's load (``os.getloadavg``) before each block:
 
 Run from the checkout:  python benchmarks/bench_loop.py [--quick] [--chains 2 6 12 24] [--no-plain] [--save JSON]
 The README's speed tables: python benchmarks/bench_loop.py --save benchmarks/results/bench_loop.json, then
-python benchmarks/speed_tables.py (a test holds the README equal to the rendering of that file).
+python tools/docs.py --write (a test holds the README equal to the rendering of that file).
 """
 
 from __future__ import annotations
@@ -223,7 +223,7 @@ def main() -> None:
     parser.add_argument("--chains", type=int, nargs="*", default=None, help="chain sizes (default 2 6 12 24)")
     parser.add_argument("--no-plain", action="store_true", help="skip the plain implementation (slow)")
     parser.add_argument("--save", metavar="JSON", help="also write the figures to JSON (the README's speed tables are "
-                        "rendered from benchmarks/results/bench_loop.json by benchmarks/speed_tables.py)")
+                        "rendered from benchmarks/results/bench_loop.json by tools/docs.py)")
     args = parser.parse_args()
     chains = args.chains if args.chains is not None else ([2, 6] if args.quick else [2, 6, 12, 24])
     import casadi

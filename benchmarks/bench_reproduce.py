@@ -13,10 +13,9 @@ For each: wall time, CPU time (of the command and its worker processes, ``RUSAGE
 average before and after (``os.getloadavg``), the exit code, and the claims' verdicts, which must agree.
 
     python benchmarks/bench_reproduce.py [--jobs N] [--before REF] [--save]   # measure (and save)
-    python benchmarks/bench_reproduce.py --readme                            # rewrite README.md's block
-    python benchmarks/bench_reproduce.py --check                             # exit 1 when it is stale
 
-``tests/docs/test_readme.py`` runs the check, so the README's time of ``fjdsc reproduce`` is the saved one.
+``--save`` writes ``benchmarks/results/bench_reproduce.json``, which ``python tools/docs.py --write`` renders
+into the README's time of ``fjdsc reproduce``.
 """
 
 from __future__ import annotations
@@ -35,11 +34,9 @@ import time
 from datetime import date
 from pathlib import Path
 
-from readme_block import write_or_check
+from saved_data import RESULTS, save
 
 ROOT = Path(__file__).resolve().parent.parent
-RESULTS = ROOT / "benchmarks" / "results" / "bench_reproduce.json"
-START, END = "<!-- reproduce-time:start (benchmarks/bench_reproduce.py) -->", "<!-- reproduce-time:end -->"
 
 
 def _children_cpu() -> float:
@@ -103,53 +100,17 @@ def measure(jobs: int, before: str | None) -> dict:
             "before_over_parallel": by["before"]["wall_s"] / by["parallel"]["wall_s"] if "before" in by else None}
 
 
-def render(data: dict) -> str:
-    """The README's sentences on how long ``fjdsc reproduce`` takes, from the saved benchmark."""
-    m, by = data["machine"], {r["label"]: r for r in data["runs"]}
-    par, ser, first = by["parallel"], by["serial"], by["first"]
-
-    def run(r: dict) -> str:
-        return f"{r['wall_s']:.0f} s ({r['cpu_s']:.0f} s of CPU, load {r['load_before']:.1f})"
-
-    text = (f"On this project's {m['cores']}-core shared machine, measured {m['date']} by "
-            f"`python benchmarks/bench_reproduce.py --save`: a second `fjdsc reproduce` took {run(par)}, its runs, "
-            f"checks and figures in {data['jobs']} worker processes; one after the other (`--jobs 1`) {run(ser)}, "
-            f"{data['serial_over_parallel']:.1f}x longer")
-    if "before" in by:
-        text += (f"; before its work ran in parallel (commit {by['before']['commit']}) {run(by['before'])}, "
-                 f"{data['before_over_parallel']:.1f}x longer")
-        changed = sorted(k for k, v in by["before"]["verdicts"].items() if par["verdicts"].get(k) != v)
-        if changed:
-            text += f" (that commit's criteria gave other verdicts on {', '.join(changed)})"
-    text += (f". The first run after an install, compiling each controller's loop once, took {run(first)}. "
-             "The load is the 1-minute average when each run started")
-    busy = max(r["load_before"] for r in data["runs"]) > m["cores"]
-    text += (f"; above {m['cores']}, other work held the cores, which the worker processes then share with it."
-             if busy else ".")
-    if not data["verdicts_agree"]:
-        text += " The runs' verdicts differed."
-    return text
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes of the parallel run")
     parser.add_argument("--before", metavar="REF", help="also time the package at this git commit (warm)")
-    parser.add_argument("--save", action="store_true", help=f"write {RESULTS.relative_to(ROOT)} and README.md's block")
-    parser.add_argument("--readme", action="store_true", help="rewrite README.md's block from the saved data")
-    parser.add_argument("--check", action="store_true", help="fail when README.md's block differs from the data")
+    parser.add_argument("--save", action="store_true", help=f"write {(RESULTS / 'bench_reproduce.json').relative_to(ROOT)}")
     args = parser.parse_args()
-    if args.readme or args.check:
-        return write_or_check(START, END, render(json.loads(RESULTS.read_text())), args.check,
-                              "README.md's time of fjdsc reproduce differs from benchmarks/results/"
-                              "bench_reproduce.json; run python benchmarks/bench_reproduce.py --readme")
     if args.jobs < 1:
         parser.error(f"--jobs must be >= 1, got {args.jobs}")
     data = measure(args.jobs, args.before)
-    print(render(data))
     if args.save:
-        RESULTS.write_text(json.dumps(data, indent=1) + "\n")
-        return write_or_check(START, END, render(data), False, "")
+        save(data, "bench_reproduce.json")
     return 0
 
 

@@ -7,13 +7,14 @@ resolved to a module name; a module belongs to the package ``fjdsc.<name>`` it s
 its own package). Layers, lowest first:
 
 0. infrastructure any layer may use: errors, validation, schema_types (the config vocabulary), files (atomic
-   writes, run folders, safe YAML), _resources (bundled files), native (C from CasADi);
+   writes, run folders, safe YAML), _resources (bundled files), _extras (optional dependencies), native (C from
+   CasADi);
 1. model (rigid dynamics, regressor, base parameters);
 2. plant (eqs. 1-2), reference (q_d, tau_ext), loop_effects (what lies between law and plant);
 3. controllers; 4. simulation; 5. runs (metrics, run files, plots of one run);
 6. config (a file into typed sections) and experiment (sections into objects, and the run);
 7. applications: compare, analysis, study, viewer, report (the document model);
-8. paper (the paper's section 4) and real_loop (the docs of a real arm's loop); 9. cli.
+8. paper (the paper's section 4); 9. cli.
 
 Within a layer two packages may import each other only where ``SIBLING_IMPORTS`` says so.
 """
@@ -29,7 +30,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "fjdsc"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "validation", "schema_types", "files", "_resources", "native"),
+    ("errors", "validation", "schema_types", "files", "_resources", "_extras", "native"),
     ("model",),
     ("plant", "reference", "loop_effects"),
     ("controllers",),
@@ -37,15 +38,15 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("runs",),
     ("config", "experiment"),
     ("compare", "analysis", "study", "viewer", "report"),
-    ("paper", "real_loop"),
+    ("paper",),
     ("cli",),
 )
 #: (importer, imported) packages of one layer allowed to depend on each other (one way).
 SIBLING_IMPORTS = {("experiment", "config"), ("config", "schema_types"), ("files", "errors"),
                    ("validation", "errors"), ("schema_types", "errors"), ("schema_types", "validation"),
-                   ("_resources", "errors"), ("native", "errors"), ("schema_types", "files"),
+                   ("_resources", "errors"), ("_extras", "errors"), ("native", "errors"), ("schema_types", "files"),
                    ("plant", "validation"), ("loop_effects", "plant"), ("loop_effects", "reference"),
-                   ("analysis", "compare"), ("report", "runs"), ("paper", "real_loop")}
+                   ("analysis", "compare"), ("report", "runs")}
 #: What code outside fjdsc/controllers/ may import from it: the package's public names and the interface.
 PUBLIC_CONTROLLER_MODULES = ("fjdsc.controllers", "fjdsc.controllers.base", "fjdsc.controllers.dsc.schedule",
                              "fjdsc.controllers.dsc.tuning.suggest", "fjdsc.controllers.dsc.tuning.defaults")

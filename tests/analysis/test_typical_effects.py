@@ -9,9 +9,11 @@ import pytest
 
 from fjdsc.config import load_experiment
 from fjdsc.experiment.build import build
-from fjdsc.real_loop.report import CONFIGS
+from fjdsc._resources import configs_dir
 from fjdsc.analysis.torque import DRIVE_SIZING_FACTOR, needed_torque
 from fjdsc.analysis.typical_effects import ALL, ALL_MEASURED, FRICTION_FRACTION, PAPER_ARM_DRIVE, torque_limit, typical_effects
+
+CONFIGS = configs_dir() / "real_loop"
 
 
 def _setup(arm: str):

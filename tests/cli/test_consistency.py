@@ -206,10 +206,7 @@ def test_the_peak_torque_ratio_names_the_limit_and_its_source(tmp_path, capsys):
 
 def test_the_real_loop_tables_say_the_paper_arm_s_limit_is_a_placeholder():
     """docs/real_loop.md's torque table marks the paper arm's 10000 N.m as the URDF's placeholder."""
-    from fjdsc.real_loop.report import render
-
-    data = json.loads((ROOT / "docs" / "real_loop.json").read_text())
-    text = render(data, {"rates": "r.png", "torque": "t.png"})
+    text = (ROOT / "docs" / "real_loop.md").read_text()  # rendered from its data: tests/docs/test_readme.py
     block = text.split("<!-- table:torques -->")[1].split("<!-- end -->")[0]
     paper_rows = [row for row in block.splitlines() if row.startswith("| paper_arm")]
     assert paper_rows and all("| 10000 (placeholder) |" in row for row in paper_rows)

@@ -107,27 +107,6 @@ def test_paper_table_is_what_the_runs_give():
             assert all(agrees(p, v, rel) for p, v in zip(printed, getattr(metrics, key))), (name, key, printed, getattr(metrics, key))
 
 
-def test_speed_tables_are_rendered_from_the_benchmark_data():
-    """The README's speed tables are exactly what benchmarks/speed_tables.py renders from the saved benchmark."""
-    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "speed_tables.py"), "--check"],
-                          capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
-
-
-def test_reproduce_time_is_rendered_from_the_benchmark_data():
-    """The README's time of ``fjdsc reproduce`` is what benchmarks/bench_reproduce.py renders from its saved run."""
-    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_reproduce.py"), "--check"],
-                          capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
-
-
-def test_comparison_tables_are_rendered_from_saved_compare_data():
-    """The README's controller tables are what benchmarks/compare_tables.py renders from the saved compare.json."""
-    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "compare_tables.py"), "--check"],
-                          capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
-
-
 @pytest.mark.parametrize("name", ["paper", "ur5"])
 def test_saved_comparisons_are_what_fjdsc_compare_gives_now(name, tmp_path):
     """The saved data list every controller type, and rerunning cheap rows gives their figures again."""
@@ -138,7 +117,7 @@ def test_saved_comparisons_are_what_fjdsc_compare_gives_now(name, tmp_path):
     from fjdsc.controllers import CONTROLLER_TYPES
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
-    from compare_tables import CONFIGS, results_path
+    from compare_runs import CONFIGS, results_path
 
     saved = {r["controller"]: r for r in json.loads(results_path(name).read_text())["controllers"]}
     assert list(saved) == list(CONTROLLER_TYPES)
@@ -149,13 +128,6 @@ def test_saved_comparisons_are_what_fjdsc_compare_gives_now(name, tmp_path):
         for key in ("max_abs_error", "steady_max_abs_error", "rms_error", "max_abs_torque"):
             np.testing.assert_allclose(getattr(row, key), saved[row.controller][key], rtol=accuracy(experiment.options),
                                        err_msg=f"{name} {row.controller} {key}")
-
-
-def test_study_results_are_rendered_from_saved_study_figures():
-    """The README's study results are what benchmarks/study_tables.py renders from benchmarks/results/studies.json."""
-    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "study_tables.py"), "--check"],
-                          capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
 
 
 def test_saved_study_rows_rerun_alone_with_their_command():
@@ -179,12 +151,27 @@ def test_saved_study_rows_rerun_alone_with_their_command():
                                    err_msg=row["command"])
 
 
-@pytest.mark.parametrize("script", ["arm_tables.py", "install_size.py", "claims_table.py"])
-def test_generated_blocks_are_rendered_from_saved_data(script):
-    """The README's and docs' arm tables, install size and claims table are what their script renders from saved data."""
-    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / script), "--check"],
+def test_generated_blocks_are_rendered_from_saved_data():
+    """Every generated block of README.md and docs/ is what tools/docs.py renders from benchmarks/results/."""
+    proc = subprocess.run([sys.executable, str(ROOT / "tools" / "docs.py"), "--check"],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
+
+
+def test_the_check_names_a_stale_block(monkeypatch):
+    """A block edited by hand is not what its data render, and the check names it."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("docs_tool", ROOT / "tools" / "docs.py")
+    docs = importlib.util.module_from_spec(spec)
+    monkeypatch.setitem(sys.modules, spec.name, docs)
+    spec.loader.exec_module(docs)
+    block = next(b for b in docs.BLOCKS if b.name == "claims-table")
+    start, end = block.markers
+    page = f"intro\n{start}\nedited by hand\n{end}\nafter\n"
+    assert docs.with_block(page, block, "rendered") == f"intro\n{start}\nrendered\n{end}\nafter\n"
+    with pytest.raises(docs.StaleBlock, match="claims-table"):
+        docs.with_block("no markers\n", block, "rendered")
 
 
 def test_saved_arm_run_reruns_with_its_command():
@@ -194,7 +181,7 @@ def test_saved_arm_run_reruns_with_its_command():
     from fjdsc.config import command_overrides, load_experiment
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
-    from arm_tables import run_case
+    from arm_runs import run_case
 
     from fjdsc.experiment.build import build
 

@@ -9,15 +9,17 @@ from pathlib import Path
 import pytest
 from tests.accuracy import accuracy, agrees
 
+from fjdsc._resources import configs_dir
+from fjdsc.analysis.min_rate import RateStudy
+from fjdsc.analysis.torque import torque_row
 from fjdsc.config import load_experiment
 from fjdsc.experiment.build import build
-from fjdsc.analysis.min_rate import RateStudy
-from fjdsc.real_loop.report import CONFIGS, PAPER
-from fjdsc.analysis.torque import torque_row
 
 ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "real_loop.md"
-DATA = json.loads(DOC.with_suffix(".json").read_text())
+DATA = json.loads((ROOT / "benchmarks" / "results" / "real_loop.json").read_text())
+CONFIGS = configs_dir() / "real_loop"
+PAPER = CONFIGS / "paper_gains.yaml"
 
 
 def _rows(name: str) -> list[list[str]]:
@@ -89,8 +91,12 @@ def test_reference_engine_agrees_about_the_boundary():
 
 def test_effects_row_of_the_paper_arm_at_1khz_with_one_sample_of_delay():
     """The loop-effects row 'paper arm 1 kHz, delay 1 sample': steady error and peak |u| as a fresh run gives them."""
-    from fjdsc.real_loop.effects_table import effect_row
+    import sys
+
     from fjdsc.analysis.typical_effects import typical_effects
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from real_loop import effect_row
 
     (row,) = [r for r in _rows("effects") if r[0] == "paper_arm_1khz.yaml" and r[1] == "delay 1 sample"]
     config = CONFIGS / "paper_arm_1khz.yaml"

@@ -2,8 +2,8 @@
 
 A *figure* is a number with a decimal point or an exponent, or a number with a unit (s, ms, µs, Hz,
 kHz, %, ×, "times", rad, N.m, GB, ...), or a count of outcomes ("13 of 18", "18 hold"). Outside the
-generated blocks (each between two ``<!-- ... -->`` markers, rendered by a script under ``benchmarks/``
-whose ``--check`` a test runs), outside code and inline code, a figure may only be an *input*: a value
+generated blocks (each between two ``<!-- ... -->`` markers, rendered by ``tools/docs.py`` from data saved
+under ``benchmarks/results/``; a test runs its ``--check``), outside code and inline code, a figure may only be an *input*: a value
 of a bundled config, a number printed in the paper, or one of ``STATED`` below, each with the reason it
 is not a measurement. Anything else is a measurement typed by hand, which drifts from what the code
 gives: render it from saved data, or say it without a number.
@@ -20,7 +20,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 #: Pages written whole by a generator from saved data (and held to it by their own tests).
-GENERATED_PAGES = {"docs/real_loop.md": "written by fjdsc.real_loop.report from docs/real_loop.json (tests/docs/test_real_loop_doc.py)"}
+GENERATED_PAGES = {"docs/real_loop.md": "rendered whole by tools/docs.py from benchmarks/results/real_loop.json (tests/docs/test_real_loop_doc.py)"}
 PAGES = ["README.md", "examples/README.md", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md"))]
 
 #: Figures that are not measurements, with the reason.
@@ -147,7 +147,7 @@ def test_prose_states_no_measured_figure(page, inputs, quoted):
 def test_the_check_catches_a_typed_measurement(inputs):
     """A measured figure typed into prose is caught; a config value and a generated block are not."""
     page = ("The run takes 20.7 s and holds 13 of 18.\n"
-            "<!-- x:start (benchmarks/x.py) -->\nIt took 33.2 s.\n<!-- x:end -->\n\n"
+            "<!-- generated:x (tools/docs.py) -->\nIt took 33.2 s.\n<!-- generated:x end -->\n\n"
             "    fjdsc run paper/baseline --duration 99.5\n\n"
             "The loop runs at 1 kHz with `tau1 = 0.00123`.\n")
     found = [w for _, line in prose_lines(page) for w, value, unit in figures(line) if not is_input(value, unit, inputs)]

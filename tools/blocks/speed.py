@@ -1,25 +1,12 @@
-"""Render the README's speed tables from ``benchmarks/results/bench_loop.json`` (written by ``bench_loop.py --save``).
-
-    python benchmarks/speed_tables.py          # rewrite the block between the markers in README.md
-    python benchmarks/speed_tables.py --check  # exit 1 when README.md is not what the data give
-
-``tests/docs/test_readme.py`` runs the check, so the tables cannot drift from the
-measurements they claim to show.
-"""
+"""README.md's speed tables, from ``benchmarks/results/bench_loop.json`` (``python benchmarks/bench_loop.py
+--save ...``) and ``benchmarks/results/bench_study.json`` (``python benchmarks/bench_study.py --save ...``)."""
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
-from pathlib import Path
 
-from readme_block import write_or_check
-
-ROOT = Path(__file__).resolve().parent.parent
-RESULTS = ROOT / "benchmarks" / "results" / "bench_loop.json"
-STUDY_RESULTS = ROOT / "benchmarks" / "results" / "bench_study.json"
-START, END = "<!-- speed-tables:start (benchmarks/speed_tables.py) -->", "<!-- speed-tables:end -->"
+def render_both(loop: dict, study: dict) -> str:
+    """The speed tables of the loop benchmark, then the study benchmark's."""
+    return render(loop) + "\n\n" + render_study(study)
 
 
 def _s(x: float) -> str:
@@ -73,19 +60,3 @@ def render_study(study: dict) -> str:
     lines += [f"| {name} | {r['runs_per_s']:.3g} | {r['median_cost_s']:.3g} | {r['load_1min']:.2f} |" for name, r in rows]
     lines += ["", f"2 local workers over 1: {rates['speedup_2_over_1']:.2f}x."]
     return "\n".join(lines)
-
-
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="fail when README.md differs from the data")
-    args = parser.parse_args()
-    text = render(json.loads(RESULTS.read_text()))
-    if STUDY_RESULTS.is_file():
-        text += "\n\n" + render_study(json.loads(STUDY_RESULTS.read_text()))
-    return write_or_check(START, END, text, args.check,
-                          "README.md's speed tables differ from benchmarks/results/bench_loop.json; "
-                          "run python benchmarks/speed_tables.py")
-
-
-if __name__ == "__main__":
-    sys.exit(main())

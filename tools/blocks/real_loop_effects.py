@@ -1,4 +1,4 @@
-"""The loop-effects table of ``docs/real_loop.md``: each typical effect alone, and all together, per config.
+"""The loop-effects section of ``docs/real_loop.md``: each typical effect alone, and all together, per config.
 
 Every row is one compiled sampled run (``simulation.engine: cvodes``, the config's own rate and duration)
 of a ``configs/real_loop/*_{1,4}khz.yaml`` config with the sections of ``typical_effects`` merged in.
@@ -6,44 +6,7 @@ of a ``configs/real_loop/*_{1,4}khz.yaml`` config with the sections of ``typical
 
 from __future__ import annotations
 
-import warnings
-from pathlib import Path
-
-import numpy as np
-
-from fjdsc.config import load_experiment
-from fjdsc.experiment.build import build, run
-from fjdsc.analysis.typical_effects import ALL, ALL_MEASURED, ALL_TEXT, FRICTION_FRACTION, GEAR_RATIO, ONE_COUNT_17, PAPER_ARM_DRIVE, PAYLOADS, typical_effects
-
-
-def effect_row(config: Path, effect: str, sections: dict) -> dict:
-    """One run of ``config`` with ``sections`` merged in.
-
-    Returns:
-        ``config`` (file name), ``effect``, ``sections``, ``rate`` [Hz], ``steady_error`` (worst joint's
-        final-second max |e| over its amplitude), ``peak`` (peak |u| per joint [N.m], up to the end of the
-        run), ``diverged`` and ``t_end`` (the time the run reached [s]).
-    """
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # the gain procedure's notes: the configs state their gains' sources
-        setup = build(load_experiment(config, sections))
-        m = run(setup)[1]
-    ratios = [v for v in m.steady_max_abs_error_ratio if v is not None]
-    return {"config": Path(config).name, "effect": effect, "sections": sections,
-            "rate": setup.experiment.options.sample_rate, "steady_error": float(max(ratios)) if ratios else None,
-            "peak": [float(v) for v in m.max_abs_torque], "diverged": bool(m.diverged), "t_end": float(m.sim_time_s)}
-
-
-def effects_data(configs, say=print) -> list[dict]:
-    """Every config's rows: each effect of ``typical_effects`` alone, then all together (``effect_row``)."""
-    rows = []
-    for config in configs:
-        for name, sections in typical_effects(config).items():
-            rows.append(effect_row(config, name, sections))
-            r = rows[-1]
-            say(f"{r['config']} {name}: " + (f"diverged at {r['t_end']:.3g} s" if r["diverged"] else
-                                             f"steady error {r['steady_error']:.3g}, peak {max(r['peak']):.4g} N.m"))
-    return rows
+from fjdsc.analysis.typical_effects import ALL, ALL_MEASURED, ALL_TEXT, FRICTION_FRACTION, GEAR_RATIO, ONE_COUNT_17, PAPER_ARM_DRIVE, PAYLOADS
 
 
 def steady_text(r: dict) -> str:
@@ -101,14 +64,14 @@ def effects_section(data: dict, table) -> str:
     """The loop effects' section: values and sources, the table (rendered by ``table``) and the summary."""
     rows = data.get("effects")
     if not rows:
-        return "_Not yet measured: run `python -m fjdsc.real_loop.report --effects-only`._\n"
+        return "_Not yet measured: run `python benchmarks/real_loop.py --effects-only`._\n"
     body = table("effects", ["config", "effect", "steady error / amplitude", "peak abs u per joint [N.m]"], [
         [r["config"], r["effect"], steady_text(r), peak_text(r)] for r in rows])
     return f"""Each row is one compiled sampled run (the cvodes engine's generated C, the config's own rate and
 duration: 5 s for the paper arm, 4 s for UR5 and Panda) of a `configs/real_loop/*_{{1,4}}khz.yaml` config (gains
 suggested for its rate) with one effect of `fjdsc.analysis.typical_effects` merged in, or all of them ("all":
 {ALL_TEXT}), or all of them but the encoders (the noise kept, velocities measured). A limited torque at its
-limit shows as the limit in the peak column. The sections of every row are in `docs/real_loop.json` (key `effects`); rerun one with
+limit shows as the limit in the peak column. The sections of every row are in `benchmarks/results/real_loop.json` (key `effects`); rerun one with
 `fjdsc run CONFIG` after adding them to a copy of the config.
 
 Values and their sources (orders of magnitude; `fjdsc/analysis/typical_effects.py` and `docs/loop_effects.md`):

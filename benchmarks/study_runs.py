@@ -1,18 +1,15 @@
-"""The README's study results, from runs of the bundled studies in ``configs/studies/``.
+"""The bundled studies of ``configs/studies/``, run by ``fjdsc study`` and summarised for the README.
 
-    python benchmarks/study_tables.py --run    # run the three studies (fjdsc study), save their figures, rewrite README
-    python benchmarks/study_tables.py          # rewrite the README block from the saved figures
-    python benchmarks/study_tables.py --check  # exit 1 when README.md is not what the saved figures give
+    python benchmarks/study_runs.py   # run the three studies and save their figures
 
 The saved figures are ``benchmarks/results/studies.json``: per study what the README shows, the machine's
-load, and a few rows with their values for a rerun. ``tests/docs/test_readme.py`` runs the check and reruns
-those rows alone, as ``fjdsc run`` would, so the README cannot drift from what ``fjdsc study`` gives.
+load, and a few rows with their values for a rerun; ``python tools/docs.py --write`` renders them.
+``tests/docs/test_readme.py`` reruns those rows alone, as ``fjdsc run`` would, so the README cannot drift
+from what ``fjdsc study`` gives.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 import os
 import sys
@@ -20,11 +17,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from readme_block import write_or_check
+from saved_data import save
 
 ROOT = Path(__file__).resolve().parent.parent
-RESULTS = ROOT / "benchmarks" / "results" / "studies.json"
-START, END = "<!-- study-tables:start (benchmarks/study_tables.py) -->", "<!-- study-tables:end -->"
 STUDIES = ("paper_monte_carlo", "sample_rate", "computing_times")
 #: Rows of the Monte Carlo kept for a rerun (their index in the study).
 RERUN_ROWS = (0, 1, 2)
@@ -89,41 +84,9 @@ def run_all() -> dict:
     return data
 
 
-def render(data: dict) -> str:
-    """The Markdown of the study results."""
-    m, mc, sr, ct = data["machine"], data["paper_monte_carlo"], data["sample_rate"], data["computing_times"]
-    q = mc["max_error"]
-    lines = [f"Run by `python benchmarks/study_tables.py --run` ({m['date']}, {m['cores']} cores, load "
-             f"{m['load_before']:.2f} before and {m['load_after']:.2f} after):", "",
-             f"- `fjdsc study studies/paper_monte_carlo`: {mc['runs']} runs in {mc['wall_s']:g} s on {mc['executor']}; "
-             f"{mc['diverged']} diverged, {mc['error']} failed. Worst-joint max |e|: median {q['median']:.3g}, 95th "
-             f"percentile {q['p95']:.3g}, max {q['max']:.3g} rad; last-second max |e|: median "
-             f"{mc['steady_error']['median']:.3g}, max {mc['steady_error']['max']:.3g} rad; peak |u|: median "
-             f"{mc['peak_torque']['median']:.3g}, max {mc['peak_torque']['max']:.3g} N.m, over the URDF's effort "
-             f"limit in {100 * mc['over_limit']:.3g} % of the runs (the start-up transient).",
-             f"- `fjdsc study studies/computing_times` ({ct['runs']} runs): integrator steps and median "
-             "integration wall time per initial estimate: " + "; ".join(
-                 f"{f} of nominal: {', '.join(format(n, '.0f') for n in v['steps'])} steps, "
-                 f"{1e3 * v['wall_median_s']:.3g} ms"
-                 for f, v in ct["fractions"].items()) + ".",
-             f"- `fjdsc study studies/sample_rate` ({sr['runs']} runs, {sr['diverged']} diverged): worst-joint max "
-             "|e| [rad] / peak |u| [N.m] per controller and control rate [Hz]:", ""]
-    rates = sorted({rate for c in sr["cells"].values() for rate in c}, key=float)
-    lines += ["| controller | " + " | ".join(rates) + " |", "| --- |" + " --- |" * len(rates)]
-    lines += [f"| {kind} | " + " | ".join(cells.get(r, "—") for r in rates) + " |" for kind, cells in sr["cells"].items()]
-    return "\n".join(lines)
-
-
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--run", action="store_true", help="run the bundled studies and save their figures first")
-    parser.add_argument("--check", action="store_true", help="fail when README.md differs from the saved figures")
-    args = parser.parse_args()
-    if args.run:
-        RESULTS.write_text(json.dumps(run_all(), indent=1) + "\n")
-    return write_or_check(START, END, render(json.loads(RESULTS.read_text())), args.check,
-                          "README.md's study results differ from benchmarks/results/studies.json; "
-                          "run python benchmarks/study_tables.py")
+    save(run_all(), "studies.json")
+    return 0
 
 
 if __name__ == "__main__":

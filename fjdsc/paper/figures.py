@@ -12,8 +12,9 @@ from __future__ import annotations
 import io
 from collections.abc import Sequence
 
-import matplotlib
+from fjdsc._extras import require
 
+matplotlib = require("plots", "matplotlib", "fjdsc reproduce's figures")
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np

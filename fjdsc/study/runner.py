@@ -29,6 +29,7 @@ from contextlib import ExitStack, contextmanager, suppress
 from dataclasses import dataclass
 from pathlib import Path
 
+from fjdsc._extras import require
 from fjdsc.errors import ConfigError
 from fjdsc.study.folder import MARKER, STUDY_FILES, check_contents, prepare_folder
 from fjdsc.study.lock import StudyLock
@@ -150,8 +151,8 @@ def _dask_local_cluster(count: int) -> Iterator:
     import logging
     import tempfile
 
-    import dask
-    from distributed import LocalCluster
+    dask = require("study", "dask", "a Dask LocalCluster")
+    LocalCluster = require("study", "distributed", "a Dask LocalCluster").LocalCluster
 
     with tempfile.TemporaryDirectory(prefix="fjdsc-dask-") as scratch, \
             dask.config.set({"temporary-directory": scratch, "distributed.admin.system-monitor.gil.enabled": False}):
@@ -213,10 +214,7 @@ def open_executor(workers: int | None = None, scheduler: str | None = None) -> I
             yield pool, f"{count} local process{'es' if count > 1 else ''}"
         return
     address, count = parse_scheduler(scheduler)
-    try:
-        from distributed import Client
-    except ImportError as e:
-        raise ConfigError("--scheduler needs dask.distributed: pip install 'dask[distributed]'") from e
+    Client = require("study", "distributed", "--scheduler").Client
     with ExitStack() as stack:
         if count is not None:
             cluster = stack.enter_context(_dask_local_cluster(count))
@@ -286,6 +284,9 @@ def run_study(spec: StudySpec, folder: Path, workers: int | None = None, schedul
         RunFolderError: see ``folder.prepare_folder`` and ``lock.StudyLock``.
     """
     folder = Path(folder)
+    require("study", "pyarrow", "fjdsc study's tables")  # before any run, not after them
+    if summary:
+        require("plots", "matplotlib", "fjdsc study's summary figures")
     if scheduler is not None:
         parse_scheduler(scheduler)
     plan = plan_runs(spec)
@@ -365,7 +366,7 @@ class _Bar:
         self.failures = 0
         self._tqdm = None
         if sys.stderr.isatty():
-            from tqdm import tqdm
+            tqdm = require("study", "tqdm", "fjdsc study's progress bar").tqdm
 
             self._tqdm = tqdm(total=total, initial=initial, unit="run", file=sys.stderr, dynamic_ncols=True)
 

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from fjdsc._extras import require
 from fjdsc.study.spec import StudySpec
 
 #: Headline figures: (label in study.md, per-joint metric column stem, or a scalar column).
@@ -183,7 +184,7 @@ def _reruns(rows: list[dict]) -> list[str]:
 
 def _line_figure(figures: Path, key: str, label: str, stem: str, values: list, series: dict, labels: list) -> Path:
     """One figure: the median of a headline figure against a numeric grid key, one line per series."""
-    import matplotlib
+    matplotlib = require("plots", "matplotlib", "fjdsc study's summary figures")
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -229,7 +230,7 @@ def _ticks(axis, log: bool) -> None:
 def distributions_figure(rows: list[dict]):
     """Histograms of the headline figures over the finished runs: one panel per figure that has values (none empty),
     a log axis (log-spaced bins) for a figure spanning decades, at most MAX_TICKS ticks per axis."""
-    import matplotlib
+    matplotlib = require("plots", "matplotlib", "fjdsc study's summary figures")
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -272,7 +273,7 @@ def _histograms(figures: Path, rows: list[dict]) -> Path:
 def scatter_figure(rows: list[dict], keys: list[str]):
     """max |e| of each run against each drawn scalar key, one panel per key: finished runs as dots, diverged runs
     as red crosses (at the max |e| of the part that ran), both named with their counts in the legend."""
-    import matplotlib
+    matplotlib = require("plots", "matplotlib", "fjdsc study's summary figures")
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -22,6 +22,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from fjdsc._extras import require
+
 #: Columns that measure time and differ between two runs of the same study (not compared by tests).
 COST_COLUMNS = ("cost_s", "wall_time_s", "cpu_time_s")
 #: Columns first in every table.
@@ -113,7 +115,7 @@ def columns(rows: list[dict[str, Any]]) -> list[str]:
 
 def write_tables(rows: list[dict[str, Any]], folder: Path) -> tuple[Path, Path]:
     """``table.parquet`` and ``table.csv`` of the rows, sorted by index, each replaced atomically."""
-    import pyarrow as pa
+    pa = require("study", "pyarrow", "fjdsc study's tables")
     import pyarrow.csv as pacsv
     import pyarrow.parquet as pq
 
@@ -147,6 +149,6 @@ def write_tables(rows: list[dict[str, Any]], folder: Path) -> tuple[Path, Path]:
 
 def read_table(path: Path) -> list[dict[str, Any]]:
     """A study's ``table.parquet`` as a list of rows."""
-    import pyarrow.parquet as pq
+    pq = require("study", "pyarrow.parquet", "reading a study's table")
 
     return pq.read_table(str(path)).to_pylist()

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from fjdsc._extras import require
 from fjdsc.errors import RunFolderError, ViewerError
 from fjdsc.files.folder import record_files, write_file_atomic
 from fjdsc.viewer.scene import ROOT, ArmScene, load_scene
@@ -232,6 +233,7 @@ def export_html(
         ViewerError: bad speed or fps, missing columns, undrawable geometry, or the file cannot be written.
     """
     check_playback(speed, fps)
+    require("viewer", "meshcat", "the HTML animation")
     out = Path(output) if output is not None else Path(run_dir) / "animation.html"
     if out.is_dir():
         raise ViewerError(f"{out} is a folder; give a file name such as {out / 'animation.html'}")

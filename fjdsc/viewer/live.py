@@ -19,6 +19,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+from fjdsc._extras import require
 from fjdsc.errors import ViewerError
 from fjdsc.viewer.html import HOLD_S, check_playback
 from fjdsc.viewer.scene import ArmScene, load_scene, scene_path
@@ -221,6 +222,7 @@ def view_run(
         ViewerError: bad speed or fps, the port is in use, or the server does not start.
     """
     check_playback(speed, fps)
+    require("viewer", "meshcat", "fjdsc view")
     scene = load_scene(run_dir, deflection_scale=deflection_scale)
     status = sys.stderr.isatty()
     span = scene.motion.span

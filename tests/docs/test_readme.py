@@ -25,6 +25,23 @@ def test_quick_start_test_command_is_what_ci_runs():
     assert test_command.strip() in (ROOT / ".ci" / "run").read_text()
 
 
+def test_first_command_installs_what_reproduce_needs(tmp_path):
+    """`fjdsc reproduce` runs with only the extras the README's first command installs (the others absent)."""
+    from fjdsc._extras import EXTRAS
+
+    first = next(line for block in _blocks("bash") for line in block.splitlines() if "fjdsc reproduce" in line)
+    assert first.endswith("&& fjdsc reproduce"), first
+    installed = set(re.findall(r"\.\[([\w,]+)\]", first)[0].split(",")) if "[" in first else set()
+    absent = [d.split("[")[0] for extra, dists in EXTRAS.items() if extra not in installed for d in dists]
+    absent += ["distributed"] if "dask" in absent else []
+    script = (f"import sys\nfor name in {absent!r}:\n    sys.modules[name] = None\n"
+              "from fjdsc.cli.main import main\n"
+              f"sys.exit(main(['reproduce', '--out', {str(tmp_path / 'out')!r}, '--duration', '0.05', '--jobs', '1']))")
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert (tmp_path / "out" / "report.html").is_file()
+
+
 def test_python_example_runs(tmp_path):
     """The README's Controller.step example runs and tracks to within 0.05 rad at its end."""
     (example,) = _blocks("python")

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import matplotlib
+from fjdsc._extras import require
 
+matplotlib = require("plots", "matplotlib", "fjdsc reproduce's figures")
 matplotlib.use("Agg")
 import numpy as np
 

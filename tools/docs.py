@@ -21,16 +21,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tools" / "blocks"))  # the renderers, one module per kind of block
+# this checkout's fjdsc (the constants some blocks quote) and tools/blocks/, the renderers
+sys.path[:0] = [str(ROOT), str(ROOT / "tools")]
 
-import arms  # noqa: E402
-import claims  # noqa: E402
-import compare  # noqa: E402
-import install  # noqa: E402
-import real_loop  # noqa: E402
-import reproduce_time  # noqa: E402
-import speed  # noqa: E402
-import studies  # noqa: E402
+from blocks import arms, claims, compare, install, real_loop, reproduce_time, speed, studies  # noqa: E402
 
 #: Where a page's blocks are looked for (a marker in another page is not checked).
 PAGES = ("README.md", "examples/README.md", "docs/*.md")

@@ -9,7 +9,7 @@ import numpy as np
 
 from fjdsc.analysis.torque import DRIVE_SIZING_FACTOR
 from fjdsc.analysis.typical_effects import PLACEHOLDER_LIMIT
-from real_loop_effects import effects_section
+from blocks.real_loop_effects import effects_section
 
 #: The page's figures, drawn by ``python benchmarks/real_loop.py``, relative to the page.
 FIGURES = {"rates": "figures/real_loop_rates.png", "torque": "figures/real_loop_torque.png"}

@@ -1,0 +1,1 @@
+"""The renderers of tools/docs.py: one module per kind of generated block, each ``render(data) -> str``."""

@@ -20,7 +20,7 @@ def render_readme(data: dict) -> str:
     """The README's sentence on the installation's size."""
     return (f"An installation takes {_gb(data['install_bytes'])} ({_gb(data['install_with_test_bytes'])} with the "
             f"test extra; measured by `python benchmarks/install_size.py` in a fresh virtual environment, "
-            f"{data['platform']}, Python {data['python']}, {data['date']}); its largest parts are "
+            f"{data['platform']}, Python {data['python']}, {data['date']}); the largest parts of the latter are "
             + ", ".join(list(data["distributions"])[:4]) + " ([docs/install.md](docs/install.md) lists them).")
 
 

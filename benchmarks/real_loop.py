@@ -127,7 +127,7 @@ def effects_data(configs, say=print) -> list[dict]:
 
 
 def compute(say=print) -> dict:
-    """Every run of the document, as plain data (also written as JSON beside it)."""
+    """Every run of the page, as plain data (saved as ``benchmarks/results/real_loop.json``)."""
     data: dict = {"criterion_factor": ERROR_FACTOR, "rates": [], "torques": [], "what_it_takes": []}
     for ramp in RATE_RAMPS:
         f, study = rate_finding(PAPER, ramp)

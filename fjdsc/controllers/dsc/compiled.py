@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from fjdsc.controllers.dsc.gains import gain_sizes
 from fjdsc.controllers.dsc.law import GainValues
 
 
 def gain_layout(n: int, p: int) -> list[int]:
-    """Length of each field of ``GainValues`` in the stacked gain input."""
-    return [n, n, n, n, n, n, p, n, n, n, 1, 1, 1, 1]
+    """Length of each field of ``GainValues`` in the stacked gain input (``DSCGains``' declared sizes)."""
+    return list(gain_sizes(n, p).values())
 
 
 def stacked_gains(g: GainValues) -> np.ndarray:

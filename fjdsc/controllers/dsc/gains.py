@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
+from typing import Any
 
 import numpy as np
 
@@ -10,9 +11,18 @@ from fjdsc.errors import GainError, quoted
 from fjdsc.controllers.dsc.schedule import Schedule, Sinusoidal
 
 
+def _gain(size: str, unit: str, schedulable: bool = True) -> Any:
+    """A field of ``DSCGains``: its size (``n`` per joint, ``p`` per base parameter, ``1`` scalar), its unit
+    (``mixed``: that of the estimates it adapts), and whether it may vary in time."""
+    return field(metadata={"size": size, "unit": unit, "schedulable": schedulable})
+
+
 @dataclass(frozen=True)
 class DSCGains:
-    """Gains of eqs. (10)-(38); each Λ, Γ, η is a ``Constant`` or a time ``Sinusoidal``.
+    """Gains of eqs. (10)-(38): the one declaration of their names, sizes, units and which may vary in time.
+
+    τ1, τ2 are arrays; each Λ, Γ, η is a ``Constant``, and Γ, η may be a time ``Sinusoidal`` (the paper's
+    Figure 4). The Λ stay constant: with Λ1(t), a1 = q̈_d − Λ1 (q̇ − q̇_d) would miss −Λ̇1 q̃ of v̇1.
 
     Attributes:
         Lambda1: Λ1 of v1 = q̇_d − Λ1 q̃, per joint [1/s].
@@ -29,22 +39,31 @@ class DSCGains:
         eta2: η2, scalar.
         eta3: η3, scalar.
         eta4: η4, scalar.
+
+    Raises:
+        GainError: a time schedule on a gain that must stay constant (a Λ).
     """
 
-    Lambda1: Schedule
-    Lambda2: Schedule
-    Lambda3: Schedule
-    Lambda4: Schedule
-    tau1: np.ndarray
-    tau2: np.ndarray
-    Gamma1: Schedule
-    Gamma2: Schedule
-    Gamma3: Schedule
-    Gamma4: Schedule
-    eta1: Schedule
-    eta2: Schedule
-    eta3: Schedule
-    eta4: Schedule
+    Lambda1: Schedule = _gain("n", "1/s", schedulable=False)
+    Lambda2: Schedule = _gain("n", "N.m.s/rad", schedulable=False)
+    Lambda3: Schedule = _gain("n", "1/s", schedulable=False)
+    Lambda4: Schedule = _gain("n", "N.m.s/rad", schedulable=False)
+    tau1: np.ndarray = _gain("n", "s", schedulable=False)
+    tau2: np.ndarray = _gain("n", "s", schedulable=False)
+    Gamma1: Schedule = _gain("p", "mixed")
+    Gamma2: Schedule = _gain("n", "mixed")
+    Gamma3: Schedule = _gain("n", "mixed")
+    Gamma4: Schedule = _gain("n", "mixed")
+    eta1: Schedule = _gain("1", "mixed")
+    eta2: Schedule = _gain("1", "mixed")
+    eta3: Schedule = _gain("1", "mixed")
+    eta4: Schedule = _gain("1", "mixed")
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            if not f.metadata["schedulable"] and isinstance(getattr(self, f.name), Sinusoidal):
+                raise GainError(f"gain {f.name} must be constant: only the Gamma and eta gains may vary in time",
+                                gain=f.name, expected="a constant", got="a time schedule")
 
     @property
     def is_constant(self) -> bool:
@@ -64,17 +83,30 @@ class DSCGains:
         Raises:
             GainError: naming the gain, its expected size and what it got.
         """
+        sizes = gain_sizes(n, p)
         for f in fields(self):
             value = getattr(self, f.name)
-            size = 1 if f.name.startswith("eta") else (p if f.name == "Gamma1" else n)
+            size = sizes[f.name]
             arr = np.asarray(value if f.name.startswith("tau") else value(0.0) if value.is_constant else value.amplitude)
-            if arr.size != size and not (f.name.startswith("eta") and arr.size == 1):
+            if arr.size != size:
                 raise GainError(f"gain {f.name} must have {size} entries, got {arr.size}", gain=f.name,
                                 expected=f"{size} entries", got=str(arr.size))
             if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
                 what = "amplitude" if isinstance(value, Sinusoidal) else "value"
                 raise GainError(f"gain {f.name} must have a positive {what}, got {quoted(arr.tolist())}", gain=f.name,
                                 expected=f"a positive {what}", got=quoted(arr.tolist()))
+
+
+#: The 14 gains' names, in declaration order (the order of ``GainValues`` and of the compiled law's gain input).
+GAIN_NAMES: tuple[str, ...] = tuple(f.name for f in fields(DSCGains))
+#: The gains that may vary in time (Γ, η); the others are constants.
+SCHEDULABLE: frozenset[str] = frozenset(f.name for f in fields(DSCGains) if f.metadata["schedulable"])
+
+
+def gain_sizes(n: int, p: int) -> dict[str, int]:
+    """Entries of each gain, by name, in declaration order: n per joint, p per base parameter, or 1."""
+    size = {"n": n, "p": p, "1": 1}
+    return {f.name: size[f.metadata["size"]] for f in fields(DSCGains)}
 
 
 @dataclass(frozen=True)

@@ -34,27 +34,14 @@ import numpy as np
 
 from fjdsc.controllers.base import StateBlock, block_slices
 from fjdsc.controllers.dsc.backbone import surfaces, theta2_rate, tracking_errors
+from fjdsc.controllers.dsc.gains import GAIN_NAMES
 from fjdsc.controllers.dsc.schedule import Schedule, Sinusoidal
 from fjdsc.controllers.ops import NUMPY, Array, ArrayOps
 
 
-class GainValues(NamedTuple):
-    """Every gain of eqs. (10)-(38) at one time: diagonals of Λ1..Λ4, τ1, τ2, Γ1..Γ4 and the scalars η1..η4."""
-
-    Lambda1: Array
-    Lambda2: Array
-    Lambda3: Array
-    Lambda4: Array
-    tau1: Array
-    tau2: Array
-    Gamma1: Array
-    Gamma2: Array
-    Gamma3: Array
-    Gamma4: Array
-    eta1: Array
-    eta2: Array
-    eta3: Array
-    eta4: Array
+#: Every gain of eqs. (10)-(38) at one time: diagonals of Λ1..Λ4, τ1, τ2, Γ1..Γ4 and the scalars η1..η4, named and
+#: ordered as ``DSCGains`` declares them.
+GainValues = NamedTuple("GainValues", [(name, Array) for name in GAIN_NAMES])  # type: ignore[misc]
 
 
 def schedule_value(schedule: Schedule, t, ops: ArrayOps) -> Array:

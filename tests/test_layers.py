@@ -48,7 +48,8 @@ SIBLING_IMPORTS = {("experiment", "config"), ("config", "schema_types"), ("files
                    ("plant", "validation"), ("loop_effects", "plant"), ("loop_effects", "reference"),
                    ("analysis", "compare"), ("report", "runs")}
 #: What code outside fjdsc/controllers/ may import from it: the package's public names and the interface.
-PUBLIC_CONTROLLER_MODULES = ("fjdsc.controllers", "fjdsc.controllers.base", "fjdsc.controllers.dsc.schedule",
+PUBLIC_CONTROLLER_MODULES = ("fjdsc.controllers", "fjdsc.controllers.base", "fjdsc.controllers.plugin",
+                             "fjdsc.controllers.dsc.schedule", "fjdsc.controllers.dsc.section", "fjdsc.controllers.dsc.build",
                              "fjdsc.controllers.dsc.tuning.suggest", "fjdsc.controllers.dsc.tuning.defaults")
 PUBLIC_CONTROLLER_NAMES = {"AdaptiveDSC", "DSCGains", "ThetaHat", "Controller", "LawOutput", "Measurement",
                            "ReferenceSample", "StateBlock", "CONTROLLER_TYPES", "DEFAULT_TYPE", "controller_class"}

@@ -43,19 +43,20 @@ def controller_list(text: str) -> list[str]:
     """
     import difflib
 
-    from fjdsc.config.schema import CONTROLLER_SECTIONS
+    from fjdsc.controllers.plugin import controller_types
     from fjdsc.errors import ConfigError
 
+    known = list(controller_types())
     kinds = [k.strip() for k in text.split(",") if k.strip()]
     if not kinds:
         raise ConfigError("names no controller type; expected a comma-separated list of "
-                          f"{', '.join(CONTROLLER_SECTIONS)}", key="--controllers")
+                          f"{', '.join(known)}", key="--controllers")
     for kind in kinds:
-        if kind not in CONTROLLER_SECTIONS:
-            near = difflib.get_close_matches(kind, list(CONTROLLER_SECTIONS), n=1)
+        if kind not in known:
+            near = difflib.get_close_matches(kind, known, n=1)
             hint = f"did you mean {near[0]}? " if near else ""
             raise ConfigError(f"unknown controller type {quoted(kind)}; {hint}known types: "
-                              f"{', '.join(CONTROLLER_SECTIONS)}", key="--controllers")
+                              f"{', '.join(known)}", key="--controllers")
     repeated = sorted({k for k in kinds if kinds.count(k) > 1})
     if repeated:
         raise ConfigError(f"names {', '.join(repeated)} twice: expected each controller type once", key="--controllers")

@@ -33,7 +33,7 @@ import numpy as np
 
 from fjdsc.config import Experiment
 from fjdsc.config.loading import parse_experiment
-from fjdsc.controllers import CONTROLLER_TYPES, DEFAULT_TYPE, controller_class
+from fjdsc.controllers.plugin import controller_type, controller_types, default_type
 from fjdsc.errors import ConfigError, FjdscError, RunFolderError
 from fjdsc.experiment.build import Setup, build, run
 from fjdsc.compare.cost import law_cost
@@ -86,7 +86,7 @@ class CompareRow:
 def compared_kinds(exp: Experiment, kinds: list[str] | None = None) -> list[str]:
     """The controller types to compare: ``kinds``, else the config's ``compare.controllers``, else every type."""
     listed = exp.config.compare.controllers if exp.config.compare is not None else None
-    return list(kinds or listed or CONTROLLER_TYPES)
+    return list(kinds or listed or controller_types())
 
 
 def experiment_for(exp: Experiment, kind: str) -> Experiment:
@@ -96,10 +96,10 @@ def experiment_for(exp: Experiment, kind: str) -> Experiment:
     when the config gives one, else ``{type: kind}`` (the type's documented default gains).
     Errors in a ``compare.<kind>`` section name that key and the layer that wrote it.
     """
-    controller_class(kind)  # an unknown type is refused here, listing the known ones
+    controller_type(kind)  # an unknown type is refused here, listing the known ones
     raw = copy.deepcopy(exp.raw)
     origins = dict(exp.origins)
-    if raw.get("controller", {}).get("type", DEFAULT_TYPE) != kind:
+    if raw.get("controller", {}).get("type", default_type()) != kind:
         given = (raw.get("compare") or {}).get(kind)
         raw["controller"] = {**(given or {}), "type": kind}
         prefix = f"compare.{kind}"
@@ -116,7 +116,7 @@ def experiment_for(exp: Experiment, kind: str) -> Experiment:
 
 def in_compare_section(error: ConfigError, exp: Experiment, kind: str) -> ConfigError:
     """``error`` about ``controller.*`` re-keyed as ``compare.<kind>.*`` when that section came from ``compare``."""
-    own = exp.raw.get("controller", {}).get("type", DEFAULT_TYPE) == kind
+    own = exp.raw.get("controller", {}).get("type", default_type()) == kind
     key = error.key or ""
     if own or not (key == "controller" or key.startswith("controller.")):
         return error

@@ -18,12 +18,18 @@ from fjdsc.config.loading import (
     schema_error,
 )
 from fjdsc.config.names import resolve_config_path
-from fjdsc.config.schema import GAIN_NAMES, ExperimentConfig, SuggestOptions
+from fjdsc.config.schema import GAIN_NAMES, SuggestOptions, experiment_config
 
 #: Options of ``controller.gains: {suggest: {...}}`` (arguments of ``fjdsc.controllers.dsc.tuning.suggest.suggest_gains``).
 SUGGEST_OPTIONS = tuple(SuggestOptions.model_fields)
 
 __all__ = [
-    "GAIN_NAMES", "SET_SOURCE", "SUGGEST_OPTIONS", "Experiment", "ExperimentConfig", "command_overrides", "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment", "resolve_config_path",
+    "GAIN_NAMES", "SET_SOURCE", "SUGGEST_OPTIONS", "Experiment", "ExperimentConfig", "experiment_config", "command_overrides", "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment", "resolve_config_path",
     "schema_error",
 ]
+
+
+def __getattr__(name: str):
+    if name == "ExperimentConfig":  # the model for today's controller types (``experiment_config()``), built on first use
+        return experiment_config()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -12,7 +12,7 @@ import copy
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
 
@@ -22,8 +22,12 @@ from fjdsc._resources import arm_gravity
 from fjdsc.files.paths import check_run_name
 from fjdsc.simulation import SimulationOptions
 from fjdsc.config.names import check_file_kind, resolve_config_path
-from fjdsc.config.schema import DEFAULT_CONTROLLER_TYPE, GAIN_NAMES, UNION_TAG_MARK, ExperimentConfig, ThetaHat0
+from fjdsc.config.schema import UNION_TAG_MARK, ThetaHat0, experiment_config, gain_named_by
+from fjdsc.controllers.plugin import default_type
 from fjdsc.files.yaml_file import parse_yaml, read_yaml
+
+if TYPE_CHECKING:
+    from fjdsc.config.schema import ExperimentConfig
 
 #: Longest chain of ``extends``.
 MAX_EXTENDS = 8
@@ -205,7 +209,7 @@ def changes_controller_type(data: dict, layer: dict) -> bool:
     below, above = data.get("controller"), layer.get("controller")
     if not (isinstance(below, dict) and isinstance(above, dict) and "type" in above):
         return False
-    return above["type"] != below.get("type", DEFAULT_CONTROLLER_TYPE)
+    return above["type"] != below.get("type", default_type())
 
 
 def _record(origins: dict[str, str], layer: dict, source: str, replaced: bool = False) -> None:
@@ -268,7 +272,7 @@ def parse_experiment(data: dict, source: Path | None = None, origins: dict[str, 
             robot["gravity"] = list(arm_gravity(name if isinstance(name, str) else None,
                                                 urdf if isinstance(urdf, str) and urdf else None)[0])
     try:
-        config = ExperimentConfig.model_validate(data)
+        config = experiment_config().model_validate(data)
     except ValidationError as e:
         raise schema_error(e, src, origins) from None
     robot = config.robot
@@ -333,9 +337,3 @@ def schema_error(error: ValidationError, src: str, origins: dict[str, str] | Non
                  got=ctx.get("got"))
     gain = gain_named_by(key)
     return GainError(message, gain=gain, **facts) if gain else ConfigError(message, **facts)
-
-
-def gain_named_by(key: str | None) -> str | None:
-    """The gain a dotted key is about (``controller.gains.Gamma1.amplitude`` -> ``Gamma1``), or None."""
-    parts = (key or "").split(".")
-    return parts[2] if len(parts) >= 3 and parts[:2] == ["controller", "gains"] and parts[2] in GAIN_NAMES else None

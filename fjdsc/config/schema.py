@@ -10,19 +10,48 @@ format in one place. See ``configs/paper/baseline.yaml`` for a commented file.
 from __future__ import annotations
 
 from dataclasses import fields
+from functools import cache
 from typing import Annotated, Any, Literal
 
 from pydantic import Field, StrictBool, create_model, model_validator
 from pydantic_core import PydanticCustomError
 
-from fjdsc.config.controller_schema import (  # noqa: F401 - re-exported: the schema's names in one place
-    CONTROLLER_SECTIONS, DEFAULT_CONTROLLER_TYPE, GAIN_NAMES, AnyController, CompareSection, ExplicitGains, Gain,
-    Gains, ProjectionSection, SinSchedule, SuggestedGains, SuggestOptions, ThetaHat0,
+import fjdsc.controllers.plugin as plugin
+from fjdsc.config.controller_schema import compare_section, controller_union
+from fjdsc.config.loop_schema import (
+    ActuatorSection,
+    DelaySection,
+    FrictionSection,
+    MismatchSection,
+    SensorsSection,
 )
-from fjdsc.config.loop_schema import ActuatorSection, DelaySection, FrictionSection, MismatchSection, SensorsSection
+from fjdsc.controllers.dsc.section import (  # noqa: F401 - re-exported: the schema's names in one place
+    GAIN_NAMES,
+    ExplicitGains,
+    Gain,
+    Gains,
+    ProjectionSection,
+    SinSchedule,
+    SuggestedGains,
+    SuggestOptions,
+    ThetaHat0,
+    gain_named_by,
+)
 from fjdsc.schema_types.section import Section
+from fjdsc.schema_types.values import (
+    Gravity,
+    NameList,
+    NonNegativeNumber,
+    NumberList,
+    PositiveNumber,
+    PositiveOrInf,
+    PositiveVector,
+    RobotName,
+    RunName,
+    Text,
+    Vector,
+)
 from fjdsc.simulation.options import POSITIVE, POSITIVE_OR_INF, SimulationOptions
-from fjdsc.schema_types.values import Gravity, NameList, NonNegativeNumber, NumberList, PositiveNumber, PositiveOrInf, PositiveVector, RobotName, RunName, Text, Vector
 
 #: Most samples a run records (rows of timeseries.csv): 1e6 rows of ~100 columns is ~0.8 GB in memory.
 MAX_OUTPUT_SAMPLES = 1e6
@@ -134,35 +163,55 @@ SimulationSection = create_model(
 )
 
 
-class ExperimentConfig(Section):
-    """A whole experiment file (after ``extends`` and ``--set`` are merged in)."""
-
-    name: RunName | None = None
-    description: Annotated[str, Field(max_length=100_000)] = ""
-    robot: RobotSection
-    joints: JointsSection
-    initial_state: InitialStateSection | None = None
-    reference: ReferenceSection
-    disturbance: DisturbanceSection | None = None
-    controller: AnyController
-    simulation: SimulationSection = SimulationSection()
-    # loop effects (fjdsc.loop_effects), each off when left out
-    actuator: ActuatorSection | None = None
-    sensors: SensorsSection | None = None
-    delay: DelaySection | None = None
-    friction: FrictionSection | None = None
-    mismatch: MismatchSection | None = None
-    compare: CompareSection | None = None  # type: ignore[valid-type]
+class _OneSectionPerType(Section):
+    """The check of a whole experiment file that spans its sections (the fields come from ``experiment_config``)."""
 
     @model_validator(mode="after")
-    def _one_section_per_type(self) -> "ExperimentConfig":
-        own = self.controller.type
-        if self.compare is not None and getattr(self.compare, own) is not None:
+    def _one_section_per_type(self) -> "_OneSectionPerType":
+        own = self.controller.type  # type: ignore[attr-defined]
+        if self.compare is not None and getattr(self.compare, own) is not None:  # type: ignore[attr-defined]
             raise PydanticCustomError(
                 "fjdsc", "compare.{kind}: the controller section already configures {kind}; give its settings there, "
                 "not twice", {"kind": own})
         return self
 
+
+def experiment_config() -> type[Section]:
+    """The model of a whole experiment file (after ``extends`` and ``--set`` are merged in), for the controller
+    types of ``fjdsc.controllers.plugin.MODULES``."""
+    return _experiment_config(plugin.MODULES)
+
+
+def __getattr__(name: str) -> Any:
+    if name == "ExperimentConfig":  # the model for today's controller types, built on first use
+        return experiment_config()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+@cache
+def _experiment_config(modules: tuple[str, ...]) -> type[Section]:
+    """``experiment_config`` for the controller types of ``modules``: a function of ``modules`` alone."""
+    types = dict(plugin.types_of(modules))
+    return create_model(  # type: ignore[call-overload]
+        "ExperimentConfig", __base__=_OneSectionPerType,
+        __doc__="A whole experiment file (after ``extends`` and ``--set`` are merged in).",
+        name=(RunName | None, None),
+        description=(Annotated[str, Field(max_length=100_000)], ""),
+        robot=(RobotSection, ...),
+        joints=(JointsSection, ...),
+        initial_state=(InitialStateSection | None, None),
+        reference=(ReferenceSection, ...),
+        disturbance=(DisturbanceSection | None, None),
+        controller=(controller_union(types, plugin.default_of(types)), ...),
+        simulation=(SimulationSection, SimulationSection()),
+        # loop effects (fjdsc.loop_effects), each off when left out
+        actuator=(ActuatorSection | None, None),
+        sensors=(SensorsSection | None, None),
+        delay=(DelaySection | None, None),
+        friction=(FrictionSection | None, None),
+        mismatch=(MismatchSection | None, None),
+        compare=(compare_section(types) | None, None),
+    )
 
 
 #: Location parts that start with this name a union member, not a key (left out of dotted keys).

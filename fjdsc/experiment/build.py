@@ -8,24 +8,22 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from fjdsc.simulation import interrupts
 from fjdsc.config import Experiment
-from fjdsc.experiment.sizing import build_gains, vector_for_joints
+from fjdsc.config.schema import InitialStateSection
+from fjdsc.controllers import Controller, ThetaHat
+from fjdsc.controllers.plugin import BuildContext, controller_type
+from fjdsc.errors import ConfigError, FjdscWarning, RobotModelError
 from fjdsc.experiment.loop_effects import loop_parts
-from fjdsc.experiment.sizing import build_projection
-from fjdsc.config.schema import InitialStateSection, SuggestedGains
-from fjdsc.controllers import AdaptiveDSC, Controller, ThetaHat, controller_class
-from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, RobotModelError
+from fjdsc.experiment.sizing import vector_for_joints
 from fjdsc.loop_effects import LoopEffects
-from fjdsc.runs.loop_metrics import loop_metrics
-from fjdsc.runs.metrics import LoopMetrics, Metrics, compute_metrics
 from fjdsc.model.base_parameters import BaseParameters, compute_base_parameters
 from fjdsc.model.rigid import RigidModel, load_robot
 from fjdsc.plant import FlexibleJointPlant
 from fjdsc.reference import SinusoidDisturbance, SinusoidReference
+from fjdsc.runs.loop_metrics import loop_metrics
+from fjdsc.runs.metrics import LoopMetrics, Metrics, compute_metrics
+from fjdsc.simulation import Progress, interrupts, simulate
 from fjdsc.simulation.result import Result
-from fjdsc.simulation import Progress, simulate
-from fjdsc.controllers.dsc.tuning.defaults import DEFAULT_BANDWIDTH  # of ``gains: {suggest: {}}``, as ``fjdsc gains``
 
 
 @dataclass
@@ -105,83 +103,12 @@ def build(exp: Experiment) -> Setup:
 
     nominal = ThetaHat(base.nominal, *plant.nominal_theta())
     section = cfg.controller
-    if section.type in ("adaptive_dsc", "dsc_known"):
-        controller, gains_section = _dsc(exp, section, rigid, base, plant, reference, nominal)
-    elif section.type == "rbf_nn_backstepping":
-        controller, gains_section = _rbf(exp, section, rigid, base, plant, reference)
-    else:  # a baseline: its gains from its rule, overridden by the section's keys
-        try:
-            controller = controller_class(section.type).for_arm(rigid, plant, reference, **section.gains.given())
-        except FjdscError as e:
-            key = getattr(e, "key", None) or "controller.gains"
-            raise ConfigError(getattr(e, "message", str(e)), source=src(key), key=key) from e
-        gains_section = controller.gains_used()
+    sampled = exp.options.mode == "sampled"
+    ctx = BuildContext(exp.name, rigid, base, plant, nominal, reference, exp.options.sample_rate if sampled else None,
+                       src, exp.raw["controller"])
+    controller, gains_section = controller_type(section.type).build(ctx, section)
     return Setup(exp, rigid, base, true_plant, controller, reference, disturbance, x0, nominal, gains_section,
                  nominal_plant=plant, effects=effects)
-
-
-def _dsc(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plant: FlexibleJointPlant,
-         reference: SinusoidReference, nominal: ThetaHat) -> tuple[Controller, dict]:
-    """The adaptive DSC (or ``dsc_known``: the truth held) and the gains section it used."""
-    src, n = exp.source_of, rigid.n
-    gains_cfg = section.gains
-    if isinstance(gains_cfg, SuggestedGains):
-        gains_section = _suggested(exp, gains_cfg, rigid, base, plant, reference)
-        gains = build_gains(gains_section, n, base.count, src("controller.gains"))
-    else:
-        gains_section = exp.raw["controller"]["gains"]
-        gains = build_gains(gains_cfg, n, base.count, src("controller.gains"), source_of=src)
-    try:
-        if section.type == "dsc_known":
-            return controller_class("dsc_known")(rigid, base, gains, nominal, reference), gains_section
-        est = section.theta_hat0
-        if est.fraction is not None:
-            theta_hat0 = ThetaHat.fraction_of(nominal, est.fraction)
-        else:
-            key = "controller.theta_hat0"
-            theta_hat0 = ThetaHat(
-                _exact(est.theta1, base.count, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
-                *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
-            )
-        projection = build_projection(section.projection, nominal, n, base.count, src)
-        return AdaptiveDSC(rigid, base, gains, theta_hat0, reference, projection), gains_section
-    except ConfigError:
-        raise
-    except FjdscError as e:
-        raise ConfigError(str(e), source=src("controller.gains"), key="controller.gains") from e
-
-
-def _suggested(exp: Experiment, gains_cfg: SuggestedGains, rigid: RigidModel, base: BaseParameters,
-               plant: FlexibleJointPlant, reference: SinusoidReference) -> dict:
-    """The DSC gains of ``fjdsc gains`` for this arm and mode (its notes issued as warnings)."""
-    from fjdsc.controllers.dsc.tuning.suggest import suggest_gains
-
-    options = gains_cfg.options()
-    bandwidth = options.pop("bandwidth", DEFAULT_BANDWIDTH)
-    sampled = exp.options.mode == "sampled"
-    suggestion = suggest_gains(rigid, plant.stiffness, plant.motor_inertia, reference, bandwidth, base=base,
-                               sample_rate=exp.options.sample_rate if sampled else None, **options)
-    for note in suggestion.notes:
-        warnings.warn(f"{exp.name}: suggested gains: {note}", FjdscWarning, stacklevel=4)
-    return suggestion.gains
-
-
-def _rbf(exp: Experiment, section, rigid: RigidModel, base: BaseParameters, plant: FlexibleJointPlant,
-         reference: SinusoidReference) -> tuple[Controller, dict]:
-    """The RBF-NN baseline: the DSC's Λ, τ, Γ2, η2 (given or suggested), its networks from the section."""
-    gains_cfg = section.gains
-    if isinstance(gains_cfg, SuggestedGains):  # the DSC's suggestion; η2 by the baseline's own rule
-        gains = {**_suggested(exp, gains_cfg, rigid, base, plant, reference), "eta2": None}
-    else:
-        gains = gains_cfg.model_dump()
-    network = section.network.model_dump(exclude_none=True)
-    try:
-        controller = controller_class("rbf_nn_backstepping").for_arm(rigid, plant, reference, gains, network,
-                                                                     section.theta_hat0.fraction)
-    except FjdscError as e:
-        key = getattr(e, "key", None) or "controller.gains"
-        raise ConfigError(str(e), source=exp.source_of(key), key=key) from e
-    return controller, controller.gains_used()
 
 
 def _load_arm(exp: Experiment) -> RigidModel:
@@ -245,13 +172,6 @@ def initial_state(init: InitialStateSection | dict | None, plant: FlexibleJointP
     dq_m = given("dq_m")
     dq_m = dq if dq_m is None else dq_m
     return np.concatenate([q, dq, q_m, dq_m])
-
-
-def _exact(value, size: int, src: str, key: str, what: str) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
-    if arr.shape != (size,):
-        raise ConfigError(f"expected {size} entries (one per {what}), got {arr.size}", source=src, key=key)
-    return arr
 
 
 @interrupts.kept()  # an interrupt inside CasADi (the run, its diagnostics) stays an interrupt

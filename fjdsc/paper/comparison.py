@@ -18,11 +18,18 @@ import numpy as np
 
 from fjdsc.compare.run import CompareRow, compare
 from fjdsc.config import load_experiment
+from fjdsc.controllers.plugin import controller_types
 from fjdsc.paper.runs import RunRecord
 
 #: The paper's method and the NN method it is compared with.
 DSC = "adaptive_dsc"
 NN = "rbf_nn_backstepping"
+
+
+def model_based() -> tuple[str, ...]:
+    """The controllers given the true model (D, C, G, K, J), role ``model_based`` in their records: shown for
+    scale, not competitors under uncertainty."""
+    return tuple(name for name, t in controller_types().items() if t.role == "model_based")
 
 
 @dataclass(frozen=True)

@@ -9,10 +9,9 @@ from __future__ import annotations
 import numpy as np
 
 from fjdsc.compare.run import CompareRow
-from fjdsc.paper.comparison import DSC, NN, Comparison
+from fjdsc.paper.comparison import DSC, NN, Comparison, model_based
 from fjdsc.paper.criteria import NN_ERROR_LEVEL, NN_TIME_FACTOR, STEADY_MIN_DURATION_S
 from fjdsc.paper.evidence import Evidence, NotCheckable, Outcome, Verdict
-from fjdsc.paper.sections.comparison import MODEL_BASED
 from fjdsc.paper.text import pct
 
 
@@ -99,7 +98,7 @@ def less_error(ev: Evidence) -> Outcome:
     shown = "; ".join(f"{f.replace('_abs_error', ' |e|').replace('_error', ' e')}: {max(getattr(dsc, f)):.3g} vs "
                       f"{max(getattr(nn, f)):.3g} rad" for f in figures)
     scale = ", ".join(f"{r.controller} {max(r.steady_max_abs_error):.3g}" for r in cmp.rows
-                      if r.controller in MODEL_BASED and r.status == "ok")
+                      if r.controller in model_based() and r.status == "ok")
     return Outcome(_verdict(ok), f"{DSC} vs {NN}{_diverged(nn)} (worst link) {shown}. For scale, steady max |e| of "
                                  f"the controllers given the true model: {scale or 'none finished'}")
 

@@ -15,7 +15,12 @@ and ζ = 1 unless ``controller.gains`` gives ``bandwidth``, ``damping``, ``Kp`` 
 
 from __future__ import annotations
 
+from functools import partial
+
+from fjdsc.controllers.baselines.build import for_arm
+from fjdsc.controllers.baselines.sections import ComputedTorqueSection
 from fjdsc.controllers.baselines.stateless import StatelessController, link_gains
+from fjdsc.controllers.plugin import ControllerType
 
 
 class ComputedTorqueRigid(StatelessController):
@@ -44,3 +49,7 @@ class ComputedTorqueRigid(StatelessController):
         e, de = y.q - ref.q_d, y.dq - ref.dq_d
         a = ref.ddq_d - ops.const(self.Kd) * de - ops.const(self.Kp) * e  # ë + Kd ė + Kp e = 0
         return dynamics.rnea(y.q, y.dq, a)  # D(q) a + C(q, q̇) q̇ + G(q)
+
+
+#: ``controller.type: computed_torque_rigid``: given the true model, shown for scale.
+TYPE = ControllerType("computed_torque_rigid", ComputedTorqueSection, partial(for_arm, ComputedTorqueRigid), "model_based", ComputedTorqueRigid)

@@ -38,10 +38,15 @@ its tuning.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from fjdsc.validation.arguments import per_joint
+from fjdsc.controllers.baselines.build import for_arm
+from fjdsc.controllers.baselines.sections import PDGravitySection
 from fjdsc.controllers.baselines.stateless import DEFAULT_BANDWIDTH, DEFAULT_DAMPING, StatelessController, gain_vector
+from fjdsc.controllers.plugin import ControllerType
 
 #: The motor loop's bandwidth is at most this multiple of the spring-link mode √(K/M).
 SPRING_SEPARATION = 1.0
@@ -86,3 +91,7 @@ class PDGravity(StatelessController):
         G_d = dynamics.gravity(ref.q_d)  # G(q_d)
         q_md = ref.q_d + G_d / ops.const(self.stiffness)  # q_md = q_d + K⁻¹ G(q_d)
         return ops.const(self.Kp) * (q_md - y.q_m) + ops.const(self.Kd) * (ref.dq_d - y.dq_m) + G_d
+
+
+#: ``controller.type: pd_gravity``: given the true model, shown for scale.
+TYPE = ControllerType("pd_gravity", PDGravitySection, partial(for_arm, PDGravity), "model_based", PDGravity)

@@ -19,10 +19,15 @@ the fast loop's damping ratio. ``controller.gains`` may give ``bandwidth``,
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from fjdsc.validation.arguments import per_joint
+from fjdsc.controllers.baselines.build import for_arm
+from fjdsc.controllers.baselines.sections import SingularPerturbationSection
 from fjdsc.controllers.baselines.stateless import StatelessController, gain_vector, link_gains
+from fjdsc.controllers.plugin import ControllerType
 
 #: Damping ratio ζ_f of the fast (spring) loop when none is given.
 DEFAULT_FAST_DAMPING = 0.7
@@ -64,3 +69,7 @@ class SingularPerturbation(StatelessController):
         a = ref.ddq_d - ops.const(self.Kd) * de - ops.const(self.Kp) * e
         u_s = dynamics.rnea(y.q, y.dq, a) + ops.const(self.motor_inertia) * a  # (D + J) a + C q̇ + G
         return u_s + ops.const(self.Kv) * (y.dq - y.dq_m)  # u_f = Kv (q̇ − q̇_m)
+
+
+#: ``controller.type: singular_perturbation``: given the true model, shown for scale.
+TYPE = ControllerType("singular_perturbation", SingularPerturbationSection, partial(for_arm, SingularPerturbation), "model_based", SingularPerturbation)

@@ -13,19 +13,38 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import fields
+from functools import partial
 
 import numpy as np
 
+from fjdsc.controllers.base import (
+    Controller,
+    LawOutput,
+    Measurement,
+    ReferenceSample,
+    StateBlock,
+    block_slices,
+)
+from fjdsc.controllers.dsc.build import adaptive_dsc
+from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
+from fjdsc.controllers.dsc.law import (
+    DSCSignals,
+    GainValues,
+    Projection,
+    dsc_law,
+    estimates_slice,
+    schedule_value,
+    state_blocks,
+    state_parts,
+)
+from fjdsc.controllers.dsc.section import ControllerSection
+from fjdsc.controllers.filtered import FilteredState
+from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
+from fjdsc.controllers.plugin import ControllerType
 from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.model.base_parameters import BaseParameters
 from fjdsc.model.rigid import RigidModel
 from fjdsc.reference import Reference
-from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock, block_slices
-from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
-from fjdsc.controllers.dsc.law import (DSCSignals, GainValues, Projection, dsc_law, estimates_slice, schedule_value,
-                                       state_blocks, state_parts)
-from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
-from fjdsc.controllers.filtered import FilteredState
 
 __all__ = ["AdaptiveDSC", "DSCSignals"]
 
@@ -220,3 +239,7 @@ class AdaptiveDSC(FilteredState, Controller):
         """θ̂1..θ̂4 in state x (default: the state of the last ``step``)."""
         xc = state_parts(self._x if x is None else x, self.n, self.p)
         return ThetaHat(xc.theta_hat1.copy(), xc.theta_hat2.copy(), xc.theta_hat3.copy(), xc.theta_hat4.copy())
+
+
+#: ``controller.type: adaptive_dsc`` (the default): the paper's law.
+TYPE = ControllerType("adaptive_dsc", ControllerSection, partial(adaptive_dsc, AdaptiveDSC), "paper", AdaptiveDSC)

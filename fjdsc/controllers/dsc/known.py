@@ -13,6 +13,7 @@ suggested gains differs only in adaptation.
 from __future__ import annotations
 
 from dataclasses import fields, replace
+from functools import partial
 
 import numpy as np
 
@@ -20,6 +21,9 @@ from fjdsc.controllers.dsc.schedule import Constant
 from fjdsc.controllers.base import StateBlock
 from fjdsc.controllers.dsc.controller import AdaptiveDSC
 from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
+from fjdsc.controllers.dsc.build import dsc_known
+from fjdsc.controllers.dsc.section import DSCKnownSection
+from fjdsc.controllers.plugin import ControllerType
 
 
 def held_gains(gains: DSCGains) -> DSCGains:
@@ -57,3 +61,7 @@ class DSCKnown(AdaptiveDSC):
 
     def initial_estimates(self) -> np.ndarray:
         return np.zeros(0)
+
+
+#: ``controller.type: dsc_known``: given the true model, shown for scale.
+TYPE = ControllerType("dsc_known", DSCKnownSection, partial(dsc_known, DSCKnown), "model_based", DSCKnown)

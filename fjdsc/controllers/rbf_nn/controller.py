@@ -57,6 +57,7 @@ Choices the sources leave open (each a documented rule, not tuned to a plot):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -69,6 +70,9 @@ from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
 from fjdsc.controllers.filtered import FilteredState
 from fjdsc.controllers.rbf_nn.basis import RANGE_FLOOR, GaussianBasis, diagonal_centres, grid_centres, ideal_motion
 from fjdsc.controllers.baselines.stateless import gain_vector
+from fjdsc.controllers.plugin import ControllerType
+from fjdsc.controllers.rbf_nn.build import rbf_nn
+from fjdsc.controllers.rbf_nn.section import RBFNNSection
 
 #: The DSC gains this law keeps (``controller.gains``), per joint.
 RBF_GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2", "Gamma2", "eta2")
@@ -330,3 +334,7 @@ def _basis(cfg: dict, net: str, names: tuple[str, ...], default_ranges: np.ndarr
     nodes = cfg.get("nodes", cfg.get("nodes_per_input")) or default_nodes
     per_input = np.repeat(ranges, repeat)
     return GaussianBasis(centres(int(nodes), per_input), np.repeat(widths, repeat))
+
+
+#: ``controller.type: rbf_nn_backstepping``: the paper's competitor, RBF networks for the model.
+TYPE = ControllerType("rbf_nn_backstepping", RBFNNSection, partial(rbf_nn, RBFNNBackstepping), "learning", RBFNNBackstepping)

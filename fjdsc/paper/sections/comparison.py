@@ -6,11 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from fjdsc.compare.run import COST_HEADERS, HEADERS, cost_rows, table_rows
-from fjdsc.paper.comparison import NN, Comparison
+from fjdsc.paper.comparison import NN, Comparison, model_based
 from fjdsc.report.document import Paragraph, Section, Table
-
-#: The controllers given the true model (D, C, G, K, J): shown for scale, not competitors under uncertainty.
-MODEL_BASED = ("dsc_known", "computed_torque_rigid", "pd_gravity", "singular_perturbation")
 
 
 def comparison_section(cmp: Comparison | None, here: Path) -> Section:
@@ -27,7 +24,7 @@ def comparison_section(cmp: Comparison | None, here: Path) -> Section:
     s.add(Paragraph(
         f"`fjdsc compare` of the {cmp.experiment} experiment: the same arm, reference and initial state for every "
         f"controller, each with its documented default gains (the DSC with the paper's). The NN method is "
-        f"{NN}; {', '.join(MODEL_BASED)} are given the true model and show what knowing it buys. Run folders, "
+        f"{NN}; {', '.join(model_based())} are given the true model and show what knowing it buys. Run folders, "
         f"figures and compare.json in `{folder}`."))
     s.add(Table(HEADERS, tuple(table_rows(list(cmp.rows))), "Tracking and effort (worst link)."))
     s.add(Table(COST_HEADERS, tuple(cost_rows(list(cmp.rows))),

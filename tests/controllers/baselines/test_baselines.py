@@ -10,7 +10,6 @@ import pytest
 
 from fjdsc.config import load_experiment
 from fjdsc.config.loading import parse_experiment
-from fjdsc.config.schema import CONTROLLER_SECTIONS
 from fjdsc.controllers import CONTROLLER_TYPES, AdaptiveDSC, ThetaHat, controller_class
 from fjdsc.controllers.base import Measurement, ReferenceSample
 from fjdsc.errors import ConfigError
@@ -105,13 +104,6 @@ def test_dsc_known_is_the_dsc_with_the_truth_held(arms, base_sets, rng, arm_name
     np.testing.assert_allclose(a.dx[: 2 * n], b.dx[: 2 * n], rtol=1e-12, atol=1e-12)
     assert np.all(a.dx[2 * n :] == 0.0) and np.any(b.dx[2 * n :] != 0.0)
     assert known.estimate_blocks() == ()
-
-
-def test_registry_and_schema_name_the_same_types():
-    """Every registered controller type has a typed section in the schema, and no section lacks a type."""
-    assert list(CONTROLLER_TYPES) == list(CONTROLLER_SECTIONS)
-    for name in CONTROLLER_TYPES:
-        assert controller_class(name).__name__ == CONTROLLER_TYPES[name][1]
 
 
 def test_unknown_type_lists_the_known_ones():

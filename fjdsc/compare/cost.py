@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fjdsc.controllers.base import Measurement, ReferenceSample
-from fjdsc.errors import FjdscError
+from fjdsc.errors import FjdscError, SimulationError
 from fjdsc.simulation.result import Result
 
 #: Samples timed per controller.
@@ -74,9 +74,10 @@ def law_graph(controller, plant):
 
 def _graph_cost(setup, result: Result, rows: list[tuple]) -> tuple[int | None, float | None]:
     ctrl = setup.controller
-    if not hasattr(ctrl, "symbolic_signals"):
+    try:
+        f = law_graph(ctrl, setup.plant)
+    except SimulationError:  # no symbolic law (``Controller.symbolic_signals``' default)
         return None, None
-    f = law_graph(ctrl, setup.plant)
     count = len(rows)
     batch = f.map(count)
     states = np.asarray(result.controller_state[:count], dtype=float).T.reshape(ctrl.state_size, count)

@@ -21,11 +21,11 @@ import math
 from abc import ABC, abstractmethod
 from contextvars import ContextVar
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple, Protocol
 
 import numpy as np
 
-from fjdsc.errors import MeasurementError, quoted
+from fjdsc.errors import MeasurementError, SimulationError, quoted
 from fjdsc.reference import Reference
 from fjdsc.validation.runtime import Refused, real_array, real_number
 
@@ -34,7 +34,23 @@ from fjdsc.validation.runtime import Refused, real_array, real_number
 CONSTANT_HOOK: ContextVar = ContextVar("fjdsc_constant_hook", default=None)
 
 if TYPE_CHECKING:
+    from fjdsc.controllers.dsc.law import Projection
+    from fjdsc.model.rigid import RigidModel
+    from fjdsc.model.symbolic import SymbolicRigidModel
     from fjdsc.plant import FlexibleJointPlant
+
+#: A CasADi SX expression (the symbolic law's inputs and outputs).
+Symbolic = Any
+
+
+class Signals(Protocol):
+    """What ``symbolic_signals`` returns (a NamedTuple of the law's intermediates): at least u and ẋ_c."""
+
+    @property
+    def u(self) -> Symbolic: ...
+
+    @property
+    def dx(self) -> Symbolic: ...
 
 _INF = math.inf
 
@@ -172,6 +188,42 @@ class Controller(ABC):
             x: internal states x_c at those times, shape (N, s).
         """
         return None
+
+    # -- what the engines, ``experiment`` and ``compare`` call; the defaults say "none" ----------------
+    #: the rigid model the law was sized from (its symbolic twin evaluates ``symbolic_signals``), or None when the
+    #: law uses no model (the compiled engines then use the plant's)
+    rigid: "RigidModel | None" = None
+    #: the intervals θ̂ is projected onto (``dsc.law.Projection``), or None: no clip of x_c
+    projection: "Projection | None" = None
+    #: attributes the symbolic law never reads: runs differing only there share a compiled loop
+    #: (``fjdsc.simulation.compiled.parameters``)
+    graph_ignored: tuple[str, ...] = ()
+
+    def symbolic_signals(self, t: "Symbolic", x: "Symbolic", y: Measurement, ref: ReferenceSample,
+                         symbolic_model: "SymbolicRigidModel") -> "Signals":
+        """The law on CasADi SX, for the compiled engines: t [s], x_c, y and ref symbolic, the model's terms from
+        ``symbolic_model``; the result has the torque ``u`` [N.m] and ``dx`` = ẋ_c (length ``state_size``).
+
+        Raises:
+            SimulationError: the controller has no symbolic law (the default): it runs on the scipy engine only.
+        """
+        raise SimulationError(f"{type(self).__name__} has no symbolic law; use simulation.engine: scipy")
+
+    def symbolic_clipped(self, x: "Symbolic") -> "Symbolic":
+        """x_c after the sampled advance, clipped as ``advance`` clips it (default: x_c itself), on CasADi SX."""
+        return x
+
+    def advance_factors(self, h: float) -> np.ndarray:
+        """f with ``advance(x, out, h) = x + f ẋ_c`` over a sample period h [s] (the compiled sampled engine).
+
+        Raises:
+            SimulationError: the controller's ``advance`` is not of that form (the default).
+        """
+        raise SimulationError(f"{type(self).__name__} declares no advance factors; use simulation.engine: scipy")
+
+    def gains_used(self) -> dict[str, Any]:
+        """The gains as applied (written to the run's config), by name; default: none."""
+        return {}
 
     # -- sampled use: the user's own loop -------------------------------------
     def reset(self) -> None:

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from fjdsc.config import load_experiment, resolve_config_path
-from fjdsc.errors import ConfigError, RobotModelError
+from fjdsc.errors import ConfigError, GainError, RobotModelError
 from fjdsc.experiment.build import build
 from fjdsc._resources import configs_dir, urdf_dir
 
@@ -107,6 +107,23 @@ def test_wrong_vector_lengths_name_the_key(tmp_path, baseline_dict, keys, value,
     """A vector whose length does not fit the arm is reported with the expected length."""
     with pytest.raises(ConfigError, match=match):
         build(load_experiment(_write(tmp_path, _mutated(baseline_dict, keys, value))))
+
+
+@pytest.mark.parametrize("name", ["Lambda1", "Lambda2", "Lambda3", "Lambda4"])
+def test_a_schedule_on_a_lambda_is_refused(tmp_path, baseline_dict, name):
+    """A time schedule on a Λ is one line naming its key: a1 = dv1/dt of the law holds for a constant Λ1 only."""
+    schedule = {"schedule": "sin", "amplitude": 60.0, "offset": 60.0}
+    path = _write(tmp_path, _mutated(baseline_dict, ["controller", "gains", name], schedule))
+    with pytest.raises(GainError, match=rf"controller\.gains\.{name}: expected a constant .*only the Gamma and eta "
+                                        "gains may vary in time") as info:
+        load_experiment(path)
+    assert info.value.gain == name and "\n" not in str(info.value)
+
+
+def test_schedules_on_gamma_and_eta_are_accepted():
+    """The paper's Figure 4 schedules Γ and η: the varying-gains config still builds, with time-varying gains."""
+    setup = build(load_experiment("paper/varying_gains"))
+    assert not setup.controller.gains.is_constant
 
 
 def test_unknown_robot_name(tmp_path, baseline_dict):

@@ -77,7 +77,8 @@ class ControllerType:
         name: ``controller.type`` in a config.
         section: its ``controller`` section, with ``type: Literal[name]`` (a default on ``type`` makes it the
             type of a config that names none).
-        build: ``build(ctx, section) -> (controller, gains used)``; the gains as written to the run's config.
+        build: ``build(ctx, section) -> (controller, gains used)``: the gains as applied, which the run's
+            config.yaml writes for the section's ``gains`` (when it has one).
         role: its part in comparisons (``Role``).
         controller: its class.
     """

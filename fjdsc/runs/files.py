@@ -64,8 +64,11 @@ def resolved_config(setup) -> dict:
     raw.setdefault("description", setup.experiment.description)
     q, dq, q_m, dq_m = setup.plant.split(setup.x0)
     raw["initial_state"] = {"q": q, "dq": dq, "q_m": q_m, "dq_m": dq_m}  # as used, defaults filled in
-    section = setup.experiment.config.controller.model_dump(mode="json", exclude_none=True)  # defaults from the schema
-    raw["controller"] = {**section, "gains": setup.gains_section}  # the values used, also when they were suggested
+    section = setup.experiment.config.controller
+    ctrl = section.model_dump(mode="json", exclude_none=True)  # every default from the schema
+    if "gains" in type(section).model_fields:
+        ctrl["gains"] = setup.gains_section  # the values used, also when they were suggested
+    raw["controller"] = ctrl
     raw["simulation"] = {k: (float(v) if isinstance(v, (int, float)) else v) for k, v in asdict(setup.experiment.options).items()}
     return raw
 

@@ -145,12 +145,13 @@ class PlainDSC(Controller):
 
 
 def random_gains(n: int, p: int, rng: np.random.Generator, scheduled: bool = False) -> DSCGains:
-    """Positive gains drawn at random (constant, or each a sinusoid of 1.3 rad/s), for comparisons at random states."""
+    """Positive gains drawn at random (constant, or each Gamma and eta a sinusoid of 1.3 rad/s: only they may vary
+    in time), for comparisons at random states."""
     c = lambda size, lo, hi: Constant(rng.uniform(lo, hi, size))  # noqa: E731
     s = lambda size, lo, hi: Sinusoidal(rng.uniform(lo, hi, size), omega=1.3, offset=rng.uniform(lo, hi, size))  # noqa: E731
     g = s if scheduled else c
     return DSCGains(
-        Lambda1=g(n, 5, 60), Lambda2=g(n, 5, 60), Lambda3=g(n, 20, 150), Lambda4=g(n, 1, 5),
+        Lambda1=c(n, 5, 60), Lambda2=c(n, 5, 60), Lambda3=c(n, 20, 150), Lambda4=c(n, 1, 5),
         tau1=rng.uniform(1e-3, 5e-3, n), tau2=rng.uniform(1e-3, 5e-3, n),
         Gamma1=g(p, 1e-5, 1e-4), Gamma2=g(n, 1e-5, 1e-4), Gamma3=g(n, 1e-5, 1e-4), Gamma4=g(n, 1e-5, 1e-4),
         eta1=g(1, 1e-4, 1e-3), eta2=g(1, 1e-4, 1e-3), eta3=g(1, 1e-4, 1e-3), eta4=g(1, 1e-4, 1e-3),

@@ -1,6 +1,7 @@
 """From a checked experiment file to its objects and its run.
 
-- ``build``: the arm, the base parameters, the plant, the reference, the controller (``Setup``), and ``run``;
-- ``sizing``: the gain and projection sections sized against the loaded arm (n joints, p base parameters);
+- ``build``: the arm, the base parameters, the plant, the reference, the controller (its type's ``TYPE.build``;
+  ``Setup``), and ``run``;
+- ``sizing``: per-joint values and the public ``build_gains`` sized against the loaded arm;
 - ``loop_effects``: the loop-effect sections turned into the true plant and the run's ``LoopEffects``.
 """

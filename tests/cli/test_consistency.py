@@ -82,11 +82,11 @@ def test_the_gain_procedure_has_one_default_bandwidth_the_examples_use(capsys):
     help_text = " ".join(capsys.readouterr().out.split())
     assert "omega [rad/s] (default 20)" in help_text and "(default 10)" not in help_text
 
-    from fjdsc.experiment import build as experiment
+    from fjdsc.controllers.dsc import build as dsc_build  # builds `gains: {suggest: {}}`
     from fjdsc.controllers.dsc.tuning import suggest as tuning
     from fjdsc.controllers.dsc.tuning.defaults import DEFAULT_BANDWIDTH
 
-    assert DEFAULT_BANDWIDTH == 20.0 and experiment.DEFAULT_BANDWIDTH == DEFAULT_BANDWIDTH
+    assert DEFAULT_BANDWIDTH == 20.0 and dsc_build.DEFAULT_BANDWIDTH == DEFAULT_BANDWIDTH
     assert inspect.signature(tuning.suggest_gains).parameters["bandwidth"].default == DEFAULT_BANDWIDTH
 
 

@@ -162,7 +162,7 @@ class EstimateBounds(Section):
         if self.lower is not None and self.upper is not None:  # entry by entry where the sizes agree
             lo, hi = _entries(self.lower), _entries(self.upper)
             lo, hi = (lo * len(hi) if len(lo) == 1 else lo), (hi * len(lo) if len(hi) == 1 else hi)
-            if len(lo) == len(hi):  # other sizes: refused against the arm by ``sizing.build_projection``
+            if len(lo) == len(hi):  # other sizes: refused against the arm by ``dsc.build.projection_bounds``
                 for i, (a, b) in enumerate(zip(lo, hi), start=1):
                     if a > b:
                         raise PydanticCustomError("fjdsc", "lower > upper at entry {i} ({a} > {b}): expected lower <= upper",

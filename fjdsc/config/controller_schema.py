@@ -28,7 +28,8 @@ def controller_union(types: dict[str, ControllerType], default: str) -> Any:
         return f"*{kind}" if isinstance(kind, str) and kind in types else "*unknown"
 
     members = tuple(Annotated[t.section, Tag(f"*{name}")] for name, t in types.items())
-    return Annotated[Union[members + (Annotated[unknown, Tag("*unknown")],)], Discriminator(form)]  # type: ignore[valid-type]
+    union = Union[members + (Annotated[unknown, Tag("*unknown")],)]  # type: ignore[valid-type]  # noqa: UP007
+    return Annotated[union, Discriminator(form)]
 
 
 def _compare_entry(kind: str, section: type[Section]) -> type[Section]:
@@ -48,7 +49,7 @@ def _once_each(kinds: list[str]) -> list[str]:
 
 def compare_section(types: dict[str, ControllerType]) -> type[Section]:
     """``compare``: which controllers ``fjdsc compare`` runs (each known type at most once), and each one's section."""
-    kinds = Annotated[list[Literal[tuple(types)]], Field(min_length=1), AfterValidator(_once_each)]  # type: ignore[valid-type]
+    kinds = Annotated[list[Literal[tuple(types)]], Field(min_length=1), AfterValidator(_once_each)]  # type: ignore[valid-type,misc]
     return create_model(  # type: ignore[call-overload]
         "CompareSection", __base__=Section,
         __doc__="``compare``: ``controllers`` (default: every type) and, per type, its ``controller`` section without "

@@ -37,6 +37,7 @@ from fjdsc.controllers.dsc.section import (  # noqa: F401 - re-exported: the sch
     ThetaHat0,
     gain_named_by,
 )
+from fjdsc.controllers.plugin import ControllerType, default_of, registered
 from fjdsc.schema_types.section import Section
 from fjdsc.schema_types.values import (
     Gravity,
@@ -72,7 +73,7 @@ class RobotSection(Section):
     balance_inertia: StrictBool = False  # as MuJoCo's balanceinertia (fjdsc.model.urdf_values)
 
     @model_validator(mode="after")
-    def _one_source(self) -> "RobotSection":
+    def _one_source(self) -> RobotSection:
         if (self.urdf is None) == (self.name is None):
             raise PydanticCustomError("fjdsc", "give exactly one of 'urdf' (a path) or 'name' (a robot name)")
         if self.locked_positions is not None and len(self.locked_positions) != len(self.locked_joints):
@@ -167,7 +168,7 @@ class _OneSectionPerType(Section):
     """The check of a whole experiment file that spans its sections (the fields come from ``experiment_config``)."""
 
     @model_validator(mode="after")
-    def _one_section_per_type(self) -> "_OneSectionPerType":
+    def _one_section_per_type(self) -> _OneSectionPerType:
         own = self.controller.type  # type: ignore[attr-defined]
         if self.compare is not None and getattr(self.compare, own) is not None:  # type: ignore[attr-defined]
             raise PydanticCustomError(
@@ -179,7 +180,7 @@ class _OneSectionPerType(Section):
 def experiment_config() -> type[Section]:
     """The model of a whole experiment file (after ``extends`` and ``--set`` are merged in), for the controller
     types of ``fjdsc.controllers.plugin.MODULES``."""
-    return _experiment_config(plugin.MODULES)
+    return _experiment_config(registered())
 
 
 def __getattr__(name: str) -> Any:
@@ -189,9 +190,9 @@ def __getattr__(name: str) -> Any:
 
 
 @cache
-def _experiment_config(modules: tuple[str, ...]) -> type[Section]:
-    """``experiment_config`` for the controller types of ``modules``: a function of ``modules`` alone."""
-    types = dict(plugin.types_of(modules))
+def _experiment_config(records: tuple[tuple[str, ControllerType], ...]) -> type[Section]:
+    """``experiment_config`` for the controller types ``records`` ((name, record) pairs): a function of them alone."""
+    types = dict(records)
     return create_model(  # type: ignore[call-overload]
         "ExperimentConfig", __base__=_OneSectionPerType,
         __doc__="A whole experiment file (after ``extends`` and ``--set`` are merged in).",
@@ -202,7 +203,7 @@ def _experiment_config(modules: tuple[str, ...]) -> type[Section]:
         initial_state=(InitialStateSection | None, None),
         reference=(ReferenceSection, ...),
         disturbance=(DisturbanceSection | None, None),
-        controller=(controller_union(types, plugin.default_of(types)), ...),
+        controller=(controller_union(types, default_of(types)), ...),
         simulation=(SimulationSection, SimulationSection()),
         # loop effects (fjdsc.loop_effects), each off when left out
         actuator=(ActuatorSection | None, None),

@@ -176,7 +176,7 @@ class Controller(ABC):
     #: names of the diagnostic series of ``diagnostics`` (e.g. the DSC's V1, V2, V3), in order
     diagnostic_names: tuple[str, ...] = ()
 
-    def diagnostics(self, plant: "FlexibleJointPlant", reference: Reference, t: np.ndarray, y: np.ndarray,
+    def diagnostics(self, plant: FlexibleJointPlant, reference: Reference, t: np.ndarray, y: np.ndarray,
                     x: np.ndarray) -> np.ndarray | None:
         """The controller's own diagnostic series along a run, shape (N, len(diagnostic_names)), or None.
 
@@ -192,15 +192,15 @@ class Controller(ABC):
     # -- what the engines, ``experiment`` and ``compare`` call; the defaults say "none" ----------------
     #: the rigid model the law was sized from (its symbolic twin evaluates ``symbolic_signals``), or None when the
     #: law uses no model (the compiled engines then use the plant's)
-    rigid: "RigidModel | None" = None
+    rigid: RigidModel | None = None
     #: the intervals θ̂ is projected onto (``dsc.law.Projection``), or None: no clip of x_c
-    projection: "Projection | None" = None
+    projection: Projection | None = None
     #: attributes the symbolic law never reads: runs differing only there share a compiled loop
     #: (``fjdsc.simulation.compiled.parameters``)
     graph_ignored: tuple[str, ...] = ()
 
-    def symbolic_signals(self, t: "Symbolic", x: "Symbolic", y: Measurement, ref: ReferenceSample,
-                         symbolic_model: "SymbolicRigidModel") -> "Signals":
+    def symbolic_signals(self, t: Symbolic, x: Symbolic, y: Measurement, ref: ReferenceSample,
+                         symbolic_model: SymbolicRigidModel) -> Signals:
         """The law on CasADi SX, for the compiled engines: t [s], x_c, y and ref symbolic, the model's terms from
         ``symbolic_model``; the result has the torque ``u`` [N.m] and ``dx`` = ẋ_c (length ``state_size``).
 
@@ -209,7 +209,7 @@ class Controller(ABC):
         """
         raise SimulationError(f"{type(self).__name__} has no symbolic law; use simulation.engine: scipy")
 
-    def symbolic_clipped(self, x: "Symbolic") -> "Symbolic":
+    def symbolic_clipped(self, x: Symbolic) -> Symbolic:
         """x_c after the sampled advance, clipped as ``advance`` clips it (default: x_c itself), on CasADi SX."""
         return x
 

@@ -92,7 +92,12 @@ class ControllerType:
 
 def controller_types() -> dict[str, ControllerType]:
     """Every controller type by name, in the order of ``MODULES`` (each module imported on first use)."""
-    return dict(types_of(MODULES))
+    return dict(registered())
+
+
+def registered() -> tuple[tuple[str, ControllerType], ...]:
+    """(name, record) of every controller type of ``MODULES``, in order (hashable: a key of what is built from it)."""
+    return types_of(MODULES)
 
 
 @cache

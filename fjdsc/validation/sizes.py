@@ -27,7 +27,7 @@ def sized(value: Any, size: int, key: str, source: str | None = None, what: str 
         return np.full(size, float(arr))
     if arr.shape != (size,):
         per = f" (one per {what})" if what else ""
-        facts = dict(source=source, key=key, expected=f"{size} entries", got=str(arr.size))
+        facts = {"source": source, "key": key, "expected": f"{size} entries", "got": str(arr.size)}
         message = f"expected a scalar or {size} entries{per}, got {arr.size}"
         raise GainError(message, gain=gain, **facts) if gain else ConfigError(message, **facts)
     return arr.copy()

@@ -16,8 +16,13 @@ import yaml
 
 import fjdsc
 from fjdsc.compare.run import compare, compared_kinds
-from fjdsc.controllers import Controller, LawOutput, Measurement, ReferenceSample
-from fjdsc.controllers import plugin
+from fjdsc.controllers import (
+    Controller,
+    LawOutput,
+    Measurement,
+    ReferenceSample,
+    plugin,
+)
 from fjdsc.controllers.plugin import BuildContext, ControllerType
 from fjdsc.errors import ConfigError
 from fjdsc.runs.files import resolved_config

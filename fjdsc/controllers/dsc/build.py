@@ -13,9 +13,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fjdsc.controllers.dsc.gains import GAIN_NAMES, DSCGains, ThetaHat, gain_sizes
+from fjdsc.controllers.dsc.law import Projection
 from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
 from fjdsc.controllers.dsc.section import SinSchedule, SuggestedGains
-from fjdsc.controllers.dsc.tuning.defaults import DEFAULT_BANDWIDTH  # of ``gains: {suggest: {}}``, as ``fjdsc gains``
+from fjdsc.controllers.dsc.tuning.defaults import (
+    DEFAULT_BANDWIDTH,  # of ``gains: {suggest: {}}``, as ``fjdsc gains``
+)
 from fjdsc.controllers.plugin import BuildContext
 from fjdsc.errors import ConfigError, FjdscError, FjdscWarning
 from fjdsc.validation.sizes import sized, vector_for_joints
@@ -54,8 +57,8 @@ def dsc_gains(gains: Any, n: int, p: int, source_of: SourceOf) -> DSCGains:
 
 
 def projection_bounds(section, nominal: ThetaHat, n: int, p: int,
-                      source_of: SourceOf) -> tuple[np.ndarray, np.ndarray] | None:
-    """``controller.projection`` as (lower, upper) of θ̂1..θ̂4 stacked (±inf where unbounded), or None when not given.
+                      source_of: SourceOf) -> Projection | None:
+    """``controller.projection`` as the intervals (lower, upper) of θ̂1..θ̂4 stacked (±inf where unbounded), or None when not given.
 
     Args:
         section: the checked ``ProjectionSection`` or None.
@@ -90,7 +93,7 @@ def projection_bounds(section, nominal: ThetaHat, n: int, p: int,
                                   source=where, key=key)
         lower.append(lo)
         upper.append(hi)
-    return np.concatenate(lower), np.concatenate(upper)
+    return Projection(np.concatenate(lower), np.concatenate(upper))
 
 
 def suggested_gains(ctx: BuildContext, gains_cfg: SuggestedGains, stacklevel: int = 4) -> dict:

@@ -11,10 +11,10 @@ from fjdsc.errors import GainError, quoted
 from fjdsc.controllers.dsc.schedule import Schedule, Sinusoidal
 
 
-def _gain(size: str, unit: str, schedulable: bool = True) -> Any:
-    """A field of ``DSCGains``: its size (``n`` per joint, ``p`` per base parameter, ``1`` scalar), its unit
-    (``mixed``: that of the estimates it adapts), and whether it may vary in time."""
-    return field(metadata={"size": size, "unit": unit, "schedulable": schedulable})
+def _gain(size: str, unit: str, schedulable: bool = True) -> dict[str, Any]:
+    """The metadata of a ``DSCGains`` field: its size (``n`` per joint, ``p`` per base parameter, ``1`` scalar), its
+    unit (``mixed``: that of the estimates it adapts), and whether it may vary in time."""
+    return {"size": size, "unit": unit, "schedulable": schedulable}
 
 
 @dataclass(frozen=True)
@@ -44,22 +44,23 @@ class DSCGains:
         GainError: a time schedule on a gain that must stay constant (a Λ).
     """
 
-    Lambda1: Schedule = _gain("n", "1/s", schedulable=False)
-    Lambda2: Schedule = _gain("n", "N.m.s/rad", schedulable=False)
-    Lambda3: Schedule = _gain("n", "1/s", schedulable=False)
-    Lambda4: Schedule = _gain("n", "N.m.s/rad", schedulable=False)
-    tau1: np.ndarray = _gain("n", "s", schedulable=False)
-    tau2: np.ndarray = _gain("n", "s", schedulable=False)
-    Gamma1: Schedule = _gain("p", "mixed")
-    Gamma2: Schedule = _gain("n", "mixed")
-    Gamma3: Schedule = _gain("n", "mixed")
-    Gamma4: Schedule = _gain("n", "mixed")
-    eta1: Schedule = _gain("1", "mixed")
-    eta2: Schedule = _gain("1", "mixed")
-    eta3: Schedule = _gain("1", "mixed")
-    eta4: Schedule = _gain("1", "mixed")
+    Lambda1: Schedule = field(metadata=_gain("n", "1/s", schedulable=False))
+    Lambda2: Schedule = field(metadata=_gain("n", "N.m.s/rad", schedulable=False))
+    Lambda3: Schedule = field(metadata=_gain("n", "1/s", schedulable=False))
+    Lambda4: Schedule = field(metadata=_gain("n", "N.m.s/rad", schedulable=False))
+    tau1: np.ndarray = field(metadata=_gain("n", "s", schedulable=False))
+    tau2: np.ndarray = field(metadata=_gain("n", "s", schedulable=False))
+    Gamma1: Schedule = field(metadata=_gain("p", "mixed"))
+    Gamma2: Schedule = field(metadata=_gain("n", "mixed"))
+    Gamma3: Schedule = field(metadata=_gain("n", "mixed"))
+    Gamma4: Schedule = field(metadata=_gain("n", "mixed"))
+    eta1: Schedule = field(metadata=_gain("1", "mixed"))
+    eta2: Schedule = field(metadata=_gain("1", "mixed"))
+    eta3: Schedule = field(metadata=_gain("1", "mixed"))
+    eta4: Schedule = field(metadata=_gain("1", "mixed"))
 
     def __post_init__(self) -> None:
+        """Refuse a time schedule on a gain declared constant."""
         for f in fields(self):
             if not f.metadata["schedulable"] and isinstance(getattr(self, f.name), Sinusoidal):
                 raise GainError(f"gain {f.name} must be constant: only the Gamma and eta gains may vary in time",

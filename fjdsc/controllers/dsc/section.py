@@ -8,7 +8,7 @@ an optional projection. Sizes against the arm are checked when the controller is
 from __future__ import annotations
 
 from dataclasses import fields
-from typing import Annotated, Any, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Discriminator, Tag, create_model, model_validator
 from pydantic_core import PydanticCustomError
@@ -16,7 +16,14 @@ from pydantic_core import PydanticCustomError
 from fjdsc.controllers.dsc.gains import GAIN_NAMES, DSCGains
 from fjdsc.errors import quoted
 from fjdsc.schema_types.section import Section
-from fjdsc.schema_types.values import NonNegativeNumber, Number, PositiveNumber, PositiveVector, Vector, vector
+from fjdsc.schema_types.values import (
+    NonNegativeNumber,
+    Number,
+    PositiveNumber,
+    PositiveVector,
+    Vector,
+    vector,
+)
 
 __all__ = ["GAIN_NAMES", "ControllerSection", "DSCKnownSection", "ExplicitGains", "Gain", "Gains", "ProjectionSection",
            "SinSchedule", "SuggestOptions", "SuggestedGains", "ThetaHat0", "gain_named_by"]
@@ -38,7 +45,7 @@ def _gain_form(value: Any) -> str:
 
 #: A gain: a positive number, a positive list, or a schedule.
 Gain = Annotated[
-    Union[Annotated[SinSchedule, Tag("*schedule")], Annotated[PositiveVector, Tag("*value")]],
+    Annotated[SinSchedule, Tag("*schedule")] | Annotated[PositiveVector, Tag("*value")],
     Discriminator(_gain_form),
 ]
 
@@ -60,12 +67,18 @@ def _explicit_field(name: str, schedulable: bool) -> Any:
     return Gain if schedulable else PositiveVector if name.startswith("tau") else ConstantGain
 
 
-#: ``controller.gains`` given value by value (eqs. 10-38): the fields of ``DSCGains``, in its order.
-ExplicitGains: type[Section] = create_model(  # type: ignore[call-overload]
-    "ExplicitGains", __base__=Section,
-    __doc__="``controller.gains`` given value by value (eqs. 10-38); τ and Λ are constants, Γ and η may be schedules.",
-    **{f.name: (_explicit_field(f.name, f.metadata["schedulable"]), ...) for f in fields(DSCGains)},
-)
+if TYPE_CHECKING:
+    class ExplicitGains(Section):
+        """``controller.gains`` given value by value: one field per gain of ``DSCGains`` (built below)."""
+
+        def __getattr__(self, name: str) -> Any: ...
+else:  # the fields of ``DSCGains``, in its order
+    ExplicitGains = create_model(
+        "ExplicitGains", __base__=Section,
+        __doc__="``controller.gains`` given value by value (eqs. 10-38); τ and Λ are constants, Γ and η may be "
+                "schedules.",
+        **{f.name: (_explicit_field(f.name, f.metadata["schedulable"]), ...) for f in fields(DSCGains)},
+    )
 
 
 def gain_named_by(key: str | None) -> str | None:
@@ -85,7 +98,7 @@ class SuggestOptions(Section):
     drift_fraction: PositiveNumber | None = None
 
     @model_validator(mode="after")
-    def _ranges(self) -> "SuggestOptions":
+    def _ranges(self) -> SuggestOptions:
         if self.ratio is not None and not self.ratio > 1:
             raise PydanticCustomError("fjdsc", "ratio must be > 1 (each loop faster than the one it serves), got {got}",
                                       {"got": self.ratio})
@@ -114,7 +127,7 @@ def gains_form(value: Any) -> str:
 
 
 Gains = Annotated[
-    Union[Annotated[SuggestedGains, Tag("*suggest")], Annotated[ExplicitGains, Tag("*explicit")]],
+    Annotated[SuggestedGains, Tag("*suggest")] | Annotated[ExplicitGains, Tag("*explicit")],
     Discriminator(gains_form),
 ]
 
@@ -129,7 +142,7 @@ class ThetaHat0(Section):
     theta4: Vector | None = None
 
     @model_validator(mode="after")
-    def _one_form(self) -> "ThetaHat0":
+    def _one_form(self) -> ThetaHat0:
         thetas = {k: getattr(self, k) for k in ("theta1", "theta2", "theta3", "theta4")}
         given = [k for k, v in thetas.items() if v is not None]
         if self.fraction is not None and given:
@@ -152,13 +165,14 @@ class EstimateBounds(Section):
     upper_fraction: NonNegativeNumber | None = None
 
     @model_validator(mode="after")
-    def _one_form(self) -> "EstimateBounds":
-        given = (fractions := (self.lower_fraction, self.upper_fraction)) != (None, None)
+    def _one_form(self) -> EstimateBounds:
+        low, high = self.lower_fraction, self.upper_fraction
+        given = (low, high) != (None, None)
         if (self.lower is None and self.upper is None) != given:
             raise PydanticCustomError("fjdsc", "give lower/upper, or lower_fraction and upper_fraction (of nominal)")
-        if given and (None in fractions or fractions[0] > fractions[1]):
+        if given and (low is None or high is None or low > high):
             raise PydanticCustomError("fjdsc", "expected both lower_fraction <= upper_fraction, got {lo} and {hi}",
-                                      {"lo": quoted(fractions[0]), "hi": quoted(fractions[1])})
+                                      {"lo": quoted(low), "hi": quoted(high)})
         if self.lower is not None and self.upper is not None:  # entry by entry where the sizes agree
             lo, hi = _entries(self.lower), _entries(self.upper)
             lo, hi = (lo * len(hi) if len(lo) == 1 else lo), (hi * len(lo) if len(hi) == 1 else hi)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Discriminator, Tag
 from pydantic_core import PydanticCustomError
@@ -40,7 +40,7 @@ class RBFGainsSection(Section):
 
 
 RBFGains = Annotated[
-    Union[Annotated[SuggestedGains, Tag("*suggest")], Annotated[RBFGainsSection, Tag("*explicit")]],
+    Annotated[SuggestedGains, Tag("*suggest")] | Annotated[RBFGainsSection, Tag("*explicit")],
     Discriminator(gains_form),
 ]
 

@@ -72,10 +72,8 @@ from fjdsc.controllers.rbf_nn.basis import RANGE_FLOOR, GaussianBasis, diagonal_
 from fjdsc.controllers.baselines.stateless import gain_vector
 from fjdsc.controllers.plugin import ControllerType
 from fjdsc.controllers.rbf_nn.build import rbf_nn
-from fjdsc.controllers.rbf_nn.section import RBFNNSection
+from fjdsc.controllers.rbf_nn.section import RBF_GAIN_NAMES, RBFNNSection
 
-#: The DSC gains this law keeps (``controller.gains``), per joint.
-RBF_GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2", "Gamma2", "eta2")
 #: Signals of the link net's input (each n entries) and of the motor net's (one per joint).
 LINK_SIGNALS = ("q", "dq", "v1", "a1")
 MOTOR_SIGNALS = ("deflection", "dalpha2")

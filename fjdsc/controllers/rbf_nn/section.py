@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
-from pydantic import BeforeValidator, Discriminator, Tag
+from pydantic import BeforeValidator, Discriminator, Tag, create_model
 from pydantic_core import PydanticCustomError
 
 from fjdsc.controllers.dsc.section import SuggestedGains, SuggestOptions, gains_form
@@ -26,17 +26,20 @@ def _node_count(most: int):
     return BeforeValidator(check)
 
 
-class RBFGainsSection(Section):
-    """``rbf_nn_backstepping`` gains given value by value: the DSC's Λ1..Λ4, τ1, τ2 and θ̂2's Γ2, η2."""
+#: The DSC gains this law keeps (``controller.gains``), per joint, by their ``DSCGains`` names.
+RBF_GAIN_NAMES = ("Lambda1", "Lambda2", "Lambda3", "Lambda4", "tau1", "tau2", "Gamma2", "eta2")
 
-    Lambda1: PositiveVector
-    Lambda2: PositiveVector
-    Lambda3: PositiveVector
-    Lambda4: PositiveVector
-    tau1: PositiveVector
-    tau2: PositiveVector
-    Gamma2: PositiveVector
-    eta2: PositiveVector
+if TYPE_CHECKING:
+    class RBFGainsSection(Section):
+        """``rbf_nn_backstepping`` gains given value by value: one positive vector per name of ``RBF_GAIN_NAMES``."""
+
+        def __getattr__(self, name: str) -> Any: ...
+else:
+    RBFGainsSection = create_model(
+        "RBFGainsSection", __base__=Section,
+        __doc__="``rbf_nn_backstepping`` gains given value by value: the DSC's Λ1..Λ4, τ1, τ2 and θ̂2's Γ2, η2.",
+        **{name: (PositiveVector, ...) for name in RBF_GAIN_NAMES},
+    )
 
 
 RBFGains = Annotated[

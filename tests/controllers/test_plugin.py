@@ -24,7 +24,7 @@ from fjdsc.controllers import (
     plugin,
 )
 from fjdsc.controllers.plugin import BuildContext, ControllerType
-from fjdsc.errors import ConfigError
+from fjdsc.errors import ConfigError, SimulationError
 from fjdsc.runs.files import resolved_config
 from fjdsc.schema_types.section import Section
 from fjdsc.schema_types.values import PositiveNumber
@@ -111,3 +111,15 @@ def test_a_registered_type_loads_runs_and_is_compared(registered, config_file, t
     rows = {r.controller: r for r in outcome.rows}
     assert rows["motor_pd"].status == "ok" and rows["motor_pd"].graph_ops is None  # no symbolic law declared
     assert rows["computed_torque_rigid"].status == "ok"
+
+
+def test_the_contract_has_defaults_that_say_none(paper_arm):
+    """What a controller does not declare has a default: no clip, no projection, no gains, no symbolic law."""
+    bare = MotorPD(paper_arm, 1.0, 1.0)
+    x = object()
+    assert bare.symbolic_clipped(x) is x and bare.projection is None and Controller.rigid is None
+    assert Controller.gains_used(bare) == {} and bare.graph_ignored == ()
+    with pytest.raises(SimulationError, match="MotorPD has no symbolic law; use simulation.engine: scipy"):
+        bare.symbolic_signals(0.0, None, None, None, None)
+    with pytest.raises(SimulationError, match="MotorPD declares no advance factors"):
+        bare.advance_factors(1e-3)

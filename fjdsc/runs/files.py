@@ -65,12 +65,23 @@ def resolved_config(setup) -> dict:
     q, dq, q_m, dq_m = setup.plant.split(setup.x0)
     raw["initial_state"] = {"q": q, "dq": dq, "q_m": q_m, "dq_m": dq_m}  # as used, defaults filled in
     section = setup.experiment.config.controller
-    ctrl = section.model_dump(mode="json", exclude_none=True)  # every default from the schema
+    ctrl = with_defaults(raw["controller"], section.model_dump(mode="json", exclude_none=True))  # defaults: the schema's
     if "gains" in type(section).model_fields:
         ctrl["gains"] = setup.gains_section  # the values used, also when they were suggested
     raw["controller"] = ctrl
     raw["simulation"] = {k: (float(v) if isinstance(v, (int, float)) else v) for k, v in asdict(setup.experiment.options).items()}
     return raw
+
+
+def with_defaults(given: dict, defaults: dict) -> dict:
+    """``given`` as written, each key of ``defaults`` it lacks added (mapping by mapping, in the defaults' order)."""
+    out = dict(given)
+    for key, value in defaults.items():
+        if key not in out:
+            out[key] = value
+        elif isinstance(out[key], dict) and isinstance(value, dict):
+            out[key] = with_defaults(out[key], value)
+    return out
 
 
 def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: Metrics, plots: bool = True) -> Path:

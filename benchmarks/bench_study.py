@@ -30,9 +30,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from fjdsc.config import parse_experiment  # noqa: E402
-from fjdsc.simulation.compiled.graph import loop_functions  # noqa: E402
-from fjdsc.experiment.build import build, run  # noqa: E402
+from fjdsc.experiment.build import build  # noqa: E402
 from fjdsc.simulation import simulate  # noqa: E402
+from fjdsc.simulation.compiled.graph import loop_functions  # noqa: E402
 from fjdsc.study.plan import plan_runs  # noqa: E402
 from fjdsc.study.runner import run_study  # noqa: E402
 from fjdsc.study.spec import load_study  # noqa: E402

@@ -15,10 +15,11 @@ import warnings
 
 import numpy as np
 
+from fjdsc.analysis.typical_effects import typical_effects
 from fjdsc.config import load_experiment
 from fjdsc.errors import FjdscWarning
 from fjdsc.experiment.build import build, run
-from fjdsc.analysis.typical_effects import typical_effects
+
 
 def measure(config: str, effect: dict, duration: float) -> dict:
     """One run's steady error [% of amplitude, per joint], peak torque [N.m] and wall time [s]."""

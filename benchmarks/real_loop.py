@@ -18,14 +18,14 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+from saved_data import RESULTS, save
 
-from fjdsc.config import load_experiment
-from fjdsc.experiment.build import build, run
 from fjdsc._resources import configs_dir
 from fjdsc.analysis.min_rate import ERROR_FACTOR, RateFinding, RateStudy, hz, safe_rate, slowest_stable_rate
 from fjdsc.analysis.torque import DRIVE_SIZING_FACTOR, TorqueRow, needed_torque, torque_row
 from fjdsc.analysis.typical_effects import typical_effects
-from saved_data import RESULTS, save
+from fjdsc.config import load_experiment
+from fjdsc.experiment.build import build, run
 
 CONFIGS = configs_dir() / "real_loop"
 PAPER = CONFIGS / "paper_gains.yaml"

@@ -5,9 +5,17 @@ if __name__ == "__main__":
 
     import numpy as np
 
-    from fjdsc import AdaptiveDSC, FlexibleJointPlant, RobotSpec, SinusoidReference, ThetaHat, compute_base_parameters, load_robot
-    from fjdsc.loop_effects import DelayLine, Friction, Sensors, saturate
+    from fjdsc import (
+        AdaptiveDSC,
+        FlexibleJointPlant,
+        RobotSpec,
+        SinusoidReference,
+        ThetaHat,
+        compute_base_parameters,
+        load_robot,
+    )
     from fjdsc.controllers.dsc.tuning.suggest import suggest_gains
+    from fjdsc.loop_effects import DelayLine, Friction, Sensors, saturate
 
     urdf = Path(__file__).resolve().parent.parent / "urdf" / "two_link_fj.urdf"
     rigid = load_robot(RobotSpec(urdf=str(urdf), gravity=(0.0, -9.8, 0.0)))  # gravity [m/s^2]

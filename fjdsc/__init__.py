@@ -78,16 +78,27 @@ def __dir__() -> list[str]:
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
     from fjdsc.config import load_experiment
-    from fjdsc.experiment.sizing import build_gains
     from fjdsc.controllers import AdaptiveDSC, DSCGains, ThetaHat
     from fjdsc.controllers.base import Controller, Measurement, ReferenceSample, StateBlock
-    from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, GainError, MeasurementError, ReproduceError, RobotModelError, RunFolderError, SimulationError, ViewerError
+    from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
+    from fjdsc.errors import (
+        ConfigError,
+        FjdscError,
+        FjdscWarning,
+        GainError,
+        MeasurementError,
+        ReproduceError,
+        RobotModelError,
+        RunFolderError,
+        SimulationError,
+        ViewerError,
+    )
     from fjdsc.experiment.build import build, run
+    from fjdsc.experiment.sizing import build_gains
     from fjdsc.model.base_parameters import BaseParameters, compute_base_parameters
     from fjdsc.model.rigid import RigidModel, RobotSpec, load_robot
     from fjdsc.plant import FlexibleJointPlant
     from fjdsc.reference import Reference, SinusoidDisturbance, SinusoidReference
     from fjdsc.runs.metrics import Metrics, compute_metrics
-    from fjdsc.simulation.result import Result
-    from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
     from fjdsc.simulation import SimulationOptions, simulate
+    from fjdsc.simulation.result import Result

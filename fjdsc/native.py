@@ -31,7 +31,6 @@ from pathlib import Path
 
 import numpy as np
 
-
 #: Longest generated C compiled [bytes] (Panda's sampled loop is 0.23 MB); longer is refused.
 MAX_SOURCE_BYTES = 8_000_000
 #: Longest build [s] before the compiler is stopped and the caller falls back (``$FJDSC_CC_TIMEOUT`` overrides).

@@ -35,10 +35,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fjdsc.analysis.bisect import Boundary, check_bracket, geometric_bisect
 from fjdsc.errors import ConfigError, SimulationError, quoted
 from fjdsc.loop_effects import LoopEffects
 from fjdsc.simulation import simulate
-from fjdsc.analysis.bisect import Boundary, check_bracket, geometric_bisect
 
 #: Default criterion: link errors within this factor of the continuous loop's.
 ERROR_FACTOR = 2.0

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-
 #: Largest magnitude of a number on the command line, as in a config file (``fjdsc.schema_types.values.MAX_MAGNITUDE``,
 #: a test holds them equal): beyond it products in the law and the gain procedure overflow.
 MAX_MAGNITUDE = 1e100

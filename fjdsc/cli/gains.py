@@ -131,8 +131,8 @@ def robot_spec(args: argparse.Namespace):
     Without ``--gravity`` the arm's own is used where fjdsc knows it (``fjdsc._resources.arm_gravity``:
     the paper's arm falls along -y), else 0 0 -9.81.
     """
-    from fjdsc.model.rigid import RobotSpec
     from fjdsc._resources import arm_gravity
+    from fjdsc.model.rigid import RobotSpec
 
     spec = RobotSpec.from_argument(args.robot, args.lock, args.gravity)
     if args.gravity:
@@ -189,9 +189,9 @@ def _suggestion(args: argparse.Namespace):
     """The gains ``fjdsc gains`` prints for its arguments, and the arm's joint names."""
     from fjdsc.config import SUGGEST_OPTIONS  # the procedure's options, each also a flag here
     from fjdsc.config.schema import SuggestedGains
+    from fjdsc.controllers.dsc.tuning.suggest import suggest_gains
     from fjdsc.experiment.build import build
     from fjdsc.reference import SinusoidReference
-    from fjdsc.controllers.dsc.tuning.suggest import suggest_gains
 
     base = None
     options: dict = {}

@@ -21,7 +21,7 @@ import traceback
 import warnings
 from pathlib import Path
 
-from fjdsc.cli.arguments import add_config_overrides, finite_float, positive_float
+from fjdsc.cli.arguments import add_config_overrides
 from fjdsc.errors import EXIT_DIVERGED, EXIT_USER_ERROR  # noqa: F401 (re-exported)
 
 EXIT_INTERRUPTED = 130
@@ -52,14 +52,14 @@ def _say(args: argparse.Namespace, message: str) -> None:
 def cmd_run(args: argparse.Namespace) -> int:
     from contextlib import ExitStack
 
+    from fjdsc.cli.progress import run_description, terminal_progress
+    from fjdsc.cli.summary import summary_line
     from fjdsc.config import command_overrides, load_experiment
     from fjdsc.errors import ConfigError
     from fjdsc.experiment.build import build, run
-    from fjdsc.cli.progress import run_description, terminal_progress
-    from fjdsc.runs.files import write_run
-    from fjdsc.cli.summary import summary_line
     from fjdsc.files.folder import check_folder, prepare_output
     from fjdsc.files.paths import run_folder_name
+    from fjdsc.runs.files import write_run
 
     overrides = command_overrides(args.set, args.duration)
     # Check every config before running any, so a typo in the last one costs nothing.
@@ -111,8 +111,8 @@ def _run_folder(out: str | None, name: str, count: int) -> Path:
 
 
 def cmd_params(args: argparse.Namespace) -> int:
-    from fjdsc.model.base_parameters import compute_base_parameters
     from fjdsc.cli.gains import config_argument, load_arm, load_with_flags, robot_spec
+    from fjdsc.model.base_parameters import compute_base_parameters
 
     config = config_argument(args.robot)
     exp = None

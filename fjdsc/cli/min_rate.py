@@ -29,10 +29,10 @@ def register(subparsers) -> None:
 
 
 def _cmd_min_rate(args) -> int:
-    from fjdsc.config import load_experiment
-    from fjdsc.experiment.build import build
     from fjdsc.analysis.bisect import check_bracket
     from fjdsc.analysis.min_rate import RateStudy, check_search, slowest_stable_rate
+    from fjdsc.config import load_experiment
+    from fjdsc.experiment.build import build
 
     check_bracket(args.low, args.high, args.tol)  # before anything is loaded
     overrides = {"simulation": {"duration": args.duration}} if args.duration is not None else None

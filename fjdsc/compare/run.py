@@ -31,17 +31,18 @@ from pathlib import Path
 
 import numpy as np
 
+from fjdsc.compare.cost import law_cost
 from fjdsc.config import Experiment
 from fjdsc.config.loading import parse_experiment
 from fjdsc.controllers.plugin import controller_type, controller_types, default_type
 from fjdsc.errors import ConfigError, FjdscError, RunFolderError
 from fjdsc.experiment.build import Setup, build, run
-from fjdsc.compare.cost import law_cost
-from fjdsc.runs.metrics import Metrics
-from fjdsc.simulation.result import Result
-from fjdsc.runs.files import write_run
 from fjdsc.files.folder import prepare_output, write_file_atomic, write_marker
 from fjdsc.files.paths import shown
+from fjdsc.runs.files import write_run
+from fjdsc.runs.metrics import Metrics
+from fjdsc.simulation.result import Result
+
 
 @dataclass
 class CompareRow:

@@ -14,7 +14,13 @@ and ``fjdsc.experiment.sizing`` sizes the sections against the loaded arm.
 """
 
 from fjdsc.config.loading import (
-    SET_SOURCE, Experiment, command_overrides, load_experiment, merge_overrides, parse_assignment, parse_experiment,
+    SET_SOURCE,
+    Experiment,
+    command_overrides,
+    load_experiment,
+    merge_overrides,
+    parse_assignment,
+    parse_experiment,
     schema_error,
 )
 from fjdsc.config.names import resolve_config_path

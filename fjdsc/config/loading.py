@@ -16,15 +16,15 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
 
-from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, GainError, quoted
-from fjdsc.model.rigid import RobotSpec
 from fjdsc._resources import arm_gravity
-from fjdsc.files.paths import check_run_name
-from fjdsc.simulation import SimulationOptions
 from fjdsc.config.names import check_file_kind, resolve_config_path
 from fjdsc.config.schema import UNION_TAG_MARK, ThetaHat0, experiment_config, gain_named_by
 from fjdsc.controllers.plugin import default_type
+from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, GainError, quoted
+from fjdsc.files.paths import check_run_name
 from fjdsc.files.yaml_file import parse_yaml, read_yaml
+from fjdsc.model.rigid import RobotSpec
+from fjdsc.simulation import SimulationOptions
 
 if TYPE_CHECKING:
     from fjdsc.config.schema import ExperimentConfig

@@ -15,9 +15,9 @@ from pydantic_core import PydanticCustomError
 
 from fjdsc.errors import quoted
 from fjdsc.loop_effects.delay import MAX_DELAY_SAMPLES
-from fjdsc.validation.runtime import MAX_INDEX
 from fjdsc.schema_types.section import Section
 from fjdsc.schema_types.values import PositiveNumber, PositiveVector, Text, number, vector
+from fjdsc.validation.runtime import MAX_INDEX
 
 
 def _integer(value: Any, least: int, most: int) -> int:
@@ -99,7 +99,7 @@ class SensorsSection(Section):
     velocity_filter_hz: PositiveNumber | None = None
 
     @model_validator(mode="after")
-    def _filter(self) -> "SensorsSection":
+    def _filter(self) -> SensorsSection:
         if self.velocity == "filtered" and self.velocity_filter_hz is None:
             raise PydanticCustomError("fjdsc", "velocity: filtered needs velocity_filter_hz [Hz]")
         if self.velocity != "filtered" and self.velocity_filter_hz is not None:

@@ -11,8 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from fjdsc.errors import ConfigError, quoted
 from fjdsc._resources import configs_dir
+from fjdsc.errors import ConfigError, quoted
 
 
 def bundled_config_names() -> list[str]:

@@ -16,7 +16,6 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, StrictBool, create_model, model_validator
 from pydantic_core import PydanticCustomError
 
-import fjdsc.controllers.plugin as plugin
 from fjdsc.config.controller_schema import compare_section, controller_union
 from fjdsc.config.loop_schema import (
     ActuatorSection,
@@ -122,7 +121,7 @@ class _SimulationLimits(Section):
     """The checks of the ``simulation`` section beyond each option's own: the work a run may ask for."""
 
     @model_validator(mode="after")
-    def _bounded_work(self) -> "_SimulationLimits":
+    def _bounded_work(self) -> _SimulationLimits:
         rows = self.duration * self.output_rate
         if rows < 1:
             raise PydanticCustomError(

@@ -54,7 +54,7 @@ class CompiledStep:
             self._parameters[:] = controller.step_parameters(0.0)
 
     @classmethod
-    def build(cls, controller) -> "CompiledStep | None":
+    def build(cls, controller) -> CompiledStep | None:
         """The compiled step of ``controller``, or None: no symbolic law, or no C compiler (with a notice)."""
         if not hasattr(controller, "symbolic_signals"):
             return None

@@ -11,9 +11,9 @@ import dataclasses
 import numpy as np
 
 from fjdsc.errors import ConfigError
+from fjdsc.experiment.sizing import vector_for_joints
 from fjdsc.loop_effects import Friction, LoopEffects, Sensors, torque_limits, true_plant
 from fjdsc.plant import FlexibleJointPlant
-from fjdsc.experiment.sizing import vector_for_joints
 
 #: The sections that act per sample, refused in continuous mode.
 PER_SAMPLE = ("sensors", "delay")

@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from fjdsc.validation.arguments import per_joint
 from fjdsc.errors import ConfigError, MeasurementError, quoted
+from fjdsc.validation.arguments import per_joint
 from fjdsc.validation.runtime import checked, real_array
 
 

@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from fjdsc.validation.arguments import per_joint
 from fjdsc.errors import ConfigError, quoted
+from fjdsc.validation.arguments import per_joint
 from fjdsc.validation.runtime import MAX_JOINTS, Refused, checked, real_array, whole_number
 
 #: Width of the tanh smoothing of Coulomb friction when none is given [rad/s].
@@ -76,7 +76,7 @@ class Friction:
 
     @classmethod
     def per_joint(cls, n: int, motor_viscous: Any = 0.0, motor_coulomb: Any = 0.0,
-                  coulomb_width: Any = DEFAULT_COULOMB_WIDTH, link_viscous: Any = 0.0) -> "Friction":
+                  coulomb_width: Any = DEFAULT_COULOMB_WIDTH, link_viscous: Any = 0.0) -> Friction:
         """Friction from numbers (every joint) or n values each.
 
         Raises:

@@ -20,10 +20,10 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from fjdsc.validation.arguments import per_joint
 from fjdsc.errors import ConfigError, quoted
 from fjdsc.model.rigid import RigidModel
 from fjdsc.plant import FlexibleJointPlant
+from fjdsc.validation.arguments import per_joint
 from fjdsc.validation.runtime import checked, positive_number, real_array
 
 

@@ -26,9 +26,8 @@ from typing import Any
 
 import numpy as np
 
+from fjdsc.errors import ConfigError, MeasurementError, quoted
 from fjdsc.validation.arguments import per_joint
-from fjdsc.errors import ConfigError, MeasurementError
-from fjdsc.errors import quoted
 from fjdsc.validation.runtime import MAX_INDEX, MAX_JOINTS, Refused, checked, positive_number, real_array, whole_number
 
 VELOCITY_MODES = ("measured", "backward_difference", "filtered")

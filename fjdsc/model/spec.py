@@ -9,8 +9,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fjdsc.errors import RobotModelError, quoted
 from fjdsc._resources import bundled_urdf, example_robot_data_share, example_robot_urdf
+from fjdsc.errors import RobotModelError, quoted
 
 #: A robot name: a bundled URDF stem or an example-robot-data arm (no path, no spaces).
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]{0,63}")
@@ -112,7 +112,7 @@ class RobotSpec:
 
     @classmethod
     def from_argument(cls, target: str, locked_joints=None, gravity=None,
-                      balance_inertia: bool = False) -> "RobotSpec":
+                      balance_inertia: bool = False) -> RobotSpec:
         """A spec from a command-line argument: a URDF path (``*.urdf``, a path, an existing file) or a robot name.
 
         Args:

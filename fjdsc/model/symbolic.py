@@ -136,7 +136,7 @@ class SymbolicRigidModel:
         """Y over the base parameters: the columns ``BaseParameters.columns`` of ``regressor``."""
         return self.regressor(q, dq, v, a)[:, [int(c) for c in columns]]
 
-    def base_regressor_map(self, q, dq, v, a, columns) -> "RegressorMap":
+    def base_regressor_map(self, q, dq, v, a, columns) -> RegressorMap:
         """The base regressor as a linear map: ``Y @ β`` and ``Y.T @ r`` without forming Y (smaller graphs)."""
         x_minus = 0.5 * (dq - v)
         zero = ca.DM.zeros(self.n, 1)
@@ -195,7 +195,7 @@ class RegressorMap:
         return self._tau(theta)
 
     @property
-    def T(self) -> "_TransposedMap":
+    def T(self) -> _TransposedMap:
         return _TransposedMap(self)
 
 

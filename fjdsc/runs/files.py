@@ -18,13 +18,13 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from fjdsc.errors import ConfigError, RunFolderError, quoted
 from fjdsc._resources import urdf_dir
+from fjdsc.errors import ConfigError, RunFolderError, quoted
+from fjdsc.files.folder import OutputFolder, prepare_output
+from fjdsc.files.paths import shown
 from fjdsc.runs.metrics import MAX_MAPPING_BYTES, Metrics, read_json_object
 from fjdsc.runs.metrics import read_text as _text
 from fjdsc.simulation.result import Result
-from fjdsc.files.folder import OutputFolder, prepare_output
-from fjdsc.files.paths import shown
 
 JOINT_SERIES = ("q_d", "q", "dq", "q_m", "dq_m", "u", "e", "spring_torque", "tau_ext")
 

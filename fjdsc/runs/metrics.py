@@ -13,7 +13,7 @@ import json
 import math
 import types
 import typing
-from dataclasses import MISSING, dataclass, field, fields, is_dataclass
+from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -98,7 +98,7 @@ class LoopMetrics:
     true_theta: list[float] | None = optional()
 
     @classmethod
-    def from_values(cls, values: dict) -> "LoopMetrics | None":
+    def from_values(cls, values: dict) -> LoopMetrics | None:
         """The figures that ``fjdsc.runs.loop_metrics.loop_metrics`` computed (None when it gave none)."""
         return _decode(values, cls, "loop metrics", "", None) if values else None
 

@@ -46,7 +46,7 @@ class Draw(Section):
         return value
 
     @model_validator(mode="after")
-    def _one_distribution(self) -> "Draw":
+    def _one_distribution(self) -> Draw:
         named = [name for name in DISTRIBUTIONS if getattr(self, name) is not None]
         if len(named) != 1:
             raise PydanticCustomError("fjdsc", "expected exactly one of {names}, got {got}",

@@ -134,7 +134,7 @@ def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
                 raise refuse(f"it sent {length} as a message length, not a Dask handshake (not a Dask scheduler)")
             if b"pickle-protocol" not in read(sock, length):
                 raise refuse("its first message is not a Dask handshake (not a Dask scheduler)")
-    except socket.timeout:
+    except TimeoutError:
         raise refuse(f"no answer within {timeout:g} s") from None
     except OSError as e:
         raise refuse(e.strerror or str(e)) from None

@@ -35,10 +35,10 @@ from pydantic_core import PydanticCustomError
 from fjdsc.config import resolve_config_path, schema_error
 from fjdsc.config.names import check_file_kind
 from fjdsc.config.schema import Section
-from fjdsc.schema_types.values import PositiveNumber, Text
-from fjdsc.files.yaml_file import read_yaml
 from fjdsc.errors import ConfigError, quoted
 from fjdsc.files.paths import check_run_name
+from fjdsc.files.yaml_file import read_yaml
+from fjdsc.schema_types.values import PositiveNumber, Text
 from fjdsc.study.draws import Draw
 
 #: Most runs one study may plan (a million-run table is a cluster's job, not one file's).
@@ -107,7 +107,7 @@ class StudyFile(Section):
         return None if value is None else _dotted(value)
 
     @model_validator(mode="after")
-    def _each_key_once(self) -> "StudyFile":
+    def _each_key_once(self) -> StudyFile:
         seen: dict[str, str] = {}
         for section in ("set", "grid", "draws"):
             for key in getattr(self, section):

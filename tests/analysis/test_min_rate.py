@@ -11,15 +11,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fjdsc.analysis.bisect import check_bracket, geometric_bisect
+from fjdsc.analysis.min_rate import _ScaledTorque
 from fjdsc.cli.main import main
 from fjdsc.config import load_experiment
 from fjdsc.controllers.base import Measurement, ReferenceSample
-from fjdsc.simulation.compiled.graph import loop_functions
 from fjdsc.errors import ConfigError
 from fjdsc.experiment.build import build
-from fjdsc.analysis.bisect import check_bracket, geometric_bisect
-from fjdsc.analysis.min_rate import _ScaledTorque
 from fjdsc.simulation import simulate
+from fjdsc.simulation.compiled.graph import loop_functions
 
 
 @settings(max_examples=60, deadline=None)

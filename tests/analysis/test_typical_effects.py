@@ -7,11 +7,18 @@ import warnings
 import numpy as np
 import pytest
 
-from fjdsc.config import load_experiment
-from fjdsc.experiment.build import build
 from fjdsc._resources import configs_dir
 from fjdsc.analysis.torque import DRIVE_SIZING_FACTOR, needed_torque
-from fjdsc.analysis.typical_effects import ALL, ALL_MEASURED, FRICTION_FRACTION, PAPER_ARM_DRIVE, torque_limit, typical_effects
+from fjdsc.analysis.typical_effects import (
+    ALL,
+    ALL_MEASURED,
+    FRICTION_FRACTION,
+    PAPER_ARM_DRIVE,
+    torque_limit,
+    typical_effects,
+)
+from fjdsc.config import load_experiment
+from fjdsc.experiment.build import build
 
 CONFIGS = configs_dir() / "real_loop"
 

@@ -16,9 +16,9 @@ from pathlib import Path
 import pytest
 import yaml
 
+from fjdsc._resources import configs_dir
 from fjdsc.cli.main import main
 from fjdsc.config import load_experiment, parse_experiment
-from fjdsc._resources import configs_dir
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER_ARM = ["two_link_fj", "--stiffness", "100", "--motor-inertia", "0.0197"]
@@ -189,8 +189,8 @@ def test_two_configs_of_one_file_name_are_refused_before_anything_is_written(tmp
 # -- 9. which limit the peak torque is compared with ---------------------------------
 def test_the_peak_torque_ratio_names_the_limit_and_its_source(tmp_path, capsys):
     """The run's line gives the limit it divides by, and says when that is the URDF's placeholder."""
-    from fjdsc.runs.metrics import Metrics
     from fjdsc.cli.summary import summary_line
+    from fjdsc.runs.metrics import Metrics
 
     out = tmp_path / "run"
     capsys.readouterr()

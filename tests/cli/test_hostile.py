@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from fjdsc.cli.main import main
 from fjdsc._resources import urdf_dir
+from fjdsc.cli.main import main
 
 PAPER_URDF = str(urdf_dir() / "two_link_fj.urdf")
 

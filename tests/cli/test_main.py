@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 import yaml
 
+from fjdsc._resources import configs_dir
 from fjdsc.cli.main import main
 from fjdsc.config import parse_experiment
-from fjdsc._resources import configs_dir
 from fjdsc.runs.files import read_run
 
 METRIC_KEYS = ["max_abs_error", "steady_max_abs_error", "rms_error", "max_abs_torque", "wall_time_s",
@@ -190,8 +190,8 @@ def test_metrics_are_strict_json_for_a_joint_held_still(tmp_path):
 
 def test_gains_of_a_config_use_its_suggest_options(capsys):
     """``fjdsc gains CONFIG.yaml`` sizes the gains with the config's own ``suggest`` options, as ``run`` does."""
-    from fjdsc.experiment.build import build
     from fjdsc.config import load_experiment
+    from fjdsc.experiment.build import build
 
     config = str(configs_dir() / "arms" / "ur5_fj.yaml")  # gains: {suggest: {bandwidth: 20}}
     assert main(["gains", config, "-q"]) == 0

@@ -8,12 +8,12 @@ import sys
 
 import numpy as np
 import pytest
-from tests.accuracy import accuracy
 
 import fjdsc.compare.run as compare_module
 from fjdsc.compare.run import compare
 from fjdsc.config import load_experiment
 from fjdsc.errors import ConfigError
+from tests.accuracy import accuracy
 
 KINDS = ["singular_perturbation", "computed_torque_rigid", "pd_gravity"]
 

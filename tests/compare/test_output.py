@@ -8,8 +8,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import to_hex
 
-from fjdsc.compare.run import HEADERS, CompareOutcome, CompareRow, describe, table_rows
 from fjdsc.compare.figures import PALETTE, error_limit, joint_figure
+from fjdsc.compare.run import HEADERS, CompareOutcome, CompareRow, describe, table_rows
 from fjdsc.simulation.result import Result, SolverStats
 
 

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import yaml
 
+from fjdsc._resources import configs_dir, urdf_dir
 from fjdsc.config import load_experiment, resolve_config_path
 from fjdsc.errors import ConfigError, GainError, RobotModelError
 from fjdsc.experiment.build import build
-from fjdsc._resources import configs_dir, urdf_dir
 
 PAPER_CONFIGS = ["baseline", "initial_50", "initial_80", "varying_gains", "disturbance"]
 

@@ -14,10 +14,10 @@ import yaml
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
+from fjdsc._resources import configs_dir, urdf_dir
 from fjdsc.config import parse_experiment
 from fjdsc.errors import FjdscError, FjdscWarning
 from fjdsc.experiment.build import build
-from fjdsc._resources import configs_dir, urdf_dir
 
 BASELINE = yaml.safe_load((configs_dir() / "paper" / "baseline.yaml").read_text())
 BASELINE["robot"]["urdf"] = str(urdf_dir() / "two_link_fj.urdf")

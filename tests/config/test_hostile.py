@@ -14,10 +14,10 @@ import time
 import pytest
 import yaml
 
+from fjdsc._resources import configs_dir, urdf_dir
 from fjdsc.config import load_experiment, parse_assignment
 from fjdsc.errors import ConfigError
 from fjdsc.experiment.build import build
-from fjdsc._resources import configs_dir, urdf_dir
 
 
 def _baseline() -> dict:

@@ -17,12 +17,11 @@ from pathlib import Path
 import pytest
 import yaml
 
+from fjdsc._resources import configs_dir, urdf_dir
 from fjdsc.cli.main import main
 from fjdsc.config import load_experiment
 from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, RunFolderError
-from fjdsc.experiment.build import build
 from fjdsc.runs.metrics import Metrics
-from fjdsc._resources import configs_dir, urdf_dir
 from tests.config.test_hostile import _refused as refused_config
 
 

@@ -7,13 +7,13 @@ import warnings
 from pathlib import Path
 
 import pytest
-from tests.accuracy import accuracy, agrees
 
 from fjdsc._resources import configs_dir
 from fjdsc.analysis.min_rate import RateStudy
 from fjdsc.analysis.torque import torque_row
 from fjdsc.config import load_experiment
 from fjdsc.experiment.build import build
+from tests.accuracy import accuracy, agrees
 
 ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "real_loop.md"

@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 
 from fjdsc.cli.main import main
-from fjdsc.runs.files import read_run
 from fjdsc.files.folder import MARKER, read_marker
+from fjdsc.runs.files import read_run
 
 ROOT = Path(__file__).resolve().parents[2]
 EARLIER_S = 0.05  # [s] simulated by the earlier run

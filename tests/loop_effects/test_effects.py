@@ -12,12 +12,12 @@ import yaml
 
 from fjdsc.config import merge_overrides, parse_experiment
 from fjdsc.controllers import Measurement, ReferenceSample
-from fjdsc.simulation.compiled.graph import symbolic_ops
 from fjdsc.errors import ConfigError, MeasurementError
 from fjdsc.experiment.build import build, run
 from fjdsc.loop_effects import DelayLine, Friction, LoopEffects, Sensors, saturate, torque_limits
 from fjdsc.model.symbolic import SymbolicRigidModel
 from fjdsc.plant import FlexibleJointPlant
+from fjdsc.simulation.compiled.graph import symbolic_ops
 
 PAPER = "configs/sampled/paper_arm_1khz.yaml"
 NOISE = {"q": 1e-4, "dq": 1e-3, "q_m": 1e-4, "dq_m": 1e-3}

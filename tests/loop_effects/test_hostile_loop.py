@@ -9,7 +9,16 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fjdsc.errors import ConfigError, MeasurementError
-from fjdsc.loop_effects import DelayLine, Friction, Sensors, saturate, saturated_fraction, torque_limits, true_plant, with_payload
+from fjdsc.loop_effects import (
+    DelayLine,
+    Friction,
+    Sensors,
+    saturate,
+    saturated_fraction,
+    torque_limits,
+    true_plant,
+    with_payload,
+)
 from fjdsc.loop_effects.delay import MAX_DELAY_SAMPLES
 from fjdsc.plant import FlexibleJointPlant
 

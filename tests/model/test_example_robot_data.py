@@ -17,7 +17,7 @@ import os
 import subprocess
 import sys
 import warnings
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -48,7 +48,7 @@ def test_the_list_is_the_whole_package():
     assert FILES == sorted(str(p.relative_to(ROBOTS)) for p in ROBOTS.rglob("*.urdf") if p.parent.parent.parent == ROBOTS)
 
 
-@lru_cache(maxsize=None)
+@cache
 def fixed_base_reading(relative: str) -> tuple[str, ...]:
     """The joints a user would lock: mimic joints, and all but the last MAX_FREE joints of the longest chain."""
     root = etree.parse(str(ROBOTS / relative), etree.XMLParser(resolve_entities=False, no_network=True)).getroot()
@@ -97,7 +97,7 @@ def expected_failure(relative: str) -> str | None:
     return None
 
 
-@lru_cache(maxsize=None)
+@cache
 def load(relative: str):
     """The arm (loaded once per file for the tests below) and the inertia warnings its load gave.
 

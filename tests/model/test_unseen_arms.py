@@ -16,10 +16,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from fjdsc._resources import example_robot_data_share
 from fjdsc.errors import FjdscWarning, RobotModelError
 from fjdsc.model.base_parameters import RANK_RTOL, compute_base_parameters
 from fjdsc.model.rigid import RobotSpec, load_robot
-from fjdsc._resources import example_robot_data_share
 
 ROBOTS = example_robot_data_share() / "example-robot-data" / "robots"
 

@@ -162,9 +162,9 @@ def test_balance_inertia_is_a_robot_key():
     """``robot.balance_inertia: true`` reaches the robot spec; a value that is not true/false is named by its key."""
     import yaml
 
+    from fjdsc._resources import configs_dir
     from fjdsc.config import parse_experiment
     from fjdsc.errors import ConfigError
-    from fjdsc._resources import configs_dir
 
     data = yaml.safe_load((configs_dir() / "paper" / "baseline.yaml").read_text())
     data["robot"]["urdf"] = str(configs_dir().parent / "urdf" / "two_link_fj.urdf")

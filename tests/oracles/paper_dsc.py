@@ -20,14 +20,14 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from fjdsc.errors import MeasurementError
-from fjdsc.model.base_parameters import BaseParameters
-from fjdsc.model.rigid import RigidModel
-from fjdsc.reference import Reference
 from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
 from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
 from fjdsc.controllers.dsc.law import state_blocks
 from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
+from fjdsc.errors import MeasurementError
+from fjdsc.model.base_parameters import BaseParameters
+from fjdsc.model.rigid import RigidModel
+from fjdsc.reference import Reference
 
 
 class PlainDSC(Controller):

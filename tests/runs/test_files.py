@@ -17,11 +17,11 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fjdsc._resources import configs_dir
 from fjdsc.cli.main import main
 from fjdsc.errors import ConfigError, RunFolderError
-from fjdsc._resources import configs_dir
-from fjdsc.runs.files import read_run
 from fjdsc.files.folder import MARKER, MAX_NAME_LENGTH, check_run_name, prepare_output, read_marker
+from fjdsc.runs.files import read_run
 
 RUN_FILES = {"metrics.json", "timeseries.csv", "config.yaml"}
 QUICK = ["--duration", "0.05", "--no-plots", "-q"]  # -q: stderr holds only what goes wrong

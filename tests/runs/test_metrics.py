@@ -14,9 +14,9 @@ import pytest
 
 from fjdsc.cli.main import main
 from fjdsc.errors import RunFolderError
-from fjdsc.runs.metrics import Metrics, SolverMetrics
 from fjdsc.report.provenance import MACHINE_DEPENDENT_METRICS, deterministic_metrics, metrics_digest
 from fjdsc.runs.files import read_run
+from fjdsc.runs.metrics import Metrics, SolverMetrics
 
 
 @pytest.fixture(scope="module")

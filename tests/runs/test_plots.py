@@ -12,13 +12,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 
-from fjdsc.runs import plots  # noqa: E402
 from fjdsc.paper import figures  # noqa: E402
 from fjdsc.paper.reproduce import paper_configs, run_experiments  # noqa: E402
+from fjdsc.runs import plots  # noqa: E402
 from fjdsc.simulation.result import Result, SolverStats  # noqa: E402
 
 #: Share of its y axis the steady error must span at least.

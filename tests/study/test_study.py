@@ -10,7 +10,6 @@ from pathlib import Path
 
 import pytest
 import yaml
-from tests.accuracy import accuracy
 
 from fjdsc.cli.main import main
 from fjdsc.config import load_experiment
@@ -20,6 +19,7 @@ from fjdsc.study.plan import plan_runs
 from fjdsc.study.runner import run_study
 from fjdsc.study.spec import load_study
 from fjdsc.study.table import COST_COLUMNS, RowLog, metric_values, read_table
+from tests.accuracy import accuracy
 
 #: A small study: 2 stiffnesses (one of them invalid) x 2 draws of the initial estimates, 0.3 s each.
 SMALL = {

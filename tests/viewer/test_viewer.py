@@ -20,14 +20,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yaml
-from tests.conftest import BROWSER_HANG_GUARD_S
 
+from fjdsc._resources import configs_dir, example_robot_data_share, urdf_dir
 from fjdsc.cli.main import main
 from fjdsc.errors import FjdscError, ViewerError
-from fjdsc._resources import configs_dir, example_robot_data_share, urdf_dir
 from fjdsc.runs.files import read_run
 from fjdsc.viewer.html import export_html, frame_times
 from fjdsc.viewer.scene import load_scene, read_motion
+from tests.conftest import BROWSER_HANG_GUARD_S
 
 ARM_NODE = ["meshcat", "fjdsc", "arm"]
 

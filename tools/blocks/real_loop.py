@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from blocks.real_loop_effects import effects_section
 from fjdsc.analysis.torque import DRIVE_SIZING_FACTOR
 from fjdsc.analysis.typical_effects import PLACEHOLDER_LIMIT
-from blocks.real_loop_effects import effects_section
 
 #: The page's figures, drawn by ``python benchmarks/real_loop.py``, relative to the page.
 FIGURES = {"rates": "figures/real_loop_rates.png", "torque": "figures/real_loop_torque.png"}
@@ -187,7 +187,7 @@ def _answers(data: dict) -> str:
     first = (f"a start ramp of {ok[0]['ramp']:g} s (the shortest tried)" if ok else
              f"none of the start ramps tried (up to {data['what_it_takes'][-1]['ramp']:g} s)")
     urdf = [r for r in data["what_it_takes"] if r["within"]]
-    out.append(f"- The paper's gains at 50 kHz: within the URDF's 10000 N.m placeholder with "
+    out.append("- The paper's gains at 50 kHz: within the URDF's 10000 N.m placeholder with "
                + (f"a start ramp of {urdf[0]['ramp']:g} s (the shortest tried)" if urdf else "no start ramp tried")
                + f"; within the stated drive with {first}.")
     return "\n".join(out) + "\n"

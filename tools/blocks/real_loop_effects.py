@@ -6,7 +6,16 @@ of a ``configs/real_loop/*_{1,4}khz.yaml`` config with the sections of ``typical
 
 from __future__ import annotations
 
-from fjdsc.analysis.typical_effects import ALL, ALL_MEASURED, ALL_TEXT, FRICTION_FRACTION, GEAR_RATIO, ONE_COUNT_17, PAPER_ARM_DRIVE, PAYLOADS
+from fjdsc.analysis.typical_effects import (
+    ALL,
+    ALL_MEASURED,
+    ALL_TEXT,
+    FRICTION_FRACTION,
+    GEAR_RATIO,
+    ONE_COUNT_17,
+    PAPER_ARM_DRIVE,
+    PAYLOADS,
+)
 
 
 def steady_text(r: dict) -> str:

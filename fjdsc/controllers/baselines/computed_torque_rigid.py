@@ -41,7 +41,7 @@ class ComputedTorqueRigid(StatelessController):
         super().__init__(rigid, reference)
 
     @classmethod
-    def for_arm(cls, rigid, plant, reference, **gains) -> "ComputedTorqueRigid":
+    def for_arm(cls, rigid, plant, reference, **gains) -> ComputedTorqueRigid:
         """The rule's gains (module docstring), overridden by the keys of ``gains``."""
         return cls(rigid, *link_gains(rigid.n, **gains), reference)
 

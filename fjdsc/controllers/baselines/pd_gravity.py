@@ -42,11 +42,11 @@ from functools import partial
 
 import numpy as np
 
-from fjdsc.validation.arguments import per_joint
 from fjdsc.controllers.baselines.build import for_arm
 from fjdsc.controllers.baselines.sections import PDGravitySection
 from fjdsc.controllers.baselines.stateless import DEFAULT_BANDWIDTH, DEFAULT_DAMPING, StatelessController, gain_vector
 from fjdsc.controllers.plugin import ControllerType
+from fjdsc.validation.arguments import per_joint
 
 #: The motor loop's bandwidth is at most this multiple of the spring-link mode √(K/M).
 SPRING_SEPARATION = 1.0
@@ -79,7 +79,7 @@ class PDGravity(StatelessController):
         return np.minimum(w, SPRING_SEPARATION * np.sqrt(np.asarray(stiffness) / np.asarray(inertia)))
 
     @classmethod
-    def for_arm(cls, rigid, plant, reference, bandwidth=None, damping=None, Kp=None, Kd=None) -> "PDGravity":
+    def for_arm(cls, rigid, plant, reference, bandwidth=None, damping=None, Kp=None, Kd=None) -> PDGravity:
         """The rule's gains (module docstring) on the arm's D(q_d(0)), K and J, overridden by the given ones."""
         z = DEFAULT_DAMPING if damping is None else damping
         M = np.diag(rigid.inertia(np.asarray(reference.sample(0.0)[0], dtype=float))) + plant.motor_inertia

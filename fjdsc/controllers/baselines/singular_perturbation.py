@@ -23,11 +23,11 @@ from functools import partial
 
 import numpy as np
 
-from fjdsc.validation.arguments import per_joint
 from fjdsc.controllers.baselines.build import for_arm
 from fjdsc.controllers.baselines.sections import SingularPerturbationSection
 from fjdsc.controllers.baselines.stateless import StatelessController, gain_vector, link_gains
 from fjdsc.controllers.plugin import ControllerType
+from fjdsc.validation.arguments import per_joint
 
 #: Damping ratio ζ_f of the fast (spring) loop when none is given.
 DEFAULT_FAST_DAMPING = 0.7
@@ -58,7 +58,7 @@ class SingularPerturbation(StatelessController):
 
     @classmethod
     def for_arm(cls, rigid, plant, reference, bandwidth=None, damping=None, fast_damping=None,
-                Kp=None, Kd=None, Kv=None) -> "SingularPerturbation":
+                Kp=None, Kd=None, Kv=None) -> SingularPerturbation:
         """The rule's gains (module docstring) on the arm's K and J, overridden by the given ones."""
         zf = DEFAULT_FAST_DAMPING if fast_damping is None else fast_damping
         Kv = 2 * zf * np.sqrt(plant.stiffness * plant.motor_inertia) if Kv is None else Kv

@@ -16,12 +16,12 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from fjdsc.validation.arguments import per_joint
+from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample
+from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
 from fjdsc.errors import ConfigError, GainError
 from fjdsc.model.rigid import RigidModel
 from fjdsc.reference import Reference
-from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample
-from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
+from fjdsc.validation.arguments import per_joint
 
 #: Link bandwidth ω [rad/s] and damping ζ of the baselines' error dynamics when the config gives none: the 20 rad/s
 #: every example gives the DSC's ``gains: suggest`` (README, configs/ur5_fj.yaml), so that the laws are compared at

@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from fjdsc.errors import GainError, quoted
 from fjdsc.controllers.dsc.schedule import Schedule, Sinusoidal
+from fjdsc.errors import GainError, quoted
 
 
 def _gain(size: str, unit: str, schedulable: bool = True) -> dict[str, Any]:
@@ -131,6 +131,6 @@ class ThetaHat:
         return np.concatenate([self.theta1, self.theta2, self.theta3, self.theta4])
 
     @classmethod
-    def fraction_of(cls, nominal: "ThetaHat", fraction: float) -> "ThetaHat":
+    def fraction_of(cls, nominal: ThetaHat, fraction: float) -> ThetaHat:
         """Every estimate at ``fraction`` of its nominal value (the paper's 0 / 50 / 80 %)."""
         return cls(*(fraction * np.asarray(v, dtype=float) for v in (nominal.theta1, nominal.theta2, nominal.theta3, nominal.theta4)))

@@ -17,11 +17,11 @@ from functools import partial
 
 import numpy as np
 
-from fjdsc.controllers.dsc.schedule import Constant
 from fjdsc.controllers.base import StateBlock
+from fjdsc.controllers.dsc.build import dsc_known
 from fjdsc.controllers.dsc.controller import AdaptiveDSC
 from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
-from fjdsc.controllers.dsc.build import dsc_known
+from fjdsc.controllers.dsc.schedule import Constant
 from fjdsc.controllers.dsc.section import DSCKnownSection
 from fjdsc.controllers.plugin import ControllerType
 

@@ -38,7 +38,6 @@ from fjdsc.controllers.dsc.gains import GAIN_NAMES
 from fjdsc.controllers.dsc.schedule import Schedule, Sinusoidal
 from fjdsc.controllers.ops import NUMPY, Array, ArrayOps
 
-
 #: Every gain of eqs. (10)-(38) at one time: diagonals of Λ1..Λ4, τ1, τ2, Γ1..Γ4 and the scalars η1..η4, named and
 #: ordered as ``DSCGains`` declares them.
 GainValues = NamedTuple("GainValues", [(name, Array) for name in GAIN_NAMES])  # type: ignore[misc]

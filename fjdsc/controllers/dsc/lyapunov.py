@@ -25,14 +25,14 @@ from fjdsc.controllers.base import Measurement, ReferenceSample, block_slices
 from fjdsc.controllers.dsc.law import estimates_slice, state_blocks
 
 if TYPE_CHECKING:
-    from fjdsc.plant import FlexibleJointPlant
     from fjdsc.controllers.dsc.controller import AdaptiveDSC
+    from fjdsc.plant import FlexibleJointPlant
 
 #: the names of the series ``lyapunov_terms`` returns, in order
 LYAPUNOV_NAMES = ("V1", "V2", "V3")
 
 
-def lyapunov_function(ctrl: "AdaptiveDSC", plant: "FlexibleJointPlant", theta_true: np.ndarray):
+def lyapunov_function(ctrl: AdaptiveDSC, plant: FlexibleJointPlant, theta_true: np.ndarray):
     """V1, V2, V3 as one CasADi function of (t, y, x_c, q_d, q̇_d, q̈_d) -> 3-vector.
 
     The law's signals are ``AdaptiveDSC.symbolic_signals`` on SX; D(q) is the true plant's.
@@ -67,7 +67,7 @@ def lyapunov_function(ctrl: "AdaptiveDSC", plant: "FlexibleJointPlant", theta_tr
     return ca.Function("lyapunov", [t, y, xc, *ref], [ca.vertcat(V1, V2, V3)])
 
 
-def lyapunov_terms(ctrl: "AdaptiveDSC", plant: "FlexibleJointPlant", theta_true: np.ndarray,
+def lyapunov_terms(ctrl: AdaptiveDSC, plant: FlexibleJointPlant, theta_true: np.ndarray,
                    t: np.ndarray, y: np.ndarray, x: np.ndarray, ref: np.ndarray) -> np.ndarray:
     """V1, V2, V3 at every sample, shape (N, 3), the function mapped over the samples in one call.
 

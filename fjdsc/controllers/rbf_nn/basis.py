@@ -17,7 +17,6 @@ import numpy as np
 
 from fjdsc.controllers.ops import NUMPY, Array, ArrayOps
 
-
 #: The smallest range of an input signal (its unit) when the ideal motion leaves it still.
 RANGE_FLOOR = 1e-3
 

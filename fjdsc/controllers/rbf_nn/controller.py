@@ -62,17 +62,17 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from fjdsc.validation.arguments import per_joint
-from fjdsc.errors import ConfigError, GainError
 from fjdsc.controllers.base import Controller, LawOutput, Measurement, ReferenceSample, StateBlock
-from fjdsc.controllers.dsc.backbone import surfaces, theta2_rate, tracking_errors
-from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
-from fjdsc.controllers.filtered import FilteredState
-from fjdsc.controllers.rbf_nn.basis import RANGE_FLOOR, GaussianBasis, diagonal_centres, grid_centres, ideal_motion
 from fjdsc.controllers.baselines.stateless import gain_vector
+from fjdsc.controllers.dsc.backbone import surfaces, theta2_rate, tracking_errors
+from fjdsc.controllers.filtered import FilteredState
+from fjdsc.controllers.ops import NUMPY, ArrayOps, casadi_ops
 from fjdsc.controllers.plugin import ControllerType
+from fjdsc.controllers.rbf_nn.basis import RANGE_FLOOR, GaussianBasis, diagonal_centres, grid_centres, ideal_motion
 from fjdsc.controllers.rbf_nn.build import rbf_nn
 from fjdsc.controllers.rbf_nn.section import RBF_GAIN_NAMES, RBFNNSection
+from fjdsc.errors import ConfigError, GainError
+from fjdsc.validation.arguments import per_joint
 
 #: Signals of the link net's input (each n entries) and of the motor net's (one per joint).
 LINK_SIGNALS = ("q", "dq", "v1", "a1")
@@ -226,7 +226,7 @@ class RBFNNBackstepping(FilteredState, Controller):
 
     @classmethod
     def for_arm(cls, rigid, plant, reference, gains: dict, network: dict | None = None,
-                fraction: float = 0.0) -> "RBFNNBackstepping":
+                fraction: float = 0.0) -> RBFNNBackstepping:
         """The controller on an arm: the DSC gains given, the network's defaults by the module's rules.
 
         Args:

@@ -9,14 +9,14 @@ import pytest
 import yaml
 from scipy.integrate import solve_ivp
 
+from fjdsc._resources import configs_dir
 from fjdsc.config import load_experiment, parse_experiment
+from fjdsc.controllers.dsc.tuning.suggest import joint_closed_loop, sinusoid_error_ratio, suggest_gains
 from fjdsc.errors import RobotModelError
 from fjdsc.experiment.build import build, run
 from fjdsc.model.rigid import RobotSpec, load_robot
 from fjdsc.plant import FlexibleJointPlant
 from fjdsc.reference import SinusoidReference
-from fjdsc._resources import configs_dir
-from fjdsc.controllers.dsc.tuning.suggest import joint_closed_loop, sinusoid_error_ratio, suggest_gains
 
 ARM_CONFIGS = {"ur5": "ur5_fj", "panda": "panda_fj"}
 

@@ -8,8 +8,8 @@ import pytest
 from fjdsc.controllers.base import Measurement, ReferenceSample
 from fjdsc.controllers.dsc.controller import AdaptiveDSC
 from fjdsc.controllers.dsc.gains import DSCGains, ThetaHat
-from fjdsc.errors import FjdscError
 from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
+from fjdsc.errors import FjdscError
 from tests.oracles.paper_dsc import PlainDSC, random_gains
 
 

@@ -39,14 +39,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fjdsc.controllers import DSCGains
+from fjdsc.controllers.dsc.schedule import Constant
+from fjdsc.controllers.dsc.tuning.defaults import SUGGEST_DEFAULTS
 from fjdsc.controllers.dsc.tuning.joint_model import joint_closed_loop, sinusoid_error_ratio
-from fjdsc.validation.arguments import per_joint, positive_number
 from fjdsc.errors import ConfigError
 from fjdsc.model.base_parameters import BaseParameters, compute_base_parameters
 from fjdsc.model.rigid import RigidModel
 from fjdsc.reference import Reference, SinusoidReference
-from fjdsc.controllers.dsc.schedule import Constant
-from fjdsc.controllers.dsc.tuning.defaults import SUGGEST_DEFAULTS
+from fjdsc.validation.arguments import per_joint, positive_number
 
 #: Smallest number of control samples per filter time constant τ in sampled use.
 SAMPLES_PER_TAU = 2.0
@@ -168,7 +168,7 @@ def _reported(procedure):
     """``suggest_gains`` whose numerical failures (K, J or a bandwidth far out of range) are one ConfigError."""
 
     @functools.wraps(procedure)
-    def checked(*args, **kwargs) -> "GainSuggestion":
+    def checked(*args, **kwargs) -> GainSuggestion:
         try:
             with np.errstate(all="ignore"):
                 suggestion = procedure(*args, **kwargs)

@@ -99,3 +99,13 @@ def test_burners_do_not_outlive_a_killed_script(tmp_path):
             os.killpg(proc.pid, signal.SIGKILL)  # the script's own `sleep`, left behind by SIGKILL
         except ProcessLookupError:
             pass
+
+
+def test_ci_runs_the_linter_and_the_type_checker_configured_in_pyproject():
+    """.ci/run ends with ``ruff check .`` and ``mypy``, both configured in pyproject.toml."""
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+
+    lines = [line.strip() for line in SCRIPT.splitlines()]
+    assert lines.index("ruff check .") > lines.index(TEST_COMMAND) and lines.index("mypy") > lines.index(TEST_COMMAND)
+    tools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]
+    assert tools["ruff"]["lint"]["select"] and tools["mypy"]["packages"] == ["fjdsc"]

@@ -190,6 +190,10 @@ class Controller(ABC):
         return None
 
     # -- what the engines, ``experiment`` and ``compare`` call; the defaults say "none" ----------------
+    #: attributes whose numbers are inputs of a compiled loop (``fjdsc.simulation.compiled.parameters``); none by
+    #: default, so that every number of a controller defined elsewhere is a constant of its loop and part of the
+    #: loop's key (never a stale constant of another run's loop)
+    __parameters__: tuple[str, ...] = ()
     #: the rigid model the law was sized from (its symbolic twin evaluates ``symbolic_signals``), or None when the
     #: law uses no model (the compiled engines then use the plant's)
     rigid: RigidModel | None = None
@@ -198,6 +202,12 @@ class Controller(ABC):
     #: attributes the symbolic law never reads: runs differing only there share a compiled loop
     #: (``fjdsc.simulation.compiled.parameters``)
     graph_ignored: tuple[str, ...] = ()
+
+    @property
+    def has_symbolic_law(self) -> bool:
+        """Whether the controller writes its law on CasADi SX (overrides ``symbolic_signals``): then the compiled
+        engines run it and ``step`` runs it as C; otherwise it runs on the scipy engine and ``step`` in numpy."""
+        return type(self).symbolic_signals is not Controller.symbolic_signals
 
     def symbolic_signals(self, t: Symbolic, x: Symbolic, y: Measurement, ref: ReferenceSample,
                          symbolic_model: SymbolicRigidModel) -> Signals:

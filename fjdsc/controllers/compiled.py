@@ -56,14 +56,14 @@ class CompiledStep:
     @classmethod
     def build(cls, controller) -> CompiledStep | None:
         """The compiled step of ``controller``, or None: no symbolic law, or no C compiler (with a notice)."""
-        if not hasattr(controller, "symbolic_signals"):
+        if not controller.has_symbolic_law:
             return None
         import casadi as ca
 
         from fjdsc.model.symbolic import SymbolicRigidModel
 
         n = controller.n
-        rigid = getattr(controller, "rigid", None)
+        rigid = controller.rigid
         model = None if rigid is None else SymbolicRigidModel(rigid.model)
         k = len(np.atleast_1d(controller.step_parameters(0.0)))
         xc, stack, p, t = ca.SX.sym("x_c", controller.state_size), ca.SX.sym("s", 7 * n), ca.SX.sym("p", k), ca.SX.sym("t")

@@ -150,7 +150,7 @@ def loop_functions(plant, controller, reference, disturbance, effects=None,
 
 def _build(plant, controller, reference, disturbance, effects, walked, bake: bool) -> tuple[LoopFunctions, Recorder]:
     """Trace the loop with its numbers as symbols (``parameters.Recorder``) and build its functions."""
-    if not hasattr(controller, "symbolic_signals"):
+    if not controller.has_symbolic_law:
         raise SimulationError(f"{type(controller).__name__} has no symbolic law; use simulation.engine: scipy")
     n, k = plant.n, plant.state_size
     recorder = Recorder(walked, bake=bake, fixed=undeclared_leaves((plant, controller, reference, disturbance, effects)))
@@ -161,7 +161,7 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
     y = ca.SX.sym("y", k + controller.state_size)
     x, xc = y[:k], y[k:]
     meas = Measurement(x[:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 4 * n])
-    nominal = getattr(controller, "rigid", None)  # the model the law was sized from (not the plant's, under mismatch)
+    nominal = controller.rigid  # the model the law was sized from (not the plant's, under mismatch)
     law_sym = sym if nominal is None or nominal.model is plant.rigid.model else SymbolicRigidModel(nominal.model)
     token = CONSTANT_HOOK.set(const)
     try:
@@ -193,7 +193,7 @@ def _clip_function(controller, xc: ca.SX):
 
     Traced with the loop's ``ops.const``, so the projection's bounds are inputs like the law's.
     """
-    if not hasattr(controller, "symbolic_clipped") or getattr(controller, "projection", True) is None:
+    if controller.projection is None:
         return None
     return controller.symbolic_clipped(xc)
 

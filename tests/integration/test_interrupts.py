@@ -115,8 +115,8 @@ def test_interrupt_inside_the_swap_completes_the_new_run(sig, earlier):
     """An interrupt between the two renames is held back until the new run is in place."""
     out, before = earlier
     proc = start(out, NEW_S, in_swap=5)
-    wait_for(lambda: siblings(out, "old"), proc)
-    assert not out.exists()  # the old run is aside, the new not yet in: the window
+    # the window: the old run renamed aside (its folder is made by mkdtemp just before), the new not yet in
+    wait_for(lambda: siblings(out, "old") and not out.exists(), proc)
     finish(proc, sig)
     run = read_run(out)
     assert run.metrics.sim_time_s == pytest.approx(NEW_S)

@@ -356,7 +356,15 @@ def test_ctrl_c_of_a_dask_study_is_one_line_and_leaves_nothing(tmp_path):
         _, err = proc.communicate(timeout=GUARD_S)
     assert proc.returncode == 130 and one_line(err) == "fjdsc: interrupted"
     assert list(scratch.iterdir()) == [] and not lock_path(out).exists() and has_rows(out)
-    assert children and not [c for c in children if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
+    # the worker processes end with the cluster (their nanny stops them as the command exits: wait for it)
+    assert children
+    def alive(process) -> bool:
+        try:
+            return process.is_running() and process.status() != psutil.STATUS_ZOMBIE
+        except psutil.NoSuchProcess:
+            return False
+
+    wait_for(lambda: not [c for c in children if alive(c)], "the cluster's processes to end")
 
 
 def test_keep_runs_writes_each_run_folder_and_a_resume_accepts_what_a_killed_run_left(finished, tmp_path):

@@ -76,29 +76,41 @@ def __dir__() -> list[str]:
     return sorted(list(globals()) + __all__)
 
 
-if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
-    from fjdsc.config import load_experiment
-    from fjdsc.controllers import AdaptiveDSC, DSCGains, ThetaHat
-    from fjdsc.controllers.base import Controller, Measurement, ReferenceSample, StateBlock
-    from fjdsc.controllers.dsc.schedule import Constant, Sinusoidal
-    from fjdsc.errors import (
-        ConfigError,
-        FjdscError,
-        FjdscWarning,
-        GainError,
-        MeasurementError,
-        ReproduceError,
-        RobotModelError,
-        RunFolderError,
-        SimulationError,
-        ViewerError,
-    )
-    from fjdsc.experiment.build import build, run
-    from fjdsc.experiment.sizing import build_gains
-    from fjdsc.model.base_parameters import BaseParameters, compute_base_parameters
-    from fjdsc.model.rigid import RigidModel, RobotSpec, load_robot
-    from fjdsc.plant import FlexibleJointPlant
-    from fjdsc.reference import Reference, SinusoidDisturbance, SinusoidReference
-    from fjdsc.runs.metrics import Metrics, compute_metrics
-    from fjdsc.simulation import SimulationOptions, simulate
-    from fjdsc.simulation.result import Result
+if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly (`as` marks a re-export)
+    from fjdsc.config import load_experiment as load_experiment
+    from fjdsc.controllers import AdaptiveDSC as AdaptiveDSC
+    from fjdsc.controllers import DSCGains as DSCGains
+    from fjdsc.controllers import ThetaHat as ThetaHat
+    from fjdsc.controllers.base import Controller as Controller
+    from fjdsc.controllers.base import Measurement as Measurement
+    from fjdsc.controllers.base import ReferenceSample as ReferenceSample
+    from fjdsc.controllers.base import StateBlock as StateBlock
+    from fjdsc.controllers.dsc.schedule import Constant as Constant
+    from fjdsc.controllers.dsc.schedule import Sinusoidal as Sinusoidal
+    from fjdsc.errors import ConfigError as ConfigError
+    from fjdsc.errors import FjdscError as FjdscError
+    from fjdsc.errors import FjdscWarning as FjdscWarning
+    from fjdsc.errors import GainError as GainError
+    from fjdsc.errors import MeasurementError as MeasurementError
+    from fjdsc.errors import ReproduceError as ReproduceError
+    from fjdsc.errors import RobotModelError as RobotModelError
+    from fjdsc.errors import RunFolderError as RunFolderError
+    from fjdsc.errors import SimulationError as SimulationError
+    from fjdsc.errors import ViewerError as ViewerError
+    from fjdsc.experiment.build import build as build
+    from fjdsc.experiment.build import run as run
+    from fjdsc.experiment.sizing import build_gains as build_gains
+    from fjdsc.model.base_parameters import BaseParameters as BaseParameters
+    from fjdsc.model.base_parameters import compute_base_parameters as compute_base_parameters
+    from fjdsc.model.rigid import RigidModel as RigidModel
+    from fjdsc.model.rigid import RobotSpec as RobotSpec
+    from fjdsc.model.rigid import load_robot as load_robot
+    from fjdsc.plant import FlexibleJointPlant as FlexibleJointPlant
+    from fjdsc.reference import Reference as Reference
+    from fjdsc.reference import SinusoidDisturbance as SinusoidDisturbance
+    from fjdsc.reference import SinusoidReference as SinusoidReference
+    from fjdsc.runs.metrics import Metrics as Metrics
+    from fjdsc.runs.metrics import compute_metrics as compute_metrics
+    from fjdsc.simulation import SimulationOptions as SimulationOptions
+    from fjdsc.simulation import simulate as simulate
+    from fjdsc.simulation.result import Result as Result

@@ -83,7 +83,8 @@ class SinusoidReference(Reference):
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.start_ramp) and self.start_ramp >= 0.0):
-            raise ConfigError("expected a finite duration >= 0 [s]", key="reference.start_ramp", got=quoted(self.start_ramp))
+            raise ConfigError("expected a finite duration >= 0 [s]", key="reference.start_ramp",
+                              got=quoted(self.start_ramp))
         if self.start_ramp > 0.0 and self.start is None:
             object.__setattr__(self, "start", self.sinusoid(0.0)[0])
 
@@ -111,7 +112,7 @@ class SinusoidReference(Reference):
         x = t / T  # symbols: both, chosen elementwise (w(t/T) with t/T clipped to [0, 1])
         tau = ops.where(x > 1.0, 0.0 * x + 1.0, ops.where(x < 0.0, 0.0 * x, x))
         blend = ramped(ops.const(self.start), T, tau, *base)
-        return tuple(ops.where(t >= T, b, r) for b, r in zip(base, blend))  # type: ignore[return-value]
+        return tuple(ops.where(t >= T, b, r) for b, r in zip(base, blend))
 
     def amplitude_per_joint(self) -> np.ndarray:
         return np.abs(self.amplitude)

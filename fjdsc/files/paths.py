@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import stat
 from pathlib import Path
+from typing import cast
 
 from fjdsc.errors import ConfigError, RunFolderError, quoted
 
@@ -55,7 +56,7 @@ def check_run_name(name: object, *, source: str | None = None) -> str:
     if problem is not None:
         raise ConfigError(f"{problem}; expected {expected}" if isinstance(name, str) else problem,
                           source=source, key="name", expected=expected, got=quoted(name))
-    return name
+    return cast(str, name)  # a name that is no string has a problem above
 
 
 def run_folder_name(name: str, source: Path | None) -> str:

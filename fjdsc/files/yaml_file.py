@@ -57,7 +57,8 @@ def parse_yaml(text: str, source: str) -> Any:
     except RecursionError as e:
         raise ConfigError(f"nested too deeply (at most {MAX_DEPTH} levels)", source=source) from e
     except (ValueError, OverflowError) as e:  # e.g. an integer of more than 4300 digits
-        raise ConfigError(f"a value cannot be read ({type(e).__name__}: {str(e).split(';')[0][:100]})", source=source) from e
+        raise ConfigError(f"a value cannot be read ({type(e).__name__}: {str(e).split(';')[0][:100]})",
+                          source=source) from e
     check_bounds(data, source)
     return data
 

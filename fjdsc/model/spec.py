@@ -147,6 +147,8 @@ class RobotSpec:
         """The URDF file this spec names."""
         if self.urdf is not None:
             return Path(self.urdf)
+        if self.name is None:  # __post_init__ refuses a spec with neither
+            raise RobotModelError("a robot needs exactly one of 'urdf' (a path) or 'name' (a robot name)")
         return bundled_urdf(self.name) or example_robot_urdf(self.name)
 
     def package_dirs(self) -> tuple[Path, ...]:

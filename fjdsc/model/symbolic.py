@@ -20,6 +20,8 @@ Spatial vectors are pairs of 3-vectors in the joint frame, linear part first
 
 from __future__ import annotations
 
+from typing import Any
+
 import casadi as ca
 import numpy as np
 import pinocchio as pin
@@ -89,7 +91,8 @@ class SymbolicRigidModel:
         theta = ca.DM(self.theta) if theta is None else theta
         g = self.gravity if gravity else np.zeros(3)
         zero = ca.DM.zeros(3, 1)
-        v, w, a, al, X = [zero] * (n + 1), [zero] * (n + 1), [ca.DM(-g)] + [zero] * n, [zero] * (n + 1), [None] * (n + 1)
+        v, w, a, al = [zero] * (n + 1), [zero] * (n + 1), [ca.DM(-g)] + [zero] * n, [zero] * (n + 1)
+        X: list[Any] = [None] * (n + 1)
         f, nn = [zero] * (n + 1), [zero] * (n + 1)
         for i in range(1, n + 1):  # forward pass: velocities and accelerations in each joint frame
             par, (kind, k) = self.parents[i], self.joints[i - 1]
@@ -108,7 +111,7 @@ class SymbolicRigidModel:
             p_ang = I_o @ w_i + ca.cross(h, v_i)
             f[i] = m * a[i] - ca.cross(h, al[i]) + ca.cross(w_i, p_lin)  # I a + (v, ω) ×* I (v, ω)
             nn[i] = I_o @ al[i] + ca.cross(h, a[i]) + ca.cross(w_i, p_ang) + ca.cross(v_i, p_lin)
-        tau = [None] * n
+        tau: list[Any] = [None] * n
         for i in range(n, 0, -1):  # backward pass: joint torques, forces carried to the parent
             kind, k = self.joints[i - 1]
             tau[i - 1] = ca.dot(ca.DM(k), f[i] if kind == "prismatic" else nn[i])
@@ -162,15 +165,15 @@ class SymbolicRigidModel:
 def cholesky_solve(A: ca.SX, b: ca.SX) -> ca.SX:
     """x with A x = b for a symmetric positive definite A, by A = L Lᵀ written out (no pivoting needed)."""
     n = A.shape[0]
-    L = [[None] * n for _ in range(n)]
+    L: list[list[Any]] = [[None] * n for _ in range(n)]
     for j in range(n):
         L[j][j] = ca.sqrt(A[j, j] - sum((L[j][k] ** 2 for k in range(j)), ca.SX(0)))
         for i in range(j + 1, n):
             L[i][j] = (A[i, j] - sum((L[i][k] * L[j][k] for k in range(j)), ca.SX(0))) / L[j][j]
-    y = [None] * n
+    y: list[Any] = [None] * n
     for i in range(n):  # L y = b
         y[i] = (b[i] - sum((L[i][k] * y[k] for k in range(i)), ca.SX(0))) / L[i][i]
-    x = [None] * n
+    x: list[Any] = [None] * n
     for i in reversed(range(n)):  # Lᵀ x = y
         x[i] = (y[i] - sum((L[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))) / L[i][i]
     return ca.vertcat(*x)

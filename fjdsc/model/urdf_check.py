@@ -109,7 +109,7 @@ def _listed(names) -> str:
     return ", ".join(names[:_MAX_LISTED]) + (f" and {more} more" if more > 0 else "")
 
 
-def _one_line(text: str, limit: int = 200) -> str:
+def _one_line(text: object, limit: int = 200) -> str:
     text = " ".join(str(text).split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
@@ -186,16 +186,17 @@ def _check_structure(path: Path, root) -> None:
         if jtype not in SUPPORTED_JOINT_TYPES:
             raise RobotModelError(f"{path}: joint {quoted(name)} has type {quoted(jtype)}, "
                                   f"expected one of {', '.join(SUPPORTED_JOINT_TYPES)}", joint=name, **where)
-        ends = {}
+        ends: dict[str, str] = {}
         for tag in ("parent", "child"):
             element = joint.find(tag)
-            ends[tag] = element.get("link") if element is not None else None
-            if not ends[tag]:
+            link = element.get("link") if element is not None else None
+            if not link:
                 raise RobotModelError(f"{path}: joint {quoted(name)} has no <{tag} link=...>, "
                                       f"expected one naming a link", joint=name, **where)
-            if ends[tag] not in link_names:
-                raise RobotModelError(f"{path}: joint {quoted(name)} {tag} link {quoted(ends[tag])} is not "
+            if link not in link_names:
+                raise RobotModelError(f"{path}: joint {quoted(name)} {tag} link {quoted(link)} is not "
                                       "a <link> of the file", joint=name, **where)
+            ends[tag] = link
         parent, child = ends["parent"], ends["child"]
         if child in parent_of:
             raise RobotModelError(f"{path}: link {quoted(child)} is the child of joints {quoted(parent_of[child])} "

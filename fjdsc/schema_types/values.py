@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Annotated, Any
+from typing import Annotated, Any, overload
 
 from pydantic import BeforeValidator
 from pydantic_core import PydanticCustomError
@@ -50,6 +50,10 @@ def number(value: Any, *, allow_inf: bool = False, expected: str = "a finite num
     return value
 
 
+@overload
+def vector(value: list | tuple, *, positive: bool = False, nonnegative: bool = False) -> tuple[float, ...]: ...
+@overload
+def vector(value: Any, *, positive: bool = False, nonnegative: bool = False) -> float | tuple[float, ...]: ...
 def vector(value: Any, *, positive: bool = False, nonnegative: bool = False) -> float | tuple[float, ...]:
     """A number (one value for every joint) or a non-empty list of numbers."""
     what = "a positive number" if positive else "a number >= 0" if nonnegative else "a finite number"
@@ -89,7 +93,7 @@ def gravity(value: Any) -> tuple[float, float, float]:
     g = tuple(vector(list(value)))
     if math.hypot(*g) > 981.0:  # fjdsc.model.spec.MAX_GRAVITY
         raise _fail("a gravity of at most 981 m/s^2 (100 g; Earth's is 9.81)", value)
-    return g  # type: ignore[return-value]
+    return g
 
 
 def text(value: Any) -> str:
@@ -101,7 +105,8 @@ def text(value: Any) -> str:
 
 def robot_name(value: Any) -> str:
     """A robot name (``ur5``, ``two_link_fj``, a URDF file stem): short, no path separators."""
-    if not isinstance(value, str) or not value or len(value) > 128 or not value.isprintable() or any(c in value for c in "/\\"):
+    if (not isinstance(value, str) or not value or len(value) > 128 or not value.isprintable()
+            or any(c in value for c in "/\\")):
         raise _fail("a robot name such as ur5 or two_link_fj (a file goes in 'urdf')", value)
     return value
 
@@ -134,11 +139,14 @@ def run_name(value: Any) -> str:
 
 
 Number = Annotated[float, BeforeValidator(number)]
-PositiveNumber = Annotated[float, BeforeValidator(lambda v: _checked(number(v, expected="a positive number"), True, False, "a positive number"))]
-NonNegativeNumber = Annotated[float, BeforeValidator(lambda v: _checked(number(v, expected="a number >= 0"), False, True, "a number >= 0"))]
+PositiveNumber = Annotated[float, BeforeValidator(
+    lambda v: _checked(number(v, expected="a positive number"), True, False, "a positive number"))]
+NonNegativeNumber = Annotated[float, BeforeValidator(
+    lambda v: _checked(number(v, expected="a number >= 0"), False, True, "a number >= 0"))]
 #: A positive number or ``.inf`` (no limit).
 PositiveOrInf = Annotated[float, BeforeValidator(
-    lambda v: _checked(number(v, allow_inf=True, expected="a positive number or .inf"), True, False, "a positive number or .inf"))]
+    lambda v: _checked(number(v, allow_inf=True, expected="a positive number or .inf"), True, False,
+                       "a positive number or .inf"))]
 Vector = Annotated[Any, BeforeValidator(vector)]
 PositiveVector = Annotated[Any, BeforeValidator(lambda v: vector(v, positive=True))]
 Text = Annotated[str, BeforeValidator(text)]

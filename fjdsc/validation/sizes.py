@@ -9,7 +9,8 @@ import numpy as np
 from fjdsc.errors import ConfigError, GainError
 
 
-def sized(value: Any, size: int, key: str, source: str | None = None, what: str = "", gain: str | None = None) -> np.ndarray:
+def sized(value: Any, size: int, key: str, source: str | None = None, what: str = "",
+          gain: str | None = None) -> np.ndarray:
     """A scalar broadcast to ``size`` entries, or a list that has exactly ``size``.
 
     Args:

@@ -35,6 +35,7 @@ CONSTANT_HOOK: ContextVar = ContextVar("fjdsc_constant_hook", default=None)
 
 if TYPE_CHECKING:
     from fjdsc.controllers.dsc.law import Projection
+    from fjdsc.controllers.ops import Array  # a numpy array, or a CasADi SX in the symbolic law
     from fjdsc.model.rigid import RigidModel
     from fjdsc.model.symbolic import SymbolicRigidModel
     from fjdsc.plant import FlexibleJointPlant
@@ -65,18 +66,18 @@ class Measurement(NamedTuple):
         dq_m: motor velocities [rad/s].
     """
 
-    q: np.ndarray
-    dq: np.ndarray
-    q_m: np.ndarray
-    dq_m: np.ndarray
+    q: Array
+    dq: Array
+    q_m: Array
+    dq_m: Array
 
 
 class ReferenceSample(NamedTuple):
     """q_d, q̇_d, q̈_d at one instant [rad, rad/s, rad/s^2]."""
 
-    q_d: np.ndarray
-    dq_d: np.ndarray
-    ddq_d: np.ndarray
+    q_d: Array
+    dq_d: Array
+    ddq_d: Array
 
 
 @dataclass(frozen=True)
@@ -156,7 +157,8 @@ class Controller(ABC):
         """
         slices = block_slices(self.state_blocks())
         if name not in slices:
-            raise KeyError(f"{type(self).__name__} has no state block {name!r}; its blocks: {', '.join(slices) or 'none'}")
+            raise KeyError(f"{type(self).__name__} has no state block {name!r}; "
+                           f"its blocks: {', '.join(slices) or 'none'}")
         return x[..., slices[name]]
 
     def estimate_blocks(self) -> tuple[StateBlock, ...]:
@@ -284,7 +286,7 @@ class Controller(ABC):
         if type(t) is not float or last is None or not last < t < _INF or t - last == _INF:  # else: a later finite t
             t = self._checked_time(t)
         s = self._checked_stack(t, q, dq, q_m, dq_m, reference)
-        if self._t is None:
+        if self._t is None or self._x is None or self._last is None:  # the first call (all three are set together)
             n = self.n
             y = Measurement(*(s[i * n : (i + 1) * n].copy() for i in range(4)))
             ref = ReferenceSample(*(s[i * n : (i + 1) * n].copy() for i in range(4, 7)))
@@ -293,7 +295,8 @@ class Controller(ABC):
             x = self.advance(self._x, self._last, t - self._t)
         out = self._law_stacked(t, x, s)
         if not (_all_finite(out.u) and _all_finite(out.dx)):  # (a non-finite x_c makes ẋ_c non-finite)
-            raise MeasurementError(f"the control law gave a non-finite torque at t={t} s; state left unchanged", name="t")
+            raise MeasurementError(f"the control law gave a non-finite torque at t={t} s; state left unchanged",
+                                   name="t")
         self._t, self._x, self._last = t, x, out
         return out.u.copy()
 
@@ -365,8 +368,9 @@ class Controller(ABC):
         """
         if reference is None:
             if self.reference is None:
-                raise MeasurementError("no reference: pass reference=(q_d, dq_d, ddq_d) or build the controller with one",
-                                       name="reference")
+                raise MeasurementError(
+                    "no reference: pass reference=(q_d, dq_d, ddq_d) or build the controller with one",
+                    name="reference")
             reference = self.reference.sample(t)
         elif not (isinstance(reference, (tuple, list)) or (isinstance(reference, np.ndarray) and reference.ndim == 2)) \
                 or len(reference) != 3:

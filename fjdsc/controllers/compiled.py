@@ -66,7 +66,8 @@ class CompiledStep:
         rigid = getattr(controller, "rigid", None)
         model = None if rigid is None else SymbolicRigidModel(rigid.model)
         k = len(np.atleast_1d(controller.step_parameters(0.0)))
-        xc, stack, p, t = ca.SX.sym("x_c", controller.state_size), ca.SX.sym("s", 7 * n), ca.SX.sym("p", k), ca.SX.sym("t")
+        xc, stack = ca.SX.sym("x_c", controller.state_size), ca.SX.sym("s", 7 * n)
+        p, t = ca.SX.sym("p", k), ca.SX.sym("t")
         parts: list[Any] = [stack[i * n : (i + 1) * n] for i in range(7)]
         sig = controller.symbolic_step_signals(t, xc, Measurement(*parts[:4]), ReferenceSample(*parts[4:]), p, model)
         name = f"fjdsc_step_{type(controller).__name__}"

@@ -25,7 +25,7 @@ class ArrayOps(NamedTuple):
 
     concat: Callable[[list], Array]
     sin: Callable[[Array], Array]
-    const: Callable[[np.ndarray], Array]
+    const: Callable[[Any], Array]  # a number or an array
     where: Callable[[Array, Array, Array], Array]  # elementwise: a where cond is true (nonzero), b elsewhere
 
 

@@ -52,4 +52,5 @@ class ComputedTorqueRigid(StatelessController):
 
 
 #: ``controller.type: computed_torque_rigid``: given the true model, shown for scale.
-TYPE = ControllerType("computed_torque_rigid", ComputedTorqueSection, partial(for_arm, ComputedTorqueRigid), "model_based", ComputedTorqueRigid)
+TYPE = ControllerType("computed_torque_rigid", ComputedTorqueSection, partial(for_arm, ComputedTorqueRigid),
+                      "model_based", ComputedTorqueRigid)

@@ -11,7 +11,8 @@ from fjdsc.schema_types.values import PositiveNumber, PositiveVector
 class LinkGains(Section):
     """Gains of a link-side error law: explicit Kp [1/s^2], Kd [1/s], or the rule's bandwidth [rad/s] and damping.
 
-    Left out, Kp = ω², Kd = 2 ζ ω per joint (ω = ``bandwidth``, default 20 rad/s, pd_gravity's capped by its springs; ζ = ``damping``, default 1).
+    Left out, Kp = ω², Kd = 2 ζ ω per joint (ω = ``bandwidth``, default 20 rad/s, pd_gravity's capped by its
+    springs; ζ = ``damping``, default 1).
     """
 
     bandwidth: PositiveNumber | None = None

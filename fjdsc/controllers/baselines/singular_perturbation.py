@@ -72,4 +72,5 @@ class SingularPerturbation(StatelessController):
 
 
 #: ``controller.type: singular_perturbation``: given the true model, shown for scale.
-TYPE = ControllerType("singular_perturbation", SingularPerturbationSection, partial(for_arm, SingularPerturbation), "model_based", SingularPerturbation)
+TYPE = ControllerType("singular_perturbation", SingularPerturbationSection, partial(for_arm, SingularPerturbation),
+                      "model_based", SingularPerturbation)

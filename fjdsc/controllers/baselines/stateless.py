@@ -31,7 +31,10 @@ DEFAULT_DAMPING = 1.0
 
 
 class Dynamics(NamedTuple):
-    """The rigid model's dynamics in one namespace: ``rnea(q, q̇, a)`` = D(q) a + C(q, q̇) q̇ + G(q), ``gravity(q)`` = G(q)."""
+    """The rigid model's dynamics in one namespace.
+
+    ``rnea(q, q̇, a)`` = D(q) a + C(q, q̇) q̇ + G(q), ``gravity(q)`` = G(q).
+    """
 
     rnea: Callable[[Any, Any, Any], Any]
     gravity: Callable[[Any], Any]
@@ -61,7 +64,8 @@ def link_gains(n: int, bandwidth: float | None = None, damping: float | None = N
     """Kp [1/s^2], Kd [1/s] of ë + Kd ė + Kp e = 0: given, or Kp = ω², Kd = 2 ζ ω (critically damped at ζ = 1)."""
     w = DEFAULT_BANDWIDTH if bandwidth is None else bandwidth
     z = DEFAULT_DAMPING if damping is None else damping
-    return gain_vector(w * w if Kp is None else Kp, n, "Kp", "1/s^2"), gain_vector(2 * z * w if Kd is None else Kd, n, "Kd", "1/s")
+    return (gain_vector(w * w if Kp is None else Kp, n, "Kp", "1/s^2"),
+            gain_vector(2 * z * w if Kd is None else Kd, n, "Kd", "1/s"))
 
 
 class StatelessController(Controller):

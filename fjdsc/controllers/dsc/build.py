@@ -49,8 +49,9 @@ def dsc_gains(gains: Any, n: int, p: int, source_of: SourceOf) -> DSCGains:
         if name.startswith("tau"):
             out[name] = sized(value, size, key, where, what, gain=name)
         elif isinstance(value, SinSchedule):
-            out[name] = Sinusoidal(sized(value.amplitude, size, f"{key}.amplitude", where, what, gain=name), value.omega,
-                                   value.phase, sized(value.offset, size, f"{key}.offset", where, what, gain=name))
+            out[name] = Sinusoidal(sized(value.amplitude, size, f"{key}.amplitude", where, what, gain=name),
+                                   value.omega, value.phase,
+                                   sized(value.offset, size, f"{key}.offset", where, what, gain=name))
         else:
             out[name] = Constant(sized(value, size, key, where, what, gain=name))
     return DSCGains(**out)
@@ -58,7 +59,8 @@ def dsc_gains(gains: Any, n: int, p: int, source_of: SourceOf) -> DSCGains:
 
 def projection_bounds(section, nominal: ThetaHat, n: int, p: int,
                       source_of: SourceOf) -> Projection | None:
-    """``controller.projection`` as the intervals (lower, upper) of θ̂1..θ̂4 stacked (±inf where unbounded), or None when not given.
+    """``controller.projection`` as the intervals (lower, upper) of θ̂1..θ̂4 stacked (±inf where unbounded), or None
+    when not given.
 
     Args:
         section: the checked ``ProjectionSection`` or None.
@@ -84,8 +86,10 @@ def projection_bounds(section, nominal: ThetaHat, n: int, p: int,
             lo, hi = np.minimum(a, b), np.maximum(a, b)
         else:
             what = "base parameter" if name == "theta1" else "joint"
-            lo = np.full(size, -np.inf) if bounds.lower is None else sized(bounds.lower, size, f"{key}.lower", where, what)
-            hi = np.full(size, np.inf) if bounds.upper is None else sized(bounds.upper, size, f"{key}.upper", where, what)
+            lo = (np.full(size, -np.inf) if bounds.lower is None
+                  else sized(bounds.lower, size, f"{key}.lower", where, what))
+            hi = (np.full(size, np.inf) if bounds.upper is None
+                  else sized(bounds.upper, size, f"{key}.upper", where, what))
             bad = np.flatnonzero(lo > hi)
             if bad.size:
                 i = int(bad[0])
@@ -135,7 +139,8 @@ def adaptive_dsc(cls: type[AdaptiveDSC], ctx: BuildContext, section) -> tuple[Ad
             key = "controller.theta_hat0"
             theta_hat0 = ThetaHat(
                 _exact(est.theta1, p, src(f"{key}.theta1"), f"{key}.theta1", "base parameter"),
-                *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}") for k in ("theta2", "theta3", "theta4")),
+                *(vector_for_joints(getattr(est, k), n, src(f"{key}.{k}"), f"{key}.{k}")
+                  for k in ("theta2", "theta3", "theta4")),
             )
         projection = projection_bounds(section.projection, ctx.nominal, n, p, src)
         return cls(ctx.rigid, ctx.base, gains, theta_hat0, ctx.reference, projection), used

@@ -52,7 +52,8 @@ __all__ = ["AdaptiveDSC", "DSCSignals"]
 def gain_values(gains: DSCGains, t, ops: ArrayOps = NUMPY) -> GainValues:
     """The gains at time t [s] (numeric or symbolic) in the namespace ``ops``."""
     return GainValues(*(
-        ops.const(getattr(gains, f.name)) if f.name.startswith("tau") else schedule_value(getattr(gains, f.name), t, ops)
+        ops.const(getattr(gains, f.name)) if f.name.startswith("tau")
+        else schedule_value(getattr(gains, f.name), t, ops)
         for f in fields(gains)
     ))
 
@@ -72,11 +73,13 @@ class AdaptiveDSC(FilteredState, Controller):
     """
 
     #: What the symbolic law never reads (the initial estimates; τ stacked for ``advance``, which the compiled
-    #: sampled loop keys by its factors): runs differing only there share a compiled loop (``fjdsc.simulation.compiled.parameters``).
+    #: sampled loop keys by its factors): runs differing only there share a compiled loop
+    #: (``fjdsc.simulation.compiled.parameters``).
     graph_ignored = ("theta_hat0", "_tau")
     #: The numbers that are inputs of a compiled loop: the gains (and their values at t = 0 that the law reads
     #: when none is scheduled) and the projection's bounds; the model and the sizes are its structure.
     __parameters__ = ("gains", "_constant_gains", "projection")
+    rigid: RigidModel  # always given (``Controller.rigid`` may be None)
 
     def __init__(
         self,

@@ -88,7 +88,8 @@ class DSCGains:
         for f in fields(self):
             value = getattr(self, f.name)
             size = sizes[f.name]
-            arr = np.asarray(value if f.name.startswith("tau") else value(0.0) if value.is_constant else value.amplitude)
+            arr = np.asarray(value if f.name.startswith("tau")
+                             else value(0.0) if value.is_constant else value.amplitude)
             if arr.size != size:
                 raise GainError(f"gain {f.name} must have {size} entries, got {arr.size}", gain=f.name,
                                 expected=f"{size} entries", got=str(arr.size))
@@ -133,4 +134,5 @@ class ThetaHat:
     @classmethod
     def fraction_of(cls, nominal: ThetaHat, fraction: float) -> ThetaHat:
         """Every estimate at ``fraction`` of its nominal value (the paper's 0 / 50 / 80 %)."""
-        return cls(*(fraction * np.asarray(v, dtype=float) for v in (nominal.theta1, nominal.theta2, nominal.theta3, nominal.theta4)))
+        return cls(*(fraction * np.asarray(v, dtype=float)
+                     for v in (nominal.theta1, nominal.theta2, nominal.theta3, nominal.theta4)))

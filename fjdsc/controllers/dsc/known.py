@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from dataclasses import fields, replace
 from functools import partial
+from typing import Any
 
 import numpy as np
 
@@ -28,7 +29,7 @@ from fjdsc.controllers.plugin import ControllerType
 
 def held_gains(gains: DSCGains) -> DSCGains:
     """The gains with every Γ and η replaced by 0 (θ̂̇ = 0 in eq. 38)."""
-    zero = {f.name: Constant(np.zeros_like(np.asarray(getattr(gains, f.name)(0.0), dtype=float)))
+    zero: dict[str, Any] = {f.name: Constant(np.zeros_like(np.asarray(getattr(gains, f.name)(0.0), dtype=float)))
             for f in fields(gains) if f.name.startswith(("Gamma", "eta"))}
     return replace(gains, **zero)
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import lru_cache
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -40,7 +40,10 @@ from fjdsc.controllers.ops import NUMPY, Array, ArrayOps
 
 #: Every gain of eqs. (10)-(38) at one time: diagonals of Λ1..Λ4, τ1, τ2, Γ1..Γ4 and the scalars η1..η4, named and
 #: ordered as ``DSCGains`` declares them.
-GainValues = NamedTuple("GainValues", [(name, Array) for name in GAIN_NAMES])  # type: ignore[misc]
+if TYPE_CHECKING:  # built from GAIN_NAMES at run time, its fields are out of a type checker's sight
+    GainValues = Any
+else:
+    GainValues = NamedTuple("GainValues", [(name, Array) for name in GAIN_NAMES])
 
 
 def schedule_value(schedule: Schedule, t, ops: ArrayOps) -> Array:

@@ -63,7 +63,8 @@ ConstantGain = Annotated[Any, BeforeValidator(_constant_gain)]
 
 
 def _explicit_field(name: str, schedulable: bool) -> Any:
-    """The type of ``controller.gains.<name>``: τ a positive vector, a schedulable gain ``Gain``, the others constant."""
+    """The type of ``controller.gains.<name>``: τ a positive vector, a schedulable gain ``Gain``, the others
+    constant."""
     return Gain if schedulable else PositiveVector if name.startswith("tau") else ConstantGain
 
 
@@ -88,7 +89,8 @@ def gain_named_by(key: str | None) -> str | None:
 
 
 class SuggestOptions(Section):
-    """Options of ``fjdsc.controllers.dsc.tuning.suggest.suggest_gains`` (docs/gain_selection.md); what is left out takes its default."""
+    """Options of ``fjdsc.controllers.dsc.tuning.suggest.suggest_gains`` (docs/gain_selection.md); what is left out
+    takes its default."""
 
     bandwidth: PositiveNumber | None = None
     ratio: PositiveNumber | None = None
@@ -103,7 +105,8 @@ class SuggestOptions(Section):
             raise PydanticCustomError("fjdsc", "ratio must be > 1 (each loop faster than the one it serves), got {got}",
                                       {"got": self.ratio})
         if self.drift_fraction is not None and not self.drift_fraction <= 1:
-            raise PydanticCustomError("fjdsc", "drift_fraction must be in (0, 1], got {got}", {"got": self.drift_fraction})
+            raise PydanticCustomError("fjdsc", "drift_fraction must be in (0, 1], got {got}",
+                                      {"got": self.drift_fraction})
         return self
 
     def given(self) -> dict[str, float]:
@@ -152,12 +155,14 @@ class ThetaHat0(Section):
                 raise PydanticCustomError("fjdsc", "give 'fraction' (of nominal) or theta1, theta2, theta3, theta4")
             missing = [k for k, v in thetas.items() if v is None]
             if missing:
-                raise PydanticCustomError("fjdsc", "missing {missing} (or give 'fraction')", {"missing": ", ".join(missing)})
+                raise PydanticCustomError("fjdsc", "missing {missing} (or give 'fraction')",
+                                          {"missing": ", ".join(missing)})
         return self
 
 
 class EstimateBounds(Section):
-    """An estimate's interval: ``lower``/``upper`` (a side left out is free), or ``lower_fraction``/``upper_fraction``."""
+    """An estimate's interval: ``lower``/``upper`` (a side left out is free), or
+    ``lower_fraction``/``upper_fraction``."""
 
     lower: Vector | None = None
     upper: Vector | None = None
@@ -179,8 +184,9 @@ class EstimateBounds(Section):
             if len(lo) == len(hi):  # other sizes: refused against the arm by ``dsc.build.projection_bounds``
                 for i, (a, b) in enumerate(zip(lo, hi), start=1):
                     if a > b:
-                        raise PydanticCustomError("fjdsc", "lower > upper at entry {i} ({a} > {b}): expected lower <= upper",
-                                                  {"i": i, "a": f"{a:g}", "b": f"{b:g}"})
+                        raise PydanticCustomError(
+                            "fjdsc", "lower > upper at entry {i} ({a} > {b}): expected lower <= upper",
+                            {"i": i, "a": f"{a:g}", "b": f"{b:g}"})
         return self
 
 
@@ -190,7 +196,8 @@ def _entries(value: float | tuple[float, ...]) -> tuple[float, ...]:
 
 
 class ProjectionSection(Section):
-    """``controller.projection`` (off by default): intervals for θ̂1 (β̂), θ̂2 (K̂⁻¹), θ̂3 (K̂), θ̂4 (Ĵ); one left out is free."""
+    """``controller.projection`` (off by default): intervals for θ̂1 (β̂), θ̂2 (K̂⁻¹), θ̂3 (K̂), θ̂4 (Ĵ); one left out
+    is free."""
 
     theta1: EstimateBounds | None = None
     theta2: EstimateBounds | None = None

@@ -254,7 +254,8 @@ class RBFNNBackstepping(FilteredState, Controller):
         budget = LEAKAGE_ERROR_BUDGET * amplitude
         F = np.maximum(ideal.torque, max(0.01 * float(np.max(ideal.torque)), 1e-6))
         sigma = budget * g["Lambda1"] / F
-        defaults = {"Gamma_W1": g["Lambda1"] * g["Lambda2"] / link.size, "Gamma_W2": g["Lambda3"] * g["Lambda4"] / motor.size,
+        defaults = {"Gamma_W1": g["Lambda1"] * g["Lambda2"] / link.size,
+                    "Gamma_W2": g["Lambda3"] * g["Lambda4"] / motor.size,
                     "sigma1": sigma, "sigma2": sigma}
         for k, default in defaults.items():
             value = network.get(k)
@@ -335,4 +336,5 @@ def _basis(cfg: dict, net: str, names: tuple[str, ...], default_ranges: np.ndarr
 
 
 #: ``controller.type: rbf_nn_backstepping``: the paper's competitor, RBF networks for the model.
-TYPE = ControllerType("rbf_nn_backstepping", RBFNNSection, partial(rbf_nn, RBFNNBackstepping), "learning", RBFNNBackstepping)
+TYPE = ControllerType("rbf_nn_backstepping", RBFNNSection, partial(rbf_nn, RBFNNBackstepping), "learning",
+                      RBFNNBackstepping)

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -90,7 +91,8 @@ class GainSuggestion:
     def dsc_gains(self) -> DSCGains:
         """The gains as ``DSCGains`` (constant schedules)."""
         g = {k: np.atleast_1d(np.asarray(v, dtype=float)) for k, v in self.gains.items()}
-        return DSCGains(**{k: (v if k.startswith("tau") else Constant(v)) for k, v in g.items()})
+        schedules: dict[str, Any] = {k: (v if k.startswith("tau") else Constant(v)) for k, v in g.items()}
+        return DSCGains(**schedules)
 
     def to_yaml(self, joint_names: tuple[str, ...] = ()) -> str:
         """A ``controller:`` section to paste into an experiment file, with the derivation as comments."""
@@ -109,7 +111,8 @@ class GainSuggestion:
                     f" (effort limits: {_yaml_number(self.effort_limits)})")
         head.extend(f"# NOTE: {n}" for n in self.notes)
         lines.append("  theta_hat0:")
-        lines.append("    fraction: 1.0    # start from the URDF's inertial data and the K, J given; lower it to test the adaptation")
+        lines.append("    fraction: 1.0    # start from the URDF's inertial data and the K, J given; "
+                     "lower it to test the adaptation")
         return "\n".join(head + lines) + "\n"
 
 
@@ -278,7 +281,8 @@ def suggest_gains(
         if np.any(w > w_max):
             capped = [rigid.joint_names[i] for i in np.flatnonzero(w > w_max)]
             notes.append(
-                f"at {sample_rate:g} Hz the filters need tau >= {SAMPLES_PER_TAU:g}/f_s, so omega <= {w_max:.3g} rad/s; "
+                f"at {sample_rate:g} Hz the filters need tau >= {SAMPLES_PER_TAU:g}/f_s, "
+                f"so omega <= {w_max:.3g} rad/s; "
                 f"capped on {', '.join(capped)}: the error budget {error_budget:g} is not met there"
             )
             w = np.minimum(w, w_max)
@@ -348,18 +352,21 @@ def suggest_gains(
         "Gamma1": Gamma1, "Gamma2": Gamma2, "Gamma3": Gamma3, "Gamma4": Gamma4,
         "eta1": eta1, "eta2": eta2, "eta3": eta3, "eta4": eta4,
     }
-    gains = {k: (np.round(np.atleast_1d(v).astype(float), 12).tolist() if np.ndim(v) else float(v)) for k, v in gains.items()}
+    gains = {k: (np.round(np.atleast_1d(v).astype(float), 12).tolist() if np.ndim(v) else float(v))
+             for k, v in gains.items()}
 
     # The linear single-joint model: predicted error at ω_ref and the poles.
-    errors, poles = [], []
+    ratios: list[float] = []
+    poles = []
     for i in range(n):
         A, B = joint_closed_loop(d[i], K[i], J[i], L1[i], L2[i], L3[i], L4[i], tau[i], tau[i])
         poles.append(np.linalg.eigvals(A))
-        errors.append(sinusoid_error_ratio(A, B, w_ref[i]) if moving[i] else 0.0)
-    errors = np.array(errors)
+        ratios.append(sinusoid_error_ratio(A, B, w_ref[i]) if moving[i] else 0.0)
+    errors = np.array(ratios)
     if np.any(errors > error_budget * 1.5):
         worst = int(np.argmax(errors))
-        notes.append(f"predicted error ratio {errors[worst]:.3g} on {rigid.joint_names[worst]} exceeds the budget {error_budget:g}")
+        notes.append(f"predicted error ratio {errors[worst]:.3g} on {rigid.joint_names[worst]} "
+                     f"exceeds the budget {error_budget:g}")
 
     steady_torque = np.max(np.abs(tau_d + J * ddq_m), axis=0)
     limits = rigid.effort_limits()

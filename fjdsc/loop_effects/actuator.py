@@ -35,7 +35,8 @@ def saturate(u: np.ndarray, limit: np.ndarray | float | None) -> np.ndarray:
     bound = checked(real_array, limit, finite=False, owner="saturate", name="limit",
                     expected="a positive number or one per joint [N.m]")
     if bound.ndim > 1 or not np.all(bound > 0):
-        raise ConfigError(f"saturate: limit must be a positive number or one per joint [N.m], got {quoted(bound.tolist())}")
+        raise ConfigError("saturate: limit must be a positive number or one per joint [N.m], "
+                          f"got {quoted(bound.tolist())}")
     arr = checked(real_array, u, finite=False, owner="saturate", name="u", sample=True,
                   expected="torques [N.m] of shape (n,) or (N, n), real numbers")
     if arr.ndim not in (1, 2) or (bound.ndim == 1 and arr.shape[-1] != len(bound)):

@@ -39,8 +39,8 @@ def _coefficient(value: Any, name: str) -> np.ndarray:
     try:
         arr = real_array(value)
     except Refused as e:
-        raise ConfigError(f"Friction: {name} must be a number or one per joint [{UNITS[name]}], {what}; got {e.reason}") \
-            from None
+        raise ConfigError(f"Friction: {name} must be a number or one per joint [{UNITS[name]}], "
+                          f"{what}; got {e.reason}") from None
     if arr.ndim > 1 or arr.size == 0 or np.any(arr <= 0 if name == "coulomb_width" else arr < 0):
         raise ConfigError(f"Friction: {name} must be a number or one per joint [{UNITS[name]}], {what}; "
                           f"got {quoted(arr.tolist())}")

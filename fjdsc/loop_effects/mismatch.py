@@ -77,8 +77,8 @@ def with_mass_scale(rigid: RigidModel, scale: Any) -> RigidModel:
         return rigid
     model = rigid.model.copy()
     for i in range(1, model.njoints):
-        I = model.inertias[i]
-        model.inertias[i] = pin.Inertia(s[i - 1] * I.mass, I.lever.copy(), s[i - 1] * I.inertia)
+        inertia = model.inertias[i]
+        model.inertias[i] = pin.Inertia(s[i - 1] * inertia.mass, inertia.lever.copy(), s[i - 1] * inertia.inertia)
     return dataclasses.replace(rigid, model=model)
 
 

@@ -92,7 +92,8 @@ class Sensors:
                               key="sensors.velocity")
         self.velocity = velocity
         if velocity != "filtered" and velocity_filter_hz is not None:
-            raise ConfigError(f"a corner frequency is for velocity: filtered, not {velocity}", key="sensors.velocity_filter_hz")
+            raise ConfigError(f"a corner frequency is for velocity: filtered, not {velocity}",
+                              key="sensors.velocity_filter_hz")
         if velocity == "filtered":
             try:
                 f_c = positive_number(velocity_filter_hz)
@@ -206,7 +207,8 @@ class Sensors:
         else:
             meas, self._est = self.step(x, self.noise(k), self._est)
         self._k = k
-        return tuple(np.array(m, dtype=float) for m in meas)
+        q, dq, q_m, dq_m = (np.array(m, dtype=float) for m in meas)
+        return q, dq, q_m, dq_m
 
 
 def _counts(value: Any, n: int, key: str) -> np.ndarray:

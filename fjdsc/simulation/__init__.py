@@ -46,13 +46,16 @@ __all__ = ["DEFAULT_CACHE", "ENGINES", "MODES", "Clock", "ClosedLoop", "Disturba
            "SimulationOptions", "output_grid", "simulate"]
 
 
+_DEFAULT_OPTIONS = SimulationOptions()  # frozen: one shared default, as a default argument would be
+
+
 @interrupts.kept()  # Ctrl-C / SIGTERM inside CasADi stays an interrupt, never a failed step
 def simulate(
     plant: FlexibleJointPlant,
     controller: Controller,
     reference: Reference,
     x0: np.ndarray,
-    options: SimulationOptions = SimulationOptions(),
+    options: SimulationOptions = _DEFAULT_OPTIONS,
     disturbance: Disturbance | None = None,
     progress: Progress | None = None,
     effects: LoopEffects | None = None,
@@ -87,7 +90,7 @@ def simulate(
         raise SimulationError(f"initial state must have {plant.state_size} entries (q, dq, q_m, dq_m), got {x0.shape}")
     if effects is not None and effects.per_sample and options.mode != "sampled":
         raise SimulationError("sensors and delay act per sample: use simulation mode 'sampled'")
-    loop = ClosedLoop(plant, controller, reference, disturbance, effects)
+    loop = ClosedLoop(plant, controller, reference, disturbance, effects if effects is not None else LoopEffects())
     if options.engine == "scipy":
         from fjdsc.simulation.scipy_engine import run_continuous, run_sampled
 

@@ -45,7 +45,8 @@ def record(loop: ClosedLoop, grid: np.ndarray, y_grid: np.ndarray, step_t: np.nd
         dq_m=dq_m,
         u=u,
         spring_torque=plant.stiffness * (q_m - q),
-        tau_ext=_sampled(lambda t: (loop.tau_ext(t),), grid, n) if loop.disturbance is not None else np.zeros((len(grid), n)),
+        tau_ext=(_sampled(lambda t: (loop.tau_ext(t),), grid, n) if loop.disturbance is not None
+                 else np.zeros((len(grid), n))),
         controller_state=xc,
         theta_hat=loop.controller.estimates(xc),
         estimate_blocks=loop.controller.estimate_blocks(),

@@ -105,8 +105,8 @@ class Result:
     @property
     def lyapunov(self) -> np.ndarray | None:
         """The DSC's V1, V2, V3 of eqs. (35)-(37) per sample, shape (N, 3), when the run has them."""
-        series = [self.diagnostic(name) for name in ("V1", "V2", "V3")]
-        return None if any(s is None for s in series) else np.column_stack(series)
+        series = [s for s in (self.diagnostic(name) for name in ("V1", "V2", "V3")) if s is not None]
+        return np.column_stack(series) if len(series) == 3 else None
 
     @property
     def n(self) -> int:

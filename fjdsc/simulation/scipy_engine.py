@@ -113,7 +113,10 @@ def run_sampled(loop: ClosedLoop, x0: np.ndarray, options: SimulationOptions, pr
             ys.append(np.concatenate([x, controller.state]))
             if k == n_samples:
                 break
-            x = integrate_held(lambda ti, xi, u=u: plant.derivative(xi, u, loop.tau_ext(ti)), t, x, dt, substeps)  # u held
+            def held(ti: float, xi: np.ndarray, u: np.ndarray = u) -> np.ndarray:  # u held over the period
+                return plant.derivative(xi, u, loop.tau_ext(ti))
+
+            x = integrate_held(held, t, x, dt, substeps)
             nfev += 4 * substeps
             if loop.exceeded(x, options.divergence_limit):
                 diverged = True

@@ -21,6 +21,7 @@ import functools
 import os
 import time
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -60,7 +61,9 @@ def _casadi_openblas() -> ctypes.CDLL | None:
 
 def set_lapack_threads(threads: int | None) -> bool:
     """Run CasADi's LAPACK on ``threads`` threads (``LoopCache.lapack_threads``; None: leave it); True when set."""
-    library = _casadi_openblas() if threads is not None else None
+    if threads is None:
+        return False
+    library = _casadi_openblas()
     if library is None:
         return False
     library.openblas_set_num_threads(int(threads))
@@ -86,7 +89,7 @@ def _new_integrator(functions, rtol: float, atol: float, max_step: float, times:
     tau, start = ca.SX.sym("tau"), ca.SX.sym("t_start")
     dae = {"x": functions.y, "p": ca.vertcat(start, functions.p), "t": tau,
            "ode": functions.rhs(start + tau, functions.y, functions.p)}
-    opts = {"reltol": rtol, "abstol": atol, "linear_solver": LINEAR_SOLVER, "max_num_steps": MAX_STEPS,
+    opts: dict[str, Any] = {"reltol": rtol, "abstol": atol, "linear_solver": LINEAR_SOLVER, "max_num_steps": MAX_STEPS,
             "error_on_fail": False, "print_stats": False,
             "disable_internal_warnings": True, "show_eval_warnings": False}  # a failure is said once, by fjdsc
     if np.isfinite(max_step):
@@ -139,15 +142,17 @@ def run_cvodes(loop: ClosedLoop, x0: np.ndarray, options, progress, clock=time.p
             stats = F.stats()
         except RuntimeError:  # a call that failed before CVODES started has no statistics
             stats = {}
-        for key, name in _COUNTERS.items():
-            counts[name] += int(stats.get(key, 0))
+        for counter, name in _COUNTERS.items():
+            counts[name] += int(stats.get(counter, 0))
         return out, failure
 
     def retrace(y, i, j, piece) -> tuple[list, str]:
         """States at points i+1..j from y at i in pieces of ``piece`` points; a failing piece point by point."""
-        out, k = [], i
+        out: list[np.ndarray] = []
+        k = i
         while k < j:
             m = min(k + piece, j)
+            got: np.ndarray | list[np.ndarray]
             got, failure = integrate(out[-1] if out else y, k, m)
             if failure and m - k > 1:
                 got, failure = retrace(out[-1] if out else y, k, m, 1)
@@ -162,10 +167,11 @@ def run_cvodes(loop: ClosedLoop, x0: np.ndarray, options, progress, clock=time.p
         j = min(i + half, len(grid) - 1)
         out, failure = integrate(states[-1], i, j, half)
         if failure:  # retrace in chunks, the failing chunk point by point, to keep what was computed before
-            out, failure = retrace(states[-1], i, j, per_chunk if j - i > per_chunk else 1)
-            out = np.array(out).reshape(-1, len(y0))
+            rows, failure = retrace(states[-1], i, j, per_chunk if j - i > per_chunk else 1)
+            out = np.array(rows).reshape(-1, len(y0))
         plant_part = out[:, : loop.k]
-        bad = ~np.all(np.isfinite(out), axis=1) | (np.max(np.abs(plant_part), axis=1, initial=0.0) > options.divergence_limit)
+        bad = (~np.all(np.isfinite(out), axis=1)
+               | (np.max(np.abs(plant_part), axis=1, initial=0.0) > options.divergence_limit))
         if bad.any():
             out = out[: int(np.argmax(bad))]
             diverged = True
@@ -202,8 +208,8 @@ def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, op
     """u [N.m] at ``PEAK_REFINEMENT`` points inside the output intervals next to each joint's largest |u|.
 
     A torque burst of the paper's loop lasts about a millisecond: the output grid alone
-    under-reports its peak. Smooth torques (no sharp local maximum) are not refined. Each chosen interval is integrated again from its start
-    onto a fine grid (same tolerances), and the law evaluated there.
+    under-reports its peak. Smooth torques (no sharp local maximum) are not refined. Each chosen interval is
+    integrated again from its start onto a fine grid (same tolerances), and the law evaluated there.
     """
     if len(grid) < 2:
         return np.zeros((0, u.shape[1]))
@@ -211,7 +217,8 @@ def _refined_peaks(functions, grid: np.ndarray, y: np.ndarray, u: np.ndarray, op
     padded = np.vstack([np.full((1, a.shape[1]), -np.inf), a, np.full((1, a.shape[1]), -np.inf)])
     is_max = (a >= padded[:-2]) & (a >= padded[2:])  # local maxima of |u| on the grid, per joint,
     is_max &= np.minimum(a - padded[:-2], a - padded[2:]) > SHARP * np.max(a, axis=0)  # sharp ones (bursts)
-    top = [i for j in range(a.shape[1]) for i in sorted(np.flatnonzero(is_max[:, j]), key=lambda i: -a[i, j])[:PEAK_INTERVALS]]
+    top = [i for j in range(a.shape[1])
+           for i in sorted(np.flatnonzero(is_max[:, j]), key=lambda i: -a[i, j])[:PEAK_INTERVALS]]
     starts = sorted({int(i) + d for i in top for d in (-2, -1, 0, 1)} & set(range(len(grid) - 1)))
     out = []
     for i in starts:

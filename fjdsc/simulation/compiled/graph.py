@@ -153,7 +153,8 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
     if not hasattr(controller, "symbolic_signals"):
         raise SimulationError(f"{type(controller).__name__} has no symbolic law; use simulation.engine: scipy")
     n, k = plant.n, plant.state_size
-    recorder = Recorder(walked, bake=bake, fixed=undeclared_leaves((plant, controller, reference, disturbance, effects)))
+    recorder = Recorder(walked, bake=bake,
+                        fixed=undeclared_leaves((plant, controller, reference, disturbance, effects)))
     const = recorder.const
     ops = symbolic_ops(const)
     sym = SymbolicRigidModel(plant.rigid.model)
@@ -247,5 +248,6 @@ def torque_on_grid(functions: LoopFunctions, t: np.ndarray, y: np.ndarray, nativ
 
 def _mapped_with_p(function: ca.Function, count: int) -> ca.Function:
     """(1 x N times, states as columns, p) -> outputs as columns: ``function`` mapped, p the same for every column."""
-    t, y, p = ca.MX.sym("t", 1, count), ca.MX.sym("y", function.size1_in(1), count), ca.MX.sym("p", function.size1_in(2))
+    t, y = ca.MX.sym("t", 1, count), ca.MX.sym("y", function.size1_in(1), count)
+    p = ca.MX.sym("p", function.size1_in(2))
     return ca.Function(f"fjdsc_{function.name()}_grid", [t, y, p], [function.map(count)(t, y, ca.repmat(p, 1, count))])

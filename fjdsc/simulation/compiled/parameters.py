@@ -92,7 +92,8 @@ def walk(root: Any) -> Walk:
     arrays as leaves."""
     import pinocchio as pin
 
-    out, seen = Walk(), {}
+    out = Walk()
+    seen: dict[int, int] = {}  # id -> its index in the walk
 
     def visit(obj: Any, path: str) -> None:
         if isinstance(obj, _SCALARS):

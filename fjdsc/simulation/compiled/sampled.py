@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -94,8 +96,10 @@ def _substeps_folded(functions, k: int, n: int, dt: float, substeps: int) -> ca.
     x, i, t = ca.MX.sym("x", k), ca.MX.sym("i"), ca.MX.sym("t")
     u, p = ca.MX.sym("u", n), ca.MX.sym("p", functions.p.size1())
     carried = ca.vertcat(x, i, t, u, p)  # the step's index i counts up exactly: t_i = t + i dt as unrolled
-    step = ca.Function("fjdsc_rk4_step", [carried], [ca.vertcat(integrate_held(_held(functions, u, p), t + i * dt, x, dt), i + 1, t, u, p)])
-    xs, ts, us, ps = (ca.MX.sym(name, size) for name, size in (("x", k), ("t", 1), ("u", n), ("p", functions.p.size1())))
+    step = ca.Function("fjdsc_rk4_step", [carried],
+                       [ca.vertcat(integrate_held(_held(functions, u, p), t + i * dt, x, dt), i + 1, t, u, p)])
+    xs, ts, us, ps = (ca.MX.sym(name, size)
+                      for name, size in (("x", k), ("t", 1), ("u", n), ("p", functions.p.size1())))
     out = step.fold(substeps)(ca.vertcat(xs, 0, ts, us, ps))
     return ca.Function("fjdsc_substeps", [xs, ts, us, ps], [out[:k]])
 
@@ -144,25 +148,37 @@ def _new_chunk_runner(functions, controller, n: int, k: int, h: float, substeps:
         def run_vm(z0: np.ndarray, times: np.ndarray, p: np.ndarray, *noise: np.ndarray) -> np.ndarray:
             return np.array(vm(z0, times[None, :], p, *(rows.T for rows in noise))).T
 
-        run_vm.count = chunk_length(vm_period)
-        return run_vm
+        return _ChunkRunner(run_vm, chunk_length(vm_period))
     z_in, times_in, p_in, *noise_in = fn.inputs
     (z_out,) = fn.outputs
+    count = chunk_length(period)
 
     def run(z0: np.ndarray, times: np.ndarray, p: np.ndarray, *noise: np.ndarray) -> np.ndarray:
         z_in[:], times_in[:], p_in[:] = z0, times, p
         for buffer, rows in zip(noise_in, noise):
             buffer[:] = rows.ravel()  # column j of the (4 n, CHUNK) input: sample j's noise
         fn()
-        return z_out.reshape(run.count, len(z0)).copy()
+        return z_out.reshape(count, len(z0)).copy()
 
-    run.count = chunk_length(period)
-    return run
+    return _ChunkRunner(run, count)
+
+
+@dataclass(frozen=True)
+class _ChunkRunner:
+    """One chunk of samples: ``run(z0, times, p, *noise)`` -> z after each of its ``count`` samples."""
+
+    run: Callable[..., np.ndarray]
+    count: int
+
+    def __call__(self, z0: np.ndarray, times: np.ndarray, p: np.ndarray, *noise: np.ndarray) -> np.ndarray:
+        return self.run(z0, times, p, *noise)
 
 
 def run_sampled_compiled(loop: ClosedLoop, x0: np.ndarray, options, progress, clock=time.perf_counter,
                          cache: LoopCache = DEFAULT_CACHE):
-    """The sampled-mode run, compiled; returns (kept times, states, u there, u at every sample, stats, diverged, message).
+    """The sampled-mode run, compiled.
+
+    Returns (kept times, states, u there, u at every sample, stats, diverged, message).
 
     ``clock`` [s] is read for the wall-time budget ``options.max_wall_time`` and the stats' wall time;
     ``cache`` keeps the loop's functions and its compiled chunks.
@@ -196,7 +212,8 @@ def run_sampled_compiled(loop: ClosedLoop, x0: np.ndarray, options, progress, cl
                 message = (f"stopped after {options.max_wall_time:g} s of wall time at t={done * h:.6g} s; "
                            "raise simulation.max_wall_time to go on")
                 break
-            times = (done + np.arange(run_chunk.count)) * h  # t_k of each period's start; the last chunk runs past the end
+            # t_k of each period's start; the last chunk runs past the end
+            times = (done + np.arange(run_chunk.count)) * h
             noise = () if sensors is None else (sensors.noise_rows(done + 1, run_chunk.count),)  # samples done+1 ...
             out = run_chunk(last, times, functions.values, *noise)[: n_samples - done]
             x_part = out[:, :k]
@@ -229,7 +246,8 @@ def run_sampled_compiled(loop: ClosedLoop, x0: np.ndarray, options, progress, cl
 
 
 def _first_sample(loop, functions, effects, x0: np.ndarray) -> np.ndarray:
-    """z at sample 0 under loop effects: the first measurement, the law on it, the delay line filled with its command."""
+    """z at sample 0 under loop effects: the first measurement, the law on it, the delay line filled with its
+    command."""
     sensors = effects.sensors
     if sensors is None:
         measured, est = x0, np.zeros(0)

@@ -29,7 +29,9 @@ class Boundary:
         return abs(self.passing / self.failing - 1.0)
 
 
-def check_bracket(low: float, high: float, tol: float, names: tuple[str, str, str] = ("--low", "--high", "--tol")) -> None:
+def check_bracket(
+    low: float, high: float, tol: float, names: tuple[str, str, str] = ("--low", "--high", "--tol")
+) -> None:
     """Refuse a bracket that cannot be bisected geometrically, naming the option.
 
     Raises:

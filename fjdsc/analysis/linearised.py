@@ -110,7 +110,11 @@ def linearise(plant, controller, reference, disturbance, t: np.ndarray, y: np.nd
     y = np.asarray(y, dtype=float)
     jac = jacobian_function(plant, controller, reference, disturbance)
     m = y.shape[1]
-    mats = np.array(jac.map(len(t))(t[None, :], y.T)).reshape(m, len(t), m).transpose(1, 0, 2) if len(t) else np.zeros((0, m, m))
+    mats = (
+        np.array(jac.map(len(t))(t[None, :], y.T)).reshape(m, len(t), m).transpose(1, 0, 2)
+        if len(t)
+        else np.zeros((0, m, m))
+    )
     out = [mode_of(A, band) for A in mats]
     eig = np.array([o[0] for o in out]).reshape(len(t), m)
     return ModeTrack(t, eig, np.array([o[1] for o in out]), np.array([o[2] for o in out]),

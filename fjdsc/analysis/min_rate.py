@@ -307,7 +307,9 @@ class RateFinding:
                    "the continuous loop's")
         if self.design_rate is not None:
             at = self.at_design.text() if self.at_design is not None else "unstable there"
-            out.append(f"{n}: at its own {hz(self.design_rate)}: rate margin {self.design_rate / self.safe_rate:.3g}x; {at}")
+            out.append(
+                f"{n}: at its own {hz(self.design_rate)}: rate margin {self.design_rate / self.safe_rate:.3g}x; {at}"
+            )
         if self.effects:
             out.append(f"{n}: with the config's loop effects: {self.effects} (the continuous loop compared with: "
                        "the torque limit only)")

@@ -113,13 +113,20 @@ def typical_effects(setup_or_config: Setup | str | Path) -> dict[str, dict]:
         "ideal": {},
         f"torque limit {limits} N.m": {"actuator": {"torque_limit": limit}},
         "noise (1 count of 17 bit, 1e-3 rad/s)": {"sensors": {"seed": 1, "noise": noise}},
-        "encoders 17 bit, backward difference": {"sensors": {"encoder": _encoder(17), "velocity": "backward_difference"}},
-        "encoders 20 bit, backward difference": {"sensors": {"encoder": _encoder(20), "velocity": "backward_difference"}},
-        "encoders 17 bit, filtered 200 Hz": {"sensors": {"encoder": _encoder(17), "velocity": "filtered",
-                                                         "velocity_filter_hz": 200.0}},
+        "encoders 17 bit, backward difference": {
+            "sensors": {"encoder": _encoder(17), "velocity": "backward_difference"}
+        },
+        "encoders 20 bit, backward difference": {
+            "sensors": {"encoder": _encoder(20), "velocity": "backward_difference"}
+        },
+        "encoders 17 bit, filtered 200 Hz": {
+            "sensors": {"encoder": _encoder(17), "velocity": "filtered", "velocity_filter_hz": 200.0}
+        },
         "delay 1 sample": {"delay": {"samples": 1}},
         "delay 2 samples": {"delay": {"samples": 2}},
-        f"friction {'/'.join(f'{v:g}' for v in dict.fromkeys(friction_value))} (N.m, N.m.s/rad)": {"friction": friction},
+        f"friction {'/'.join(f'{v:g}' for v in dict.fromkeys(friction_value))} (N.m, N.m.s/rad)": {
+            "friction": friction
+        },
         f"payload {load['mass']:g} kg at {load['frame']}": {"mismatch": {"payload": load}},
         "K -20 %, J +20 %": {"mismatch": stiffness},
         ALL: every,
@@ -128,5 +135,7 @@ def typical_effects(setup_or_config: Setup | str | Path) -> dict[str, dict]:
 
 
 #: What the row "all" switches on, in words.
-ALL_TEXT = ("the torque limit, the noise, 17-bit encoders with backward differences, a delay of 1 sample, the friction, "
-            "the payload and K −20 %, J +20 %")
+ALL_TEXT = (
+    "the torque limit, the noise, 17-bit encoders with backward differences, a delay of 1 sample, the friction, "
+    "the payload and K −20 %, J +20 %"
+)

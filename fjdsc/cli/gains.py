@@ -1,4 +1,7 @@
-"""``fjdsc gains``: print suggested adaptive-DSC gains for an arm as YAML (see ``fjdsc.controllers.dsc.tuning.suggest``)."""
+"""``fjdsc gains``: print suggested adaptive-DSC gains for an arm as YAML.
+
+See ``fjdsc.controllers.dsc.tuning.suggest``.
+"""
 
 from __future__ import annotations
 
@@ -47,12 +50,22 @@ def register(subparsers) -> None:
         description="Suggest adaptive-DSC gains by the bandwidth ladder of docs/gain_selection.md.",
     )
     add_robot_flags(p)
-    p.add_argument("--stiffness", nargs="+", type=positive_float, metavar="K", help="K per joint or one for all [N.m/rad]")
-    p.add_argument("--motor-inertia", nargs="+", type=positive_float, metavar="J", help="J per joint or one for all [kg.m^2]")
+    p.add_argument(
+        "--stiffness", nargs="+", type=positive_float, metavar="K", help="K per joint or one for all [N.m/rad]"
+    )
+    p.add_argument(
+        "--motor-inertia", nargs="+", type=positive_float, metavar="J", help="J per joint or one for all [kg.m^2]"
+    )
     r = REFERENCE_DEFAULTS
-    p.add_argument("--amplitude", nargs="+", type=finite_float, help=f"reference amplitude [rad] (default {r['amplitude']:g})")
-    p.add_argument("--frequency", nargs="+", type=positive_float, help=f"reference frequency [Hz] (default {r['frequency']:g})")
-    p.add_argument("--phase", nargs="+", type=finite_float, help="reference phase [rad] (default -pi/2: starts at rest)")
+    p.add_argument(
+        "--amplitude", nargs="+", type=finite_float, help=f"reference amplitude [rad] (default {r['amplitude']:g})"
+    )
+    p.add_argument(
+        "--frequency", nargs="+", type=positive_float, help=f"reference frequency [Hz] (default {r['frequency']:g})"
+    )
+    p.add_argument(
+        "--phase", nargs="+", type=finite_float, help="reference phase [rad] (default -pi/2: starts at rest)"
+    )
     p.add_argument("--offset", nargs="+", type=finite_float, help="posture the reference moves about [rad] (default 0)")
     # The procedure's options: a config's own `suggest` options are used unless given here.
     p.add_argument("--bandwidth", type=positive_float,
@@ -67,7 +80,9 @@ def register(subparsers) -> None:
     p.add_argument("--drift-fraction", type=fraction,
                    help="largest move of an estimate within one adaptation time, as a fraction of its size "
                         f"(default {D['drift_fraction']:g})")
-    p.add_argument("--sample-rate", type=positive_float, help="rate [Hz] of a loop calling Controller.step (caps 1/tau)")
+    p.add_argument(
+        "--sample-rate", type=positive_float, help="rate [Hz] of a loop calling Controller.step (caps 1/tau)"
+    )
     p.set_defaults(func=_cmd_gains)
 
 
@@ -213,7 +228,10 @@ def _suggestion(args: argparse.Namespace):
         if args.stiffness is None or args.motor_inertia is None:
             raise ConfigError("give --stiffness K and --motor-inertia J (one value, or one per joint), "
                              "or an experiment YAML that has them")
-        K, J = (_cli_vector(name, v, n) for name, v in (("--stiffness", args.stiffness), ("--motor-inertia", args.motor_inertia)))
+        K, J = (
+            _cli_vector(name, v, n)
+            for name, v in (("--stiffness", args.stiffness), ("--motor-inertia", args.motor_inertia))
+        )
         reference = SinusoidReference(*(
             _cli_vector(f"--{k}", getattr(args, k) if getattr(args, k) is not None else [default], n)
             for k, default in REFERENCE_DEFAULTS.items()))

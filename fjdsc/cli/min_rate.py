@@ -1,4 +1,7 @@
-"""``fjdsc min-rate CONFIG``: the slowest stable sampled control rate of a loop and its margin (``fjdsc.analysis.min_rate``)."""
+"""``fjdsc min-rate CONFIG``: the slowest stable sampled control rate of a loop and its margin.
+
+See ``fjdsc.analysis.min_rate``.
+"""
 
 from __future__ import annotations
 

@@ -21,7 +21,9 @@ def register(subparsers) -> None:
         description="Run the paper's experiments, remake its figures, check its claims and write "
         "report.md and a self-contained report.html.",
     )
-    p.add_argument("-o", "--out", default=None, help="output folder (default: runs/reproduce, fjdsc.paper.reproduce.DEFAULT_OUT)")
+    p.add_argument(
+        "-o", "--out", default=None, help="output folder (default: runs/reproduce, fjdsc.paper.reproduce.DEFAULT_OUT)"
+    )
     p.add_argument("--duration", type=float, help="override every config's simulation.duration [s] (shortened runs)")
     p.add_argument("--jobs", type=positive_int, metavar="N",
                    help="processes for the runs and figures (default: every core; 1: one after the other, here)")

@@ -20,7 +20,9 @@ def register(subparsers) -> None:
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="a Dask scheduler (tcp://HOST:PORT), or local:N to start a Dask LocalCluster of N workers")
     p.add_argument("--repeat", type=positive_int, metavar="N", help="runs per grid point (the study file's repeat)")
-    p.add_argument("--resume", action="store_true", help="finish an interrupted study in --out, keeping its finished runs")
+    p.add_argument(
+        "--resume", action="store_true", help="finish an interrupted study in --out, keeping its finished runs"
+    )
     p.add_argument("--keep-runs", action="store_true", help="also write each run's folder under OUT/runs/")
     p.set_defaults(func=_cmd_study)
 

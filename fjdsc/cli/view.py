@@ -54,6 +54,8 @@ def register(subparsers) -> None:
         description="Writes <RUN_DIR>/animation.html (or --out FILE): the arm, the reference ghost and the "
                     "deflection needles, looping; nothing is fetched from the network.")
     p.add_argument("run_dir", help="a run folder written by 'fjdsc run'")
-    p.add_argument("-o", "--out", "--output", dest="output", help="the HTML file to write (default: RUN_DIR/animation.html)")
+    p.add_argument(
+        "-o", "--out", "--output", dest="output", help="the HTML file to write (default: RUN_DIR/animation.html)"
+    )
     _playback_options(p, fps=30.0)
     p.set_defaults(func=cmd_export_html)

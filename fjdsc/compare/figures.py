@@ -57,7 +57,9 @@ def joint_figure(results: dict[str, Result], j: int, title: str):
     peaks = {k: float(np.nanmax(np.abs(r.error[:, j]))) if len(r.t) else float("nan") for k, r in results.items()}
     limit, off = error_limit(peaks, {k for k, r in results.items() if r.diverged})
     for i, (kind, r) in enumerate(results.items()):
-        notes = (["diverged"] if r.diverged else []) + ([f"off scale, max |e| {peaks[kind]:.3g} rad"] if kind in off else [])
+        notes = (["diverged"] if r.diverged else []) + (
+            [f"off scale, max |e| {peaks[kind]:.3g} rad"] if kind in off else []
+        )
         label = kind + (f" ({', '.join(notes)})" if notes else "")
         ax_e.plot(r.t, np.clip(r.error[:, j], -limit, limit), lw=1.1, label=label, **style(i))
         ax_u.plot(r.t, r.u[:, j], lw=1.1, label=label, **style(i))

@@ -128,12 +128,22 @@ def in_compare_section(error: ConfigError, exp: Experiment, kind: str) -> Config
 def _row(kind: str, setup: Setup, result: Result, metrics: Metrics, run_dir: str) -> CompareRow:
     cost = law_cost(setup, result)
     return CompareRow(
-        controller=kind, status="diverged" if result.diverged else "ok", message=result.message if result.diverged else "",
-        max_abs_error=metrics.max_abs_error, steady_max_abs_error=metrics.steady_max_abs_error,
-        rms_error=metrics.rms_error, max_abs_torque=metrics.max_abs_torque,
-        rms_torque=np.sqrt(np.mean(result.u**2, axis=0)).tolist(), max_abs_deflection=metrics.max_abs_deflection,
-        state_size=cost.state_size, graph_ops=cost.graph_ops, graph_eval_us=cost.graph_eval_us,
-        law_cpu_us=cost.law_cpu_us, step_cpu_us=cost.step_cpu_us, run_cpu_s=run_cpu(setup, result), run_dir=run_dir,
+        controller=kind,
+        status="diverged" if result.diverged else "ok",
+        message=result.message if result.diverged else "",
+        max_abs_error=metrics.max_abs_error,
+        steady_max_abs_error=metrics.steady_max_abs_error,
+        rms_error=metrics.rms_error,
+        max_abs_torque=metrics.max_abs_torque,
+        rms_torque=np.sqrt(np.mean(result.u**2, axis=0)).tolist(),
+        max_abs_deflection=metrics.max_abs_deflection,
+        state_size=cost.state_size,
+        graph_ops=cost.graph_ops,
+        graph_eval_us=cost.graph_eval_us,
+        law_cpu_us=cost.law_cpu_us,
+        step_cpu_us=cost.step_cpu_us,
+        run_cpu_s=run_cpu(setup, result),
+        run_dir=run_dir,
     )
 
 
@@ -298,10 +308,14 @@ def markdown(exp: Experiment, rows: list[CompareRow]) -> str:
              f"({opts.engine}). Each figure is the largest over the joints (per joint in compare.json); "
              "steady = the last second.", ""]
     lines += markdown_table(HEADERS, table_rows(rows))
-    lines += ["", "Cost, measured in this process: the law's graph operations and one evaluation in CasADi's "
-              "virtual machine (the same evaluator for every law), one `Controller.law` call (numpy and Pinocchio), "
-              "one `Controller.step` call (the adaptive DSC's runs compiled C), and the CPU time of a run's integration "
-              "(timed on a second run, the loop compiled).", ""]
+    lines += [
+        "",
+        "Cost, measured in this process: the law's graph operations and one evaluation in CasADi's "
+        "virtual machine (the same evaluator for every law), one `Controller.law` call (numpy and Pinocchio), "
+        "one `Controller.step` call (the adaptive DSC's runs compiled C), and the CPU time of a run's integration "
+        "(timed on a second run, the loop compiled).",
+        "",
+    ]
     lines += markdown_table(COST_HEADERS, cost_rows(rows))
     notes = [f"- {r.controller}: {r.status}: {r.message}" for r in rows if r.message]
     return "\n".join(lines + ([""] + notes if notes else [])) + "\n"

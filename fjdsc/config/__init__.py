@@ -26,16 +26,19 @@ from fjdsc.config.loading import (
 from fjdsc.config.names import resolve_config_path
 from fjdsc.config.schema import GAIN_NAMES, SuggestOptions, experiment_config
 
-#: Options of ``controller.gains: {suggest: {...}}`` (arguments of ``fjdsc.controllers.dsc.tuning.suggest.suggest_gains``).
+#: Options of ``controller.gains: {suggest: {...}}``
+#: (arguments of ``fjdsc.controllers.dsc.tuning.suggest.suggest_gains``).
 SUGGEST_OPTIONS = tuple(SuggestOptions.model_fields)
 
 __all__ = [
-    "GAIN_NAMES", "SET_SOURCE", "SUGGEST_OPTIONS", "Experiment", "ExperimentConfig", "experiment_config", "command_overrides", "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment", "resolve_config_path",
-    "schema_error",
+    "GAIN_NAMES", "SET_SOURCE", "SUGGEST_OPTIONS", "Experiment", "ExperimentConfig", "experiment_config",
+    "command_overrides", "load_experiment", "merge_overrides", "parse_assignment", "parse_experiment",
+    "resolve_config_path", "schema_error",
 ]
 
 
 def __getattr__(name: str):
-    if name == "ExperimentConfig":  # the model for today's controller types (``experiment_config()``), built on first use
+    # the model for today's controller types (``experiment_config()``), built on first use
+    if name == "ExperimentConfig":
         return experiment_config()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -51,9 +51,11 @@ def compare_section(types: dict[str, ControllerType]) -> type[Section]:
     """``compare``: which controllers ``fjdsc compare`` runs (each known type at most once), and each one's section."""
     kinds = Annotated[list[Literal[tuple(types)]], Field(min_length=1), AfterValidator(_once_each)]  # type: ignore[valid-type,misc]
     return create_model(  # type: ignore[call-overload]
-        "CompareSection", __base__=Section,
-        __doc__="``compare``: ``controllers`` (default: every type) and, per type, its ``controller`` section without "
-                "``type`` (e.g. ``pd_gravity: {gains: {bandwidth: 5}}``); a type left out takes its documented default.",
+        "CompareSection",
+        __base__=Section,
+        __doc__="``compare``: ``controllers`` (default: every type) and, per type, its ``controller`` section "
+                "without ``type`` (e.g. ``pd_gravity: {gains: {bandwidth: 5}}``); a type left out takes its "
+                "documented default.",
         controllers=(kinds | None, None),
         **{kind: (_compare_entry(kind, t.section) | None, None) for kind, t in types.items()},
     )

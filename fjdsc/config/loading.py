@@ -105,7 +105,9 @@ def _load_layers(path: Path, chain: tuple[Path, ...], origins: dict[str, str]) -
     src = str(path)
     resolved = path.resolve()
     if resolved in chain:
-        raise ConfigError(f"extends itself through {' -> '.join(p.name for p in chain + (resolved,))}", source=src, key="extends")
+        raise ConfigError(
+            f"extends itself through {' -> '.join(p.name for p in chain + (resolved,))}", source=src, key="extends"
+        )
     if len(chain) >= MAX_EXTENDS:
         raise ConfigError(f"more than {MAX_EXTENDS} files chained by 'extends'", source=src, key="extends")
     data = read_yaml(path, src)
@@ -288,9 +290,12 @@ def parse_experiment(data: dict, source: Path | None = None, origins: dict[str, 
     options = SimulationOptions(**config.simulation.model_dump())
     ramp = config.reference.start_ramp
     if ramp > options.duration:  # legal (the first part of a longer ramp), but the sinusoid is never reached
-        warnings.warn(f"{source_of('reference.start_ramp', origins, src)}: reference.start_ramp = {ramp:g} s is longer "
-                      f"than simulation.duration = {options.duration:g} s: the run ends before q_d reaches the sinusoid",
-                      FjdscWarning, stacklevel=2)
+        warnings.warn(
+            f"{source_of('reference.start_ramp', origins, src)}: reference.start_ramp = {ramp:g} s is longer "
+            f"than simulation.duration = {options.duration:g} s: the run ends before q_d reaches the sinusoid",
+            FjdscWarning,
+            stacklevel=2,
+        )
     name = config.name or check_run_name(source.stem if source else "experiment", source=src)
     return Experiment(name=name, description=config.description, source=source, config=config, raw=data,
                       robot=spec, options=options, origins=dict(origins or {}))

@@ -29,8 +29,11 @@ def _integer(value: Any, least: int, most: int) -> int:
             pass
     whole = isinstance(value, int) or (isinstance(value, float) and math.isfinite(value) and value.is_integer())
     if isinstance(value, bool) or not whole or not least <= value <= most:
-        raise PydanticCustomError("fjdsc", "expected an integer in [{least}, {most}], got {got}",
-                                  {"least": least, "most": f"{most:,}" if most < 2**40 else "2^62", "got": quoted(value)})
+        raise PydanticCustomError(
+            "fjdsc",
+            "expected an integer in [{least}, {most}], got {got}",
+            {"least": least, "most": f"{most:,}" if most < 2**40 else "2^62", "got": quoted(value)},
+        )
     return int(value)
 
 
@@ -47,13 +50,17 @@ def _torque_limit(value: Any) -> Any:
 def _counts(value: Any) -> Any:
     counts = vector(value, positive=True)
     if min(counts if isinstance(counts, tuple) else (counts,)) < 1:
-        raise PydanticCustomError("fjdsc", "expected at least 1 count per revolution, got {got}", {"got": quoted(value)})
+        raise PydanticCustomError(
+            "fjdsc", "expected at least 1 count per revolution, got {got}", {"got": quoted(value)}
+        )
     return counts
 
 
 def _point(value: Any, size: int) -> tuple[float, ...]:
     if not isinstance(value, (list, tuple)) or len(value) != size:
-        raise PydanticCustomError("fjdsc", "expected a list of {size} numbers, got {got}", {"size": size, "got": quoted(value)})
+        raise PydanticCustomError(
+            "fjdsc", "expected a list of {size} numbers, got {got}", {"size": size, "got": quoted(value)}
+        )
     return tuple(vector(list(value)))
 
 
@@ -103,7 +110,9 @@ class SensorsSection(Section):
         if self.velocity == "filtered" and self.velocity_filter_hz is None:
             raise PydanticCustomError("fjdsc", "velocity: filtered needs velocity_filter_hz [Hz]")
         if self.velocity != "filtered" and self.velocity_filter_hz is not None:
-            raise PydanticCustomError("fjdsc", "velocity_filter_hz is for velocity: filtered, not {v}", {"v": self.velocity})
+            raise PydanticCustomError(
+                "fjdsc", "velocity_filter_hz is for velocity: filtered, not {v}", {"v": self.velocity}
+            )
         return self
 
 

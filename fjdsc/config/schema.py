@@ -76,8 +76,11 @@ class RobotSection(Section):
         if (self.urdf is None) == (self.name is None):
             raise PydanticCustomError("fjdsc", "give exactly one of 'urdf' (a path) or 'name' (a robot name)")
         if self.locked_positions is not None and len(self.locked_positions) != len(self.locked_joints):
-            raise PydanticCustomError("fjdsc", "locked_positions has {got} entries, expected one per locked joint ({n})",
-                                      {"got": len(self.locked_positions), "n": len(self.locked_joints)})
+            raise PydanticCustomError(
+                "fjdsc",
+                "locked_positions has {got} entries, expected one per locked joint ({n})",
+                {"got": len(self.locked_positions), "n": len(self.locked_joints)},
+            )
         return self
 
 
@@ -125,8 +128,11 @@ class _SimulationLimits(Section):
         rows = self.duration * self.output_rate
         if rows < 1:
             raise PydanticCustomError(
-                "fjdsc", "duration x output_rate records {rows} samples after t = 0, fewer than one: the duration must "
-                "be at least one output period, {period} s", {"rows": f"{rows:.3g}", "period": f"{1 / self.output_rate:.3g}"})
+                "fjdsc",
+                "duration x output_rate records {rows} samples after t = 0, fewer than one: the duration must "
+                "be at least one output period, {period} s",
+                {"rows": f"{rows:.3g}", "period": f"{1 / self.output_rate:.3g}"},
+            )
         if rows > MAX_OUTPUT_SAMPLES:
             raise PydanticCustomError(
                 "fjdsc", "duration x output_rate records {rows} samples, at most {most}: lower output_rate",
@@ -136,9 +142,16 @@ class _SimulationLimits(Section):
                                       {"n": f"{self.duration * self.sample_rate:.3g}"})
         if self.mode == "sampled" and 1.0 / (self.sample_rate * self.plant_substep) > MAX_SUBSTEPS:
             raise PydanticCustomError(
-                "fjdsc", "a sample period of {h} s is {k} plant substeps of {dt} s, at most {most}: raise sample_rate "
-                "or plant_substep", {"h": f"{1 / self.sample_rate:.3g}", "k": f"{1 / (self.sample_rate * self.plant_substep):.3g}",
-                                     "dt": f"{self.plant_substep:.3g}", "most": f"{MAX_SUBSTEPS:g}"})
+                "fjdsc",
+                "a sample period of {h} s is {k} plant substeps of {dt} s, at most {most}: raise sample_rate "
+                "or plant_substep",
+                {
+                    "h": f"{1 / self.sample_rate:.3g}",
+                    "k": f"{1 / (self.sample_rate * self.plant_substep):.3g}",
+                    "dt": f"{self.plant_substep:.3g}",
+                    "most": f"{MAX_SUBSTEPS:g}",
+                },
+            )
         if self.mode == "sampled" and self.duration * self.sample_rate > MAX_CONTROL_SAMPLES:
             raise PydanticCustomError(
                 "fjdsc", "duration x sample_rate is {n} control samples, at most {most}: lower sample_rate",

@@ -48,13 +48,15 @@ def loop_parts(exp, nominal: FlexibleJointPlant) -> tuple[FlexibleJointPlant, Lo
 
     for key in PER_SAMPLE:
         if getattr(cfg, key) is not None and exp.options.mode != "sampled":
-            raise ConfigError("acts per control sample: use simulation.mode: sampled", source=exp.source_of(key), key=key)
+            raise ConfigError(
+                "acts per control sample: use simulation.mode: sampled", source=exp.source_of(key), key=key
+            )
     plant = nominal
     if (m := cfg.mismatch) is not None:
         payload = None if m.payload is None else m.payload.model_dump()
         scales = [joints("mismatch", k) for k in ("link_mass_scale", "stiffness_scale", "motor_inertia_scale")]
         plant = _keyed(exp, "mismatch", lambda: true_plant(nominal, payload, *scales))
-    if (f := cfg.friction) is not None:
+    if cfg.friction is not None:
         values = [joints("friction", k) for k in ("motor_viscous", "motor_coulomb", "coulomb_width", "link_viscous")]
         friction = _keyed(exp, "friction", lambda: Friction.per_joint(n, *values))
         plant = dataclasses.replace(plant, friction=friction)
@@ -67,9 +69,20 @@ def loop_parts(exp, nominal: FlexibleJointPlant) -> tuple[FlexibleJointPlant, Lo
     if (s := cfg.sensors) is not None:
         noise = s.noise.model_dump() if s.noise is not None else None
         enc = s.encoder
-        effects.sensors = _keyed(exp, "sensors", lambda: Sensors(
-            n, 1.0 / exp.options.sample_rate, noise, enc.link_counts if enc else None, enc.motor_counts if enc else None,
-            s.velocity, s.velocity_filter_hz, s.seed))
+        effects.sensors = _keyed(
+            exp,
+            "sensors",
+            lambda: Sensors(
+                n,
+                1.0 / exp.options.sample_rate,
+                noise,
+                enc.link_counts if enc else None,
+                enc.motor_counts if enc else None,
+                s.velocity,
+                s.velocity_filter_hz,
+                s.seed,
+            ),
+        )
     if (d := cfg.delay) is not None:
         effects.delay = d.samples
     return plant, effects

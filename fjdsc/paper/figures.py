@@ -16,13 +16,13 @@ from fjdsc._extras import require
 
 matplotlib = require("plots", "matplotlib", "fjdsc reproduce's figures")
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-import numpy as np
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
-from fjdsc.paper.criteria import PAPER_LEVEL, STEADY_WINDOW_S
-from fjdsc.paper.runs import RunRecord
-from fjdsc.report.document import Figure
-from fjdsc.runs.plots import heading, steady_window
+from fjdsc.paper.criteria import PAPER_LEVEL, STEADY_WINDOW_S  # noqa: E402
+from fjdsc.paper.runs import RunRecord  # noqa: E402
+from fjdsc.report.document import Figure  # noqa: E402
+from fjdsc.runs.plots import heading, steady_window  # noqa: E402
 
 #: Length of the zoomed start-up window [s].
 ZOOM_S = 0.2
@@ -122,7 +122,9 @@ def error_comparison(key: str, title: str, caption: str, runs: Sequence[tuple[Ru
             ax.set_xlabel("time t [s]")
             ax.grid(True, alpha=0.3)
     heading(fig, title, axes[0, 0])
-    return Figure(key, title, caption + f" Rows: whole run; first {ZOOM_S:g} s; steady window ({which}).", png_bytes(fig))
+    return Figure(
+        key, title, caption + f" Rows: whole run; first {ZOOM_S:g} s; steady window ({which}).", png_bytes(fig)
+    )
 
 
 def torque_figure(run: RunRecord) -> Figure:

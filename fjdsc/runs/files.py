@@ -65,11 +65,14 @@ def resolved_config(setup) -> dict:
     q, dq, q_m, dq_m = setup.plant.split(setup.x0)
     raw["initial_state"] = {"q": q, "dq": dq, "q_m": q_m, "dq_m": dq_m}  # as used, defaults filled in
     section = setup.experiment.config.controller
-    ctrl = with_defaults(raw["controller"], section.model_dump(mode="json", exclude_none=True))  # defaults: the schema's
+    # defaults: the schema's
+    ctrl = with_defaults(raw["controller"], section.model_dump(mode="json", exclude_none=True))
     if "gains" in type(section).model_fields:
         ctrl["gains"] = setup.gains_section  # the values used, also when they were suggested
     raw["controller"] = ctrl
-    raw["simulation"] = {k: (float(v) if isinstance(v, (int, float)) else v) for k, v in asdict(setup.experiment.options).items()}
+    raw["simulation"] = {
+        k: (float(v) if isinstance(v, (int, float)) else v) for k, v in asdict(setup.experiment.options).items()
+    }
     return raw
 
 

@@ -56,9 +56,13 @@ class Draw(Section):
             raise PydanticCustomError("fjdsc", "{name}: expected finite numbers, got {got}",
                                       {"name": named[0], "got": [a, b]})
         if named[0] == "uniform" and not a < b:
-            raise PydanticCustomError("fjdsc", "uniform: expected [low, high] with low < high, got {got}", {"got": [a, b]})
+            raise PydanticCustomError(
+                "fjdsc", "uniform: expected [low, high] with low < high, got {got}", {"got": [a, b]}
+            )
         if named[0] != "uniform" and b < 0:
-            raise PydanticCustomError("fjdsc", "{name}: expected a spread >= 0, got {got}", {"name": named[0], "got": b})
+            raise PydanticCustomError(
+                "fjdsc", "{name}: expected a spread >= 0, got {got}", {"name": named[0], "got": b}
+            )
         return self
 
     @property

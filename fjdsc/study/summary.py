@@ -81,8 +81,13 @@ def grid_section(spec: StudySpec, rows: list[dict], figures: Path) -> list[str]:
         series: dict[tuple, dict[Any, list[dict]]] = defaultdict(lambda: defaultdict(list))
         for row in rows:
             series[tuple(row.get(k) for k in others)][row.get(key)].append(row)
-        out += ["", f"### Against `{key}`" + (f" (one column per {', '.join(f'`{k}`' for k in others)})" if others else ""),
-                "", "Median over the runs of each grid point (runs that diverged or failed left out).", ""]
+        out += [
+            "",
+            f"### Against `{key}`" + (f" (one column per {', '.join(f'`{k}`' for k in others)})" if others else ""),
+            "",
+            "Median over the runs of each grid point (runs that diverged or failed left out).",
+            "",
+        ]
         labels = [", ".join(map(str, s)) or "all" for s in series]
         for label, stem in HEADLINES:
             lines = []
@@ -125,7 +130,12 @@ def draws_section(spec: StudySpec, rows: list[dict], figures: Path) -> list[str]
     scalar = [key for key, draw in spec.file.draws.items() if draw.size is None]
     if scalar and any(r["status"] in ("ok", "diverged") for r in rows):
         path = _scatter(figures, rows, scalar)
-        out += ["Each run's max |e| against each drawn value (diverged runs as red crosses):", "", f"![max |e| against the draws](figures/{path.name})", ""]
+        out += [
+            "Each run's max |e| against each drawn value (diverged runs as red crosses):",
+            "",
+            f"![max |e| against the draws](figures/{path.name})",
+            "",
+        ]
     return out
 
 

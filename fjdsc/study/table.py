@@ -127,7 +127,9 @@ def write_tables(rows: list[dict[str, Any]], folder: Path) -> tuple[Path, Path]:
         kinds = {type(v) for v in values if v is not None}
         if kinds <= {int, float} and kinds:
             typ = pa.int64() if name in ("index", "seed") else pa.float64()
-            arrays[name] = pa.array([None if v is None else (int(v) if typ == pa.int64() else float(v)) for v in values], typ)
+            arrays[name] = pa.array(
+                [None if v is None else (int(v) if typ == pa.int64() else float(v)) for v in values], typ
+            )
         elif kinds == {bool}:
             arrays[name] = pa.array(values, pa.bool_())
         else:

@@ -45,7 +45,12 @@ def triangle_mesh(vertices: np.ndarray, faces: np.ndarray):
                 "type": "BufferGeometry",
                 "data": {
                     "attributes": {"position": mg.pack_numpy_array(vertices.astype(np.float32).T)},
-                    "index": {"itemSize": 1, "type": kind, "array": umsgpack.Ext(code, index.tobytes()), "normalized": False},
+                    "index": {
+                        "itemSize": 1,
+                        "type": kind,
+                        "array": umsgpack.Ext(code, index.tobytes()),
+                        "normalized": False,
+                    },
                 },
             }
 

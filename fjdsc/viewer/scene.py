@@ -195,7 +195,10 @@ class ArmScene:
 
     # -- framing --------------------------------------------------------------
     def root_transform(self) -> np.ndarray:
-        """The pose (4x4) of the robot's base in meshcat's world: gravity turned to -z, the arm's centre at the origin."""
+        """The pose (4x4) of the robot's base in meshcat's world.
+
+        Gravity turned to -z, the arm's centre at the origin.
+        """
         root = np.eye(4)
         root[:3, :3] = self.up
         root[:3, 3] = -self.center
@@ -207,7 +210,9 @@ class ArmScene:
         Also keeps the swept points (bounding-box corners of every visual at up to 60
         instants) for ``camera_eye``.
         """
-        corners = [(obj.parentJoint, obj.placement.homogeneous, box_corners(obj)) for obj in self.visuals.geometryObjects]
+        corners = [
+            (obj.parentJoint, obj.placement.homogeneous, box_corners(obj)) for obj in self.visuals.geometryObjects
+        ]
         rows = np.unique(np.linspace(0, len(self.motion.t) - 1, min(len(self.motion.t), 60)).astype(int))
         points = []
         for i in rows:

@@ -6,11 +6,11 @@ from fjdsc._extras import require
 
 matplotlib = require("plots", "matplotlib", "fjdsc reproduce's figures")
 matplotlib.use("Agg")
-import numpy as np
+import numpy as np  # noqa: E402
 
-from fjdsc.paper.bursts import BURST_FACTOR, SETTLE_S, WINDOW_S, BurstEvidence, BurstRun
-from fjdsc.paper.figures import panels, png_bytes
-from fjdsc.report.document import Figure, Paragraph, Section, Table
+from fjdsc.paper.bursts import BURST_FACTOR, SETTLE_S, WINDOW_S, BurstEvidence, BurstRun  # noqa: E402
+from fjdsc.paper.figures import panels, png_bytes  # noqa: E402
+from fjdsc.report.document import Figure, Paragraph, Section, Table  # noqa: E402
 
 #: Panels per row of a burst figure: two, so that each panel keeps half the page's width.
 PANEL_COLUMNS = 2
@@ -49,9 +49,16 @@ def burst_figures(ev: BurstEvidence) -> list[Figure]:
     caption = (f"Vertical orange lines: burst windows (peak |u| above {BURST_FACTOR:g} × the median window peak "
                "after the first second). Growth: the largest real part of the closed loop's frozen-time eigenvalues "
                "in the band, linearised along the run (exact Jacobian of the loop graph).")
-    return [Figure(f"bursts_{r.name.replace('/', '_')}", f"The growing spring-motor mode and the torque bursts: {r.name}",
-                   caption, png_bytes(burst_run_figure(r)))
-            for r in ev.runs.values() if r.track is not None and len(r.track.t) > 1]
+    return [
+        Figure(
+            f"bursts_{r.name.replace('/', '_')}",
+            f"The growing spring-motor mode and the torque bursts: {r.name}",
+            caption,
+            png_bytes(burst_run_figure(r)),
+        )
+        for r in ev.runs.values()
+        if r.track is not None and len(r.track.t) > 1
+    ]
 
 
 def _run_rows(ev: BurstEvidence) -> tuple[tuple[str, ...], ...]:
@@ -61,10 +68,18 @@ def _run_rows(ev: BurstEvidence) -> tuple[tuple[str, ...], ...]:
         state = f"diverged at {r.end:.4g} s" if r.diverged else f"reached {r.end:.4g} s"
         g, share = r.growth_after()
         late = r.t >= SETTLE_S if (r.t >= SETTLE_S).any() else np.ones(len(r.t), bool)
-        rows.append((r.name, state, onsets, f"{r.peak_after():.3g}",
-                     ", ".join(f"{v:.2f}" for v in np.nanmin(r.J_ratio[late], axis=0)),
-                     ", ".join(f"{v:.2f}" for v in np.nanmax(r.Kinv_ratio[late], axis=0)),
-                     "—" if not np.isfinite(g) else f"{g:.3g}", "—" if not np.isfinite(share) else f"{100 * share:.0f} %"))
+        rows.append(
+            (
+                r.name,
+                state,
+                onsets,
+                f"{r.peak_after():.3g}",
+                ", ".join(f"{v:.2f}" for v in np.nanmin(r.J_ratio[late], axis=0)),
+                ", ".join(f"{v:.2f}" for v in np.nanmax(r.Kinv_ratio[late], axis=0)),
+                "—" if not np.isfinite(g) else f"{g:.3g}",
+                "—" if not np.isfinite(share) else f"{100 * share:.0f} %",
+            )
+        )
     return tuple(rows)
 
 

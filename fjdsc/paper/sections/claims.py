@@ -24,8 +24,9 @@ def claims_section(claims: Sequence[ClaimResult]) -> Section:
             f"{c.SMALL * 100:g} % of the amplitude A (the paper's own 5 % with ±{c.ABOUT_TOLERANCE * 100:g} % "
             f"tolerance on 'about'); beginning phase = 0 ≤ t ≤ {c.BEGINNING_PHASE_S:g} s (the first period of the "
             f"reference); steady = the last {c.STEADY_WINDOW_S:g} s; 'equal almost' = within "
-            f"±{c.EQUAL_TIME_TOLERANCE * 100:g} % of the mean. Verdicts: holds / better than the paper's (fjdsc measures "
-            "a smaller error than the paper reports: no failure to reproduce it) / does not hold / cannot be checked."
+            f"±{c.EQUAL_TIME_TOLERANCE * 100:g} % of the mean. Verdicts: holds / better than the paper's "
+            "(fjdsc measures a smaller error than the paper reports: no failure to reproduce it) / does not hold / "
+            "cannot be checked."
         )
     )
     rows, classes = [], []

@@ -51,9 +51,8 @@ def reproducibility_section(records: Sequence[RunRecord], command: str, versions
     s.add(
         Paragraph(
             "Two runs of the same configs with the same versions on the same machine give identical metrics apart "
-            "from wall times (checked by `tests/paper/test_reproduce.py`): a second `fjdsc reproduce` must give the same "
-            "metrics "
-            "digests. On another machine or BLAS, differences in the last digits are possible."
+            "from wall times (checked by `tests/paper/test_reproduce.py`): a second `fjdsc reproduce` must give "
+            "the same metrics digests. On another machine or BLAS, differences in the last digits are possible."
         )
     )
     cv = convergence

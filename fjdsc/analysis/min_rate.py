@@ -32,6 +32,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -39,6 +40,9 @@ from fjdsc.analysis.bisect import Boundary, check_bracket, geometric_bisect
 from fjdsc.errors import ConfigError, SimulationError, quoted
 from fjdsc.loop_effects import LoopEffects
 from fjdsc.simulation import simulate
+
+if TYPE_CHECKING:
+    from fjdsc.controllers.base import Controller
 
 #: Default criterion: link errors within this factor of the continuous loop's.
 ERROR_FACTOR = 2.0
@@ -179,7 +183,10 @@ class RateStudy:
         if key in self._trials:
             return self._trials[key]
         s = self.setup
-        controller = s.controller if torque_gain == 1.0 else _ScaledTorque(s.controller, torque_gain)
+        # a _ScaledTorque stands in for the controller (its other attributes are the controller's)
+        controller = s.controller
+        if torque_gain != 1.0:
+            controller = cast("Controller", _ScaledTorque(s.controller, torque_gain))
         r = simulate(s.plant, controller, s.reference, s.x0,
                      dataclasses.replace(self.options, mode="sampled", sample_rate=float(rate)), s.disturbance,
                      effects=self.effects)

@@ -39,7 +39,7 @@ class UsageError(Exception):
 class _Parser(argparse.ArgumentParser):
     """argparse, with its errors raised (one line in ``main``) instead of usage plus error and exit."""
 
-    def error(self, message: str):  # type: ignore[override]
+    def error(self, message: str):
         raise UsageError(f"{self.prog}: error: {message} (see '{self.prog} --help')")
 
 
@@ -180,7 +180,7 @@ def _verbosity(parser: argparse.ArgumentParser, suppress: bool) -> None:
                        help="print a traceback with an error")
 
 
-def _one_line(message: str) -> str:
+def _one_line(message: object) -> str:
     return " ".join(str(message).split()) or "(no message)"
 
 

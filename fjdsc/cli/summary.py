@@ -35,7 +35,7 @@ def summary_line(name: str, metrics: Metrics, units, out) -> str:
              f"last-second max |e| = {joined(metrics.steady_max_abs_error, 0)}",
              f"peak |u| = {joined(metrics.max_abs_torque, 1)}"]
     ratios = [(r, j, lim) for r, j, lim in zip(metrics.max_abs_torque_to_limit, metrics.joint_names,
-                                                 metrics.effort_limit) if r is not None]
+                                                 metrics.effort_limit) if r is not None and lim is not None]
     if ratios:
         parts.append(_limit_text(*max(ratios), units[0][1] if units else "N.m"))
     parts.append(f"wall {metrics.wall_time_s:.2f} s for {metrics.sim_time_s:.3g} s simulated")

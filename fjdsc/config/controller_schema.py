@@ -19,7 +19,7 @@ from fjdsc.schema_types.section import Section
 def controller_union(types: dict[str, ControllerType], default: str) -> Any:
     """``controller``: one section per type, chosen by ``type`` (``default`` when it names none); an unknown
     type's error lists the known ones."""
-    unknown = create_model("UnknownController", __config__=ConfigDict(extra="ignore", frozen=True),  # type: ignore[call-overload]
+    unknown = create_model("UnknownController", __config__=ConfigDict(extra="ignore", frozen=True),
                            __doc__="A ``controller`` whose type is none of the known ones: its error lists them.",
                            type=(Literal[tuple(types)], ...))
 
@@ -35,7 +35,7 @@ def controller_union(types: dict[str, ControllerType], default: str) -> Any:
 def _compare_entry(kind: str, section: type[Section]) -> type[Section]:
     """``compare.<kind>``: the section of controller ``kind`` with ``type`` implied."""
     return create_model(f"Compare_{kind}", __base__=section, __doc__=f"``compare.{kind}``: {section.__doc__}",
-                        type=(Literal[kind], kind))  # type: ignore[call-overload]
+                        type=(Literal[kind], kind))
 
 
 def _once_each(kinds: list[str]) -> list[str]:

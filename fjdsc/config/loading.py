@@ -136,7 +136,8 @@ def _kind(data: Any) -> str:
     """What a parsed YAML document is, in words, without its content."""
     if data is None:
         return "an empty file"
-    return {list: "a list", str: "a string"}.get(type(data), f"a single {type(data).__name__}")
+    kinds: dict[type, str] = {list: "a list", str: "a string"}
+    return kinds.get(type(data), f"a single {type(data).__name__}")
 
 
 def _parent_file(parent: Any, path: Path, src: str) -> Path:
@@ -274,7 +275,8 @@ def parse_experiment(data: dict, source: Path | None = None, origins: dict[str, 
             robot["gravity"] = list(arm_gravity(name if isinstance(name, str) else None,
                                                 urdf if isinstance(urdf, str) and urdf else None)[0])
     try:
-        config = experiment_config().model_validate(data)
+        # a model made by create_model: its sections are not known to a type checker
+        config: Any = experiment_config().model_validate(data)
     except ValidationError as e:
         raise schema_error(e, src, origins) from None
     robot = config.robot

@@ -8,7 +8,7 @@ is loaded.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, cast
 
 from pydantic import BeforeValidator, model_validator
 from pydantic_core import PydanticCustomError
@@ -61,7 +61,7 @@ def _point(value: Any, size: int) -> tuple[float, ...]:
         raise PydanticCustomError(
             "fjdsc", "expected a list of {size} numbers, got {got}", {"size": size, "got": quoted(value)}
         )
-    return tuple(vector(list(value)))
+    return cast("tuple[float, ...]", vector(list(value)))  # a list in, a tuple out
 
 
 NonNegativeVector = Annotated[Any, BeforeValidator(lambda v: vector(v, nonnegative=True))]

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 from functools import cache
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import Field, StrictBool, create_model, model_validator
 from pydantic_core import PydanticCustomError
@@ -123,6 +123,13 @@ class DisturbanceSection(Section):
 class _SimulationLimits(Section):
     """The checks of the ``simulation`` section beyond each option's own: the work a run may ask for."""
 
+    if TYPE_CHECKING:  # the fields the checks read, given by SimulationSection below (from SimulationOptions)
+        duration: float
+        mode: str
+        output_rate: float
+        sample_rate: float
+        plant_substep: float
+
     @model_validator(mode="after")
     def _bounded_work(self) -> _SimulationLimits:
         rows = self.duration * self.output_rate
@@ -169,7 +176,8 @@ def _option_type(values: Any) -> Any:
 
 
 #: ``simulation``: the fields, defaults and values of ``fjdsc.simulation.SimulationOptions``, declared there once.
-SimulationSection = create_model(
+# (the overloads of create_model cannot type a ** of field definitions: the dict could fill its own keywords)
+SimulationSection = create_model(  # type: ignore[call-overload]
     "SimulationSection", __base__=_SimulationLimits, __module__=__name__,
     __doc__="``simulation``: the options of ``fjdsc.simulation.SimulationOptions`` (its fields, defaults and values).",
     **{f.name: (_option_type(f.metadata["values"]), f.default) for f in fields(SimulationOptions)},
@@ -205,7 +213,7 @@ def __getattr__(name: str) -> Any:
 def _experiment_config(records: tuple[tuple[str, ControllerType], ...]) -> type[Section]:
     """``experiment_config`` for the controller types ``records`` ((name, record) pairs): a function of them alone."""
     types = dict(records)
-    return create_model(  # type: ignore[call-overload]
+    return create_model(
         "ExperimentConfig", __base__=_OneSectionPerType,
         __doc__="A whole experiment file (after ``extends`` and ``--set`` are merged in).",
         name=(RunName | None, None),

@@ -82,10 +82,11 @@ def build(exp: Experiment) -> Setup:
     plant = FlexibleJointPlant(rigid, K, J)
 
     r = cfg.reference
-    reference = SinusoidReference(**{
-        k: vector_for_joints(getattr(r, k), n, src(f"reference.{k}"), f"reference.{k}")
+    amplitude, frequency, phase, offset = (
+        vector_for_joints(getattr(r, k), n, src(f"reference.{k}"), f"reference.{k}")
         for k in ("amplitude", "frequency", "phase", "offset")
-    })
+    )
+    reference = SinusoidReference(amplitude=amplitude, frequency=frequency, phase=phase, offset=offset)
     _warn_outside_limits(rigid, reference, exp)
     if r.start_ramp > 0.0:  # the smooth start begins where the arm stands: the given q, else the sinusoid's q_d(0)
         start = initial_state(cfg.initial_state, plant, reference, src)[:n]

@@ -26,19 +26,17 @@ if TYPE_CHECKING:
     from fjdsc.simulation.result import Result
 
 
-def per_joint() -> Any:
-    """A field holding one value per joint (its length is checked against ``joint_names`` on reading)."""
-    return field(metadata={"per_joint": True})
+#: The metadata of a field holding one value per joint (its length is checked against ``joint_names`` on
+#: reading). Given to ``field`` itself, not through a helper, so that a type checker sees a field without a default.
+PER_JOINT: dict[str, Any] = {"per_joint": True}
+
+#: The metadata of a field that measures the machine rather than the run (left out of the metrics digest).
+MACHINE_DEPENDENT: dict[str, Any] = {"machine": True}
 
 
 def optional() -> Any:
     """A field that only some runs have: None when they do not, then left out of the file (and read as None)."""
     return field(default=None, metadata={"optional": True})
-
-
-def machine_dependent() -> Any:
-    """A field that measures the machine rather than the run (left out of the metrics digest)."""
-    return field(metadata={"machine": True})
 
 
 @dataclass
@@ -111,8 +109,8 @@ class Metrics:
     Units are those of the joints: [rad] and [N.m] for revolute joints, [m] and
     [N] for prismatic ones.
 
-    Adding a figure: declare it here as a field (with ``per_joint()`` when it has
-    one value per joint, ``machine_dependent()`` when it measures the machine),
+    Adding a figure: declare it here as a field (with ``field(metadata=PER_JOINT)`` when it has
+    one value per joint, ``field(metadata=MACHINE_DEPENDENT)`` when it measures the machine),
     document it below with its unit, and compute it in ``compute_metrics``.
     ``to_json``, ``from_json``, the digest of ``fjdsc.report.provenance`` and the
     test of the file's keys all follow the field list. A field is required when
@@ -148,20 +146,20 @@ class Metrics:
     """
 
     joint_names: list[str]
-    max_abs_error: list[float] = per_joint()
-    steady_max_abs_error: list[float] = per_joint()
-    rms_error: list[float] = per_joint()
-    reference_amplitude: list[float] = per_joint()
-    max_abs_error_ratio: list[float | None] = per_joint()
-    steady_max_abs_error_ratio: list[float | None] = per_joint()
+    max_abs_error: list[float] = field(metadata=PER_JOINT)
+    steady_max_abs_error: list[float] = field(metadata=PER_JOINT)
+    rms_error: list[float] = field(metadata=PER_JOINT)
+    reference_amplitude: list[float] = field(metadata=PER_JOINT)
+    max_abs_error_ratio: list[float | None] = field(metadata=PER_JOINT)
+    steady_max_abs_error_ratio: list[float | None] = field(metadata=PER_JOINT)
     steady_window_s: float = field()
-    max_abs_torque: list[float] = per_joint()
-    steady_max_abs_torque: list[float] = per_joint()
-    max_abs_deflection: list[float] = per_joint()
+    max_abs_torque: list[float] = field(metadata=PER_JOINT)
+    steady_max_abs_torque: list[float] = field(metadata=PER_JOINT)
+    max_abs_deflection: list[float] = field(metadata=PER_JOINT)
     final_theta_hat: list[float] = field()
     sim_time_s: float = field()
-    wall_time_s: float = machine_dependent()
-    cpu_time_s: float = machine_dependent()
+    wall_time_s: float = field(metadata=MACHINE_DEPENDENT)
+    cpu_time_s: float = field(metadata=MACHINE_DEPENDENT)
     solver: SolverMetrics = field()
     diverged: bool = field()
     message: str = field()
@@ -169,8 +167,8 @@ class Metrics:
     base_parameter_count: int = field()
     nominal_theta: list[float] = field()
     initial_theta_hat: list[float] = field()
-    effort_limit: list[float | None] = per_joint()
-    max_abs_torque_to_limit: list[float | None] = per_joint()
+    effort_limit: list[float | None] = field(metadata=PER_JOINT)
+    max_abs_torque_to_limit: list[float | None] = field(metadata=PER_JOINT)
     loop: LoopMetrics | None = optional()
 
     @classmethod
@@ -280,7 +278,7 @@ def _decode(value: Any, hint: Any, where: str, key: str, path: str | None) -> An
         return RunFolderError(f"{where}: key {key}: expected {expected}, got {quoted(value)}"
                               if key else f"{where}: expected {expected}, got {type(value).__name__}", path=path)
 
-    if is_dataclass(hint):
+    if isinstance(hint, type) and is_dataclass(hint):
         if not isinstance(value, dict):
             raise refuse("a JSON object")
         hints = typing.get_type_hints(hint)

@@ -100,7 +100,7 @@ def joint_axes(n: int, ylabels: Sequence[str], cols: int | None = None):
         (figure, axes) with axes of shape (n,) or (n, cols).
     """
     per_joint = cols is not None
-    cols = cols if per_joint else (1 if n <= 4 else 2)
+    cols = cols if cols is not None else (1 if n <= 4 else 2)
     rows = n if per_joint else int(np.ceil(n / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(7 * cols, 2.2 * rows + 1.2), squeeze=False, layout="constrained",
                              sharex="col" if per_joint else True)

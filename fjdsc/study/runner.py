@@ -208,10 +208,10 @@ def open_executor(workers: int | None = None, scheduler: str | None = None) -> I
         ConfigError: a bad scheduler, or one that cannot be reached (within ``CONNECT_TIMEOUT``).
     """
     if scheduler is None:
-        count = workers or os.cpu_count() or 1
-        with cf.ProcessPoolExecutor(max_workers=count, mp_context=multiprocessing.get_context("spawn"),
+        processes = workers or os.cpu_count() or 1
+        with cf.ProcessPoolExecutor(max_workers=processes, mp_context=multiprocessing.get_context("spawn"),
                                     initializer=ignore_interrupts) as pool:
-            yield pool, f"{count} local process{'es' if count > 1 else ''}"
+            yield pool, f"{processes} local process{'es' if processes > 1 else ''}"
         return
     address, count = parse_scheduler(scheduler)
     Client = require("study", "distributed", "--scheduler").Client

@@ -89,7 +89,7 @@ def execute(task: Task) -> dict[str, Any]:
             setup = build(exp)
             result, metrics = run(setup, diagnostics=task.keep_dir is not None)
             if task.keep_dir is not None:
-                _keep(task, setup, result, metrics)
+                _keep(task.keep_dir, task, setup, result, metrics)
         except Exception as e:  # noqa: BLE001 - a run's failure is its row, the study goes on
             row = error_row(task, e, time.perf_counter() - start)
             if not hasattr(e, "key"):  # not a config error: where it happened helps the report
@@ -102,11 +102,11 @@ def execute(task: Task) -> dict[str, Any]:
             "cost_s": time.perf_counter() - start}
 
 
-def _keep(task: Task, setup, result, metrics) -> None:
+def _keep(keep_dir: str, task: Task, setup, result, metrics) -> None:
     """The run's folder under ``keep_dir`` (``--keep-runs``), named after its index and id, without plots."""
     from fjdsc.runs.files import write_run
 
-    write_run(Path(task.keep_dir) / f"{task.index:06d}-{task.run_id}", setup, result, metrics, plots=False)
+    write_run(Path(keep_dir) / f"{task.index:06d}-{task.run_id}", setup, result, metrics, plots=False)
 
 
 def _where(error: BaseException) -> str:

@@ -18,6 +18,7 @@ import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from fjdsc._extras import require
 from fjdsc.errors import ViewerError
@@ -46,7 +47,7 @@ class LiveViewer:
         self.port = port
         self.url: str | None = None
         self._proc: subprocess.Popen | None = None
-        self._vis = None
+        self._vis: Any = None  # a meshcat.Visualizer once started (meshcat is imported then, and has no types)
 
     # -- server -------------------------------------------------------------
     def start(self) -> str:
@@ -61,14 +62,17 @@ class LiveViewer:
         self._proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, stdin=subprocess.PIPE,
                                       text=True, start_new_session=True)
         try:
-            self._connect(self._wait_for_urls())
+            urls = self._wait_for_urls()
+            self._connect(urls)
         except BaseException:  # a failure or Ctrl-C while starting: the server must not be left behind
             self.close()
             raise
-        return self.url
+        return urls["web_url"]
 
     def _wait_for_urls(self) -> dict[str, str]:
         """Read the server's ``zmq_url=`` and ``web_url=`` lines (or its ``error=`` line)."""
+        if self._proc is None:
+            raise ViewerError("the meshcat server was not started")
         lines: queue.Queue[str | None] = queue.Queue()
 
         def pump(stream) -> None:
@@ -235,7 +239,7 @@ def view_run(
         print(f"meshcat viewer: {viewer.url}  (Ctrl-C to stop)", flush=True)
         if scene.diverged:
             print(f"note: the run diverged; shown up to t = {scene.motion.t[-1]:.4g} s", flush=True)
-        if open_browser:
+        if open_browser and viewer.url is not None:  # set once the viewer has started
             import webbrowser
 
             webbrowser.open(viewer.url, new=2)

@@ -175,7 +175,7 @@ class ArmScene:
         """
         arm = self._joint_poses(q)
         desired = self._joint_poses(q_d)
-        out = []
+        out: list[tuple[tuple[str, ...], np.ndarray]] = []
         for j in range(1, self.model.njoints):
             node = self.joint_nodes[j]
             out.append((("arm", node), arm[j]))
@@ -349,5 +349,5 @@ def load_scene(run_dir: str | Path, *, deflection_scale: float = 1.0) -> ArmScen
     if visuals.ngeoms == 0:
         raise ViewerError(f"{experiment.robot.urdf_path()}: the URDF has no <visual> geometry to draw")
     return ArmScene(name=str(run.config.get("name", Path(run_dir).name)), model=rigid.model, visuals=visuals,
-                    motion=motion, gravity=tuple(experiment.robot.gravity), deflection_scale=deflection_scale,
+                    motion=motion, gravity=experiment.robot.gravity, deflection_scale=deflection_scale,
                     diverged=run.metrics.diverged or motion.dropped_rows > 0)

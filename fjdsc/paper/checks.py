@@ -232,7 +232,7 @@ def fig5_weak(ev: Evidence) -> Outcome:
 def gains_eq46(ev: Evidence) -> Outcome:
     """The baseline gains meet the constant conditions of eq. (46) with K_M = max K."""
     (b,) = need(ev, c.BASELINE)
-    g = b.setup.controller.gains.at(0.0)
+    g = b.dsc.gains.at(0.0)
     K_M = float(np.max(b.setup.plant.stiffness))
     checks = [
         ("Λ2", g["Lambda2"], K_M / 2),

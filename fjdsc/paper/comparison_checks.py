@@ -79,7 +79,7 @@ def simpler_faster(ev: Evidence) -> Outcome:
     """The DSC's law has fewer operations, evaluates faster and its run costs less CPU than the NN method's."""
     cmp = _comparison(ev)
     dsc, nn = row(cmp, DSC), row(cmp, NN)
-    if None in (dsc.graph_ops, nn.graph_ops):
+    if dsc.graph_ops is None or nn.graph_ops is None:
         raise NotCheckable("the laws' graphs were not measured")
     ops, law, run = nn.graph_ops / dsc.graph_ops, _cost_ratio(cmp, "graph_eval_us"), _cost_ratio(cmp, "run_cpu_s")
     return Outcome(_verdict(ops > 1 and law > 1 and run > 1),

@@ -238,14 +238,14 @@ def theta_error_all(records: Sequence[RunRecord]) -> Figure:
 def lyapunov_figure(records: Sequence[RunRecord], main: RunRecord) -> Figure:
     """V1, V2, V3 and V of eqs. (34)-(37) for one run; V1 + V2 and V3 for every run; log scale."""
     fig, axes = plt.subplots(1, 3, figsize=(15, 5.0), layout="constrained")
-    L = main.result.lyapunov
+    L = main.lyapunov
     ax = axes[0]
     for col, name in enumerate(("V1 (r1, z1, z2)", "V2 (s1, s2)", "V3 (θ̃)")):
         ax.semilogy(main.result.t, _positive(L[:, col]), lw=1.0, label=name)
     ax.semilogy(main.result.t, _positive(L.sum(axis=1)), "k--", lw=1.0, label="V = V1 + V2 + V3")
     ax.set(title=f"(a) components, run {main.name}", xlabel="time t [s]", ylabel="V [mixed units, log]")
     for run_k, run in enumerate(records):
-        Lr = run.result.lyapunov
+        Lr = run.lyapunov
         axes[1].semilogy(run.result.t, _positive(Lr[:, 0] + Lr[:, 1]), color=f"C{run_k}", lw=1.0, label=run.name)
         axes[2].semilogy(run.result.t, _positive(Lr[:, 2]), color=f"C{run_k}", lw=1.0, label=run.name)
     axes[1].set(title="(b) V1 + V2, every run", xlabel="time t [s]", ylabel="V1 + V2 [log]")

@@ -76,6 +76,8 @@ def count_law_calls(setup: Setup, result: Result, index: int = -1) -> LawCount |
     ctrl = setup.controller
     if type(ctrl) is not AdaptiveDSC:
         return None
+    if ctrl.rigid is None:  # an AdaptiveDSC is always made from its arm's rigid model
+        raise TypeError("the adaptive DSC has no rigid model to count its law's operations on")
     model = CountingModel(ctrl.rigid)
     twin = AdaptiveDSC(model, ctrl.base, ctrl.gains, ctrl.theta_hat0, ctrl.reference,  # type: ignore[arg-type]
                        ctrl.projection)

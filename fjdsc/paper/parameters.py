@@ -119,7 +119,7 @@ def initial_table(records: Sequence[RunRecord]) -> tuple[Table, Paragraph] | Non
     chosen = [
         (r, PAPER_INITIAL[f])
         for r in records
-        if (f := r.setup.experiment.theta_hat0.fraction) is not None and f in PAPER_INITIAL
+        if (f := r.theta_hat0.fraction) is not None and f in PAPER_INITIAL
     ]
     if not chosen:
         return None
@@ -131,7 +131,7 @@ def initial_table(records: Sequence[RunRecord]) -> tuple[Table, Paragraph] | Non
         for r, paper in chosen:
             printed = paper.get(block, ())
             cells.append(printed[k] if k < len(printed) and len(printed) == _block_size(ref, block) else "—")
-            cells.append(f"{r.setup.controller.theta_hat0.stacked()[i]:.4g}")
+            cells.append(f"{r.dsc.theta_hat0.stacked()[i]:.4g}")
         rows.append(tuple(cells))
     note = Paragraph(
         "The paper's 50 % and 80 % initial vectors are fractions of its printed θ1 (1.42 = 0.5 × 2.84, "

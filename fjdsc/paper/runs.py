@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fjdsc.controllers.dsc.controller import AdaptiveDSC
+from fjdsc.controllers.dsc.section import ThetaHat0
 from fjdsc.experiment.build import Setup
 from fjdsc.paper.criteria import BEGINNING_PHASE_S, STEADY_WINDOW_S
 from fjdsc.runs.metrics import Metrics
@@ -40,6 +42,30 @@ class RunRecord:
     cpu_time_s: float | None = None
 
     @property
+    def dsc(self) -> AdaptiveDSC:
+        """The run's controller: the paper's adaptive DSC, which every run of the paper's is."""
+        ctrl = self.setup.controller
+        if not isinstance(ctrl, AdaptiveDSC):
+            raise TypeError(f"run {self.name}: expected the paper's adaptive DSC, got a {type(ctrl).__name__}")
+        return ctrl
+
+    @property
+    def theta_hat0(self) -> ThetaHat0:
+        """The config's ``controller.theta_hat0``: how the adaptive DSC's estimates start."""
+        start = self.setup.experiment.theta_hat0
+        if start is None:
+            raise TypeError(f"run {self.name}: its controller section has no theta_hat0 (not the adaptive DSC?)")
+        return start
+
+    @property
+    def lyapunov(self) -> np.ndarray:
+        """V1, V2, V3 of eqs. (34)-(37) per sample, shape (samples, 3): the adaptive DSC's."""
+        values = self.result.lyapunov
+        if values is None:
+            raise TypeError(f"run {self.name}: its result has no Lyapunov function (not the adaptive DSC?)")
+        return values
+
+    @property
     def computing_time_s(self) -> float:
         """CPU time of the run when measured, else the integrator's wall time [s]."""
         return self.cpu_time_s if self.cpu_time_s is not None else self.metrics.wall_time_s
@@ -57,13 +83,12 @@ class RunRecord:
     @property
     def label(self) -> str:
         """A short description of what the run changes from the baseline."""
-        exp = self.setup.experiment
         parts = []
-        if exp.theta_hat0.fraction is not None:
-            parts.append(f"θ̂(0) = {100 * exp.theta_hat0.fraction:g} % of nominal")
+        if self.theta_hat0.fraction is not None:
+            parts.append(f"θ̂(0) = {100 * self.theta_hat0.fraction:g} % of nominal")
         else:
             parts.append("θ̂(0) given explicitly")
-        if not self.setup.controller.gains.is_constant:
+        if not self.dsc.gains.is_constant:
             parts.append("Γ, η modulated by sin(t)")
         if self.setup.disturbance is not None:
             d = self.setup.disturbance

@@ -22,6 +22,8 @@ def burst_run_figure(r: BurstRun):
     fig, axes = panels(2, PANEL_COLUMNS, height=2.8)
     ax = axes.ravel()
     tr = r.track
+    if tr is None:
+        raise ValueError(f"run {r.name}: not linearised, no growth rate to draw")
     ax[0].plot(tr.t, tr.growth, "C0", lw=0.6)
     ax[0].axhline(0.0, color="k", lw=0.8)
     ax[0].set(title=f"growth max Re λ, {tr.band[0]:g}-{tr.band[1]:g} Hz mode", ylabel="[1/s]")

@@ -29,7 +29,7 @@ def paper_figures_section(records: Sequence[RunRecord]) -> Section:
     initial = [runs[n] for n in c.INITIAL_RUNS if n in runs]
     if len(initial) == len(c.INITIAL_RUNS):
         labels = [
-            (r, "$e_j$, θ̂(0) = " + f"{100 * (r.setup.experiment.theta_hat0.fraction or 0):g} % of nominal")
+            (r, "$e_j$, θ̂(0) = " + f"{100 * (r.theta_hat0.fraction or 0):g} % of nominal")
             for r in initial
         ]
         s.add(

@@ -78,7 +78,7 @@ def observations(records: Sequence[RunRecord]) -> list[str]:
     )
     shares = []
     for r in records:
-        L = r.result.lyapunov
+        L = r.lyapunov
         with np.errstate(invalid="ignore", divide="ignore"):
             share = L[:, 2] / L.sum(axis=1)
         if np.any(np.isfinite(share)):
@@ -96,7 +96,7 @@ def lyapunov_lines(records: Sequence[RunRecord]) -> list[str]:
     """Per run: V(0), max V / V(0), the course of V1 + V2, the share of V3, where V3 is undefined."""
     items = []
     for r in records:
-        L = r.result.lyapunov
+        L = r.lyapunov
         V = L.sum(axis=1)
         track = L[:, 0] + L[:, 1]
         with np.errstate(invalid="ignore", divide="ignore"):

@@ -28,7 +28,7 @@ def tracking_section(records: Sequence[RunRecord]) -> Section:
                 f"{r.duration:g}",
                 "yes" if r.result.diverged else "no",
                 pair(m.max_abs_error),
-                pair_pct(m.max_abs_error_ratio),
+                pair_pct(np.asarray(m.max_abs_error_ratio, dtype=float)),
                 pair(beginning_max(r) * r.amplitude),
                 pair(m.steady_max_abs_error),
                 pair(rms(r.result.error)),

@@ -19,7 +19,7 @@ from fjdsc.schema_types.section import Section
 def controller_union(types: dict[str, ControllerType], default: str) -> Any:
     """``controller``: one section per type, chosen by ``type`` (``default`` when it names none); an unknown
     type's error lists the known ones."""
-    unknown = create_model("UnknownController", __config__=ConfigDict(extra="ignore", frozen=True),  # type: ignore[call-overload]
+    unknown = create_model("UnknownController", __config__=ConfigDict(extra="ignore", frozen=True),
                            __doc__="A ``controller`` whose type is none of the known ones: its error lists them.",
                            type=(Literal[tuple(types)], ...))
 
@@ -35,7 +35,7 @@ def controller_union(types: dict[str, ControllerType], default: str) -> Any:
 def _compare_entry(kind: str, section: type[Section]) -> type[Section]:
     """``compare.<kind>``: the section of controller ``kind`` with ``type`` implied."""
     return create_model(f"Compare_{kind}", __base__=section, __doc__=f"``compare.{kind}``: {section.__doc__}",
-                        type=(Literal[kind], kind))  # type: ignore[call-overload]
+                        type=(Literal[kind], kind))
 
 
 def _once_each(kinds: list[str]) -> list[str]:
@@ -51,9 +51,11 @@ def compare_section(types: dict[str, ControllerType]) -> type[Section]:
     """``compare``: which controllers ``fjdsc compare`` runs (each known type at most once), and each one's section."""
     kinds = Annotated[list[Literal[tuple(types)]], Field(min_length=1), AfterValidator(_once_each)]  # type: ignore[valid-type,misc]
     return create_model(  # type: ignore[call-overload]
-        "CompareSection", __base__=Section,
-        __doc__="``compare``: ``controllers`` (default: every type) and, per type, its ``controller`` section without "
-                "``type`` (e.g. ``pd_gravity: {gains: {bandwidth: 5}}``); a type left out takes its documented default.",
+        "CompareSection",
+        __base__=Section,
+        __doc__="``compare``: ``controllers`` (default: every type) and, per type, its ``controller`` section "
+                "without ``type`` (e.g. ``pd_gravity: {gains: {bandwidth: 5}}``); a type left out takes its "
+                "documented default.",
         controllers=(kinds | None, None),
         **{kind: (_compare_entry(kind, t.section) | None, None) for kind, t in types.items()},
     )

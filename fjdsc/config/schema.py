@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 from functools import cache
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import Field, StrictBool, create_model, model_validator
 from pydantic_core import PydanticCustomError
@@ -76,8 +76,11 @@ class RobotSection(Section):
         if (self.urdf is None) == (self.name is None):
             raise PydanticCustomError("fjdsc", "give exactly one of 'urdf' (a path) or 'name' (a robot name)")
         if self.locked_positions is not None and len(self.locked_positions) != len(self.locked_joints):
-            raise PydanticCustomError("fjdsc", "locked_positions has {got} entries, expected one per locked joint ({n})",
-                                      {"got": len(self.locked_positions), "n": len(self.locked_joints)})
+            raise PydanticCustomError(
+                "fjdsc",
+                "locked_positions has {got} entries, expected one per locked joint ({n})",
+                {"got": len(self.locked_positions), "n": len(self.locked_joints)},
+            )
         return self
 
 
@@ -120,13 +123,23 @@ class DisturbanceSection(Section):
 class _SimulationLimits(Section):
     """The checks of the ``simulation`` section beyond each option's own: the work a run may ask for."""
 
+    if TYPE_CHECKING:  # the fields the checks read, given by SimulationSection below (from SimulationOptions)
+        duration: float
+        mode: str
+        output_rate: float
+        sample_rate: float
+        plant_substep: float
+
     @model_validator(mode="after")
     def _bounded_work(self) -> _SimulationLimits:
         rows = self.duration * self.output_rate
         if rows < 1:
             raise PydanticCustomError(
-                "fjdsc", "duration x output_rate records {rows} samples after t = 0, fewer than one: the duration must "
-                "be at least one output period, {period} s", {"rows": f"{rows:.3g}", "period": f"{1 / self.output_rate:.3g}"})
+                "fjdsc",
+                "duration x output_rate records {rows} samples after t = 0, fewer than one: the duration must "
+                "be at least one output period, {period} s",
+                {"rows": f"{rows:.3g}", "period": f"{1 / self.output_rate:.3g}"},
+            )
         if rows > MAX_OUTPUT_SAMPLES:
             raise PydanticCustomError(
                 "fjdsc", "duration x output_rate records {rows} samples, at most {most}: lower output_rate",
@@ -136,9 +149,16 @@ class _SimulationLimits(Section):
                                       {"n": f"{self.duration * self.sample_rate:.3g}"})
         if self.mode == "sampled" and 1.0 / (self.sample_rate * self.plant_substep) > MAX_SUBSTEPS:
             raise PydanticCustomError(
-                "fjdsc", "a sample period of {h} s is {k} plant substeps of {dt} s, at most {most}: raise sample_rate "
-                "or plant_substep", {"h": f"{1 / self.sample_rate:.3g}", "k": f"{1 / (self.sample_rate * self.plant_substep):.3g}",
-                                     "dt": f"{self.plant_substep:.3g}", "most": f"{MAX_SUBSTEPS:g}"})
+                "fjdsc",
+                "a sample period of {h} s is {k} plant substeps of {dt} s, at most {most}: raise sample_rate "
+                "or plant_substep",
+                {
+                    "h": f"{1 / self.sample_rate:.3g}",
+                    "k": f"{1 / (self.sample_rate * self.plant_substep):.3g}",
+                    "dt": f"{self.plant_substep:.3g}",
+                    "most": f"{MAX_SUBSTEPS:g}",
+                },
+            )
         if self.mode == "sampled" and self.duration * self.sample_rate > MAX_CONTROL_SAMPLES:
             raise PydanticCustomError(
                 "fjdsc", "duration x sample_rate is {n} control samples, at most {most}: lower sample_rate",
@@ -156,7 +176,8 @@ def _option_type(values: Any) -> Any:
 
 
 #: ``simulation``: the fields, defaults and values of ``fjdsc.simulation.SimulationOptions``, declared there once.
-SimulationSection = create_model(
+# (the overloads of create_model cannot type a ** of field definitions: the dict could fill its own keywords)
+SimulationSection = create_model(  # type: ignore[call-overload]
     "SimulationSection", __base__=_SimulationLimits, __module__=__name__,
     __doc__="``simulation``: the options of ``fjdsc.simulation.SimulationOptions`` (its fields, defaults and values).",
     **{f.name: (_option_type(f.metadata["values"]), f.default) for f in fields(SimulationOptions)},
@@ -192,7 +213,7 @@ def __getattr__(name: str) -> Any:
 def _experiment_config(records: tuple[tuple[str, ControllerType], ...]) -> type[Section]:
     """``experiment_config`` for the controller types ``records`` ((name, record) pairs): a function of them alone."""
     types = dict(records)
-    return create_model(  # type: ignore[call-overload]
+    return create_model(
         "ExperimentConfig", __base__=_OneSectionPerType,
         __doc__="A whole experiment file (after ``extends`` and ``--set`` are merged in).",
         name=(RunName | None, None),

@@ -175,7 +175,7 @@ class ArmScene:
         """
         arm = self._joint_poses(q)
         desired = self._joint_poses(q_d)
-        out = []
+        out: list[tuple[tuple[str, ...], np.ndarray]] = []
         for j in range(1, self.model.njoints):
             node = self.joint_nodes[j]
             out.append((("arm", node), arm[j]))
@@ -195,7 +195,10 @@ class ArmScene:
 
     # -- framing --------------------------------------------------------------
     def root_transform(self) -> np.ndarray:
-        """The pose (4x4) of the robot's base in meshcat's world: gravity turned to -z, the arm's centre at the origin."""
+        """The pose (4x4) of the robot's base in meshcat's world.
+
+        Gravity turned to -z, the arm's centre at the origin.
+        """
         root = np.eye(4)
         root[:3, :3] = self.up
         root[:3, 3] = -self.center
@@ -207,7 +210,9 @@ class ArmScene:
         Also keeps the swept points (bounding-box corners of every visual at up to 60
         instants) for ``camera_eye``.
         """
-        corners = [(obj.parentJoint, obj.placement.homogeneous, box_corners(obj)) for obj in self.visuals.geometryObjects]
+        corners = [
+            (obj.parentJoint, obj.placement.homogeneous, box_corners(obj)) for obj in self.visuals.geometryObjects
+        ]
         rows = np.unique(np.linspace(0, len(self.motion.t) - 1, min(len(self.motion.t), 60)).astype(int))
         points = []
         for i in rows:
@@ -344,5 +349,5 @@ def load_scene(run_dir: str | Path, *, deflection_scale: float = 1.0) -> ArmScen
     if visuals.ngeoms == 0:
         raise ViewerError(f"{experiment.robot.urdf_path()}: the URDF has no <visual> geometry to draw")
     return ArmScene(name=str(run.config.get("name", Path(run_dir).name)), model=rigid.model, visuals=visuals,
-                    motion=motion, gravity=tuple(experiment.robot.gravity), deflection_scale=deflection_scale,
+                    motion=motion, gravity=experiment.robot.gravity, deflection_scale=deflection_scale,
                     diverged=run.metrics.diverged or motion.dropped_rows > 0)

@@ -49,7 +49,8 @@ def run_case(config: str, sets: list[str]) -> dict:
             "max_abs_torque": m.max_abs_torque, "torque_to_limit": m.max_abs_torque_to_limit,
             "diverged": m.diverged, "message": m.message if m.diverged else "", "sim_time_s": m.sim_time_s,
             "mode": experiment.raw["simulation"].get("mode", "continuous"),
-            "stiffness": experiment.raw["joints"]["stiffness"], "motor_inertia": experiment.raw["joints"]["motor_inertia"]}
+            "stiffness": experiment.raw["joints"]["stiffness"],
+            "motor_inertia": experiment.raw["joints"]["motor_inertia"]}
 
 
 def run_all() -> dict:

@@ -179,7 +179,8 @@ def chains_block(sizes: list[int], duration: float = 1.0, budget: float = 60.0) 
             rhs_cost, jac_cost, size = graph_costs(setup)
             costs.append((n, jac_cost))
             wall, r = timed_run(setup, max_wall_time=budget)
-            head = f"   n={n:3d}  graph {size:6d} instructions, rhs {rhs_cost * 1e6:7.0f} us, Jacobian {jac_cost * 1e3:7.2f} ms;"
+            head = (f"   n={n:3d}  graph {size:6d} instructions, rhs {rhs_cost * 1e6:7.0f} us, "
+                    f"Jacobian {jac_cost * 1e3:7.2f} ms;")
             block["rows"].append({"n": n, "jacobian_ms": jac_cost * 1e3, "stopped": bool(r.diverged),
                                   "wall_per_sim_s": None if r.diverged else wall / r.sim_time_s,
                                   "message": r.message if r.diverged else ""})

@@ -104,7 +104,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes of the parallel run")
     parser.add_argument("--before", metavar="REF", help="also time the package at this git commit (warm)")
-    parser.add_argument("--save", action="store_true", help=f"write {(RESULTS / 'bench_reproduce.json').relative_to(ROOT)}")
+    parser.add_argument("--save", action="store_true",
+                        help=f"write {(RESULTS / 'bench_reproduce.json').relative_to(ROOT)}")
     args = parser.parse_args()
     if args.jobs < 1:
         parser.error(f"--jobs must be >= 1, got {args.jobs}")

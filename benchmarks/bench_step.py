@@ -72,7 +72,8 @@ def main() -> None:
     parser.add_argument("--no-runs", action="store_true", help="skip the closed-loop wall-time runs")
     args = parser.parse_args()
 
-    print(f"{'arm':15s} {'fast median':>12s} {'fast p99':>9s} {'plain median':>13s} {'plain p99':>10s} {'ratio':>6s}  max|du|/max|u|")
+    print(f"{'arm':15s} {'fast median':>12s} {'fast p99':>9s} {'plain median':>13s} {'plain p99':>10s} "
+          f"{'ratio':>6s}  max|du|/max|u|")
     for name, path in ARMS.items():
         setup = build(load_experiment(path))
         c = setup.controller

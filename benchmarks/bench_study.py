@@ -79,7 +79,8 @@ def per_run(count: int) -> dict:
                      "torque_on_grid_s": spent["torque"], "peak_refinement_s": spent["peaks"],
                      "loop_inputs": len(functions.values)})
     warm = {key: float(np.median([r[key] for r in rows[1:]])) for key in rows[0]}
-    warm["engine_overhead_s"] = warm["simulate_s"] - warm["integration_s"] - warm["torque_on_grid_s"] - warm["peak_refinement_s"]
+    warm["engine_overhead_s"] = (warm["simulate_s"] - warm["integration_s"] - warm["torque_on_grid_s"]
+                                 - warm["peak_refinement_s"])
     return {"runs": count, "cold": rows[0], "warm": warm}
 
 
@@ -87,7 +88,8 @@ def throughput(count: int) -> dict:
     """runs/s of the study cut to ``count`` runs on 1 and 2 local processes and a 2-worker LocalCluster."""
     spec = load_study(STUDY, repeat=count)
     out = {"runs": count}
-    for label, kwargs in (("local_1", {"workers": 1}), ("local_2", {"workers": 2}), ("dask_local_2", {"scheduler": "local:2"})):
+    for label, kwargs in (("local_1", {"workers": 1}), ("local_2", {"workers": 2}),
+                          ("dask_local_2", {"scheduler": "local:2"})):
         with tempfile.TemporaryDirectory() as tmp:
             outcome = run_study(spec, Path(tmp) / "study", **kwargs)
         bad = sum(r["status"] != "ok" for r in outcome.rows)
@@ -114,7 +116,8 @@ def main() -> None:
     rates = throughput(args.runs)
     print(f"  2 local workers / 1: {rates['speedup_2_over_1']:.2f}x")
     if args.save:
-        Path(args.save).write_text(json.dumps({"per_run": costs, "throughput": rates, "machine": load()}, indent=2) + "\n")
+        saved = {"per_run": costs, "throughput": rates, "machine": load()}
+        Path(args.save).write_text(json.dumps(saved, indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -39,7 +39,8 @@ def measure(config: str, effect: dict, duration: float) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("configs", nargs="*", default=["configs/sampled/paper_arm_1khz.yaml", "configs/sampled/ur5_1khz.yaml"])
+    parser.add_argument("configs", nargs="*",
+                        default=["configs/sampled/paper_arm_1khz.yaml", "configs/sampled/ur5_1khz.yaml"])
     parser.add_argument("--duration", type=float, default=4.0)
     parser.add_argument("--json", help="write the numbers to this file")
     args = parser.parse_args()

@@ -55,7 +55,8 @@ def rate_finding(config: Path, ramp: float = 0.0) -> tuple[RateFinding, RateStud
 
 
 def bounded_rate(config: Path, low: float, high: float, count: int = 10) -> dict:
-    """The lowest of ``count`` rates in [low, high] (geometric) from which every one stays bounded (no error criterion)."""
+    """The lowest of ``count`` rates in [low, high] (geometric) from which every one stays bounded (no error
+    criterion)."""
     study = RateStudy(build(load_experiment(config)), math.inf)
     tried = tuple(study.trial(f) for f in np.geomspace(low, high, count))
     return {"passing": safe_rate(tried), "all_bounded": all(t.stable for t in tried), "low": low, "count": count,

@@ -56,7 +56,8 @@ def summarise(name: str, rows: list[dict], wall_s: float, executor: str) -> dict
         for r in rows:
             rate = f"{r['simulation.sample_rate']:g}"
             cells.setdefault(r["controller.type"], {})[rate] = (
-                "diverged" if r["status"] != "ok" else f"{worst(r, 'max_abs_error'):.3g} / {worst(r, 'max_abs_torque'):.3g}")
+                "diverged" if r["status"] != "ok"
+                else f"{worst(r, 'max_abs_error'):.3g} / {worst(r, 'max_abs_torque'):.3g}")
         out["cells"] = cells
     else:
         by_fraction: dict[str, list[dict]] = {}

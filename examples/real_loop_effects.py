@@ -26,12 +26,14 @@ if __name__ == "__main__":
     h = 1.0 / rate
 
     # The controller knows K, J and the URDF; the arm it drives also has friction it does not know.
-    friction = Friction.per_joint(n, motor_viscous=0.02, motor_coulomb=0.2, coulomb_width=0.01)  # [N.m.s/rad, N.m, rad/s]
+    friction = Friction.per_joint(n, motor_viscous=0.02, motor_coulomb=0.2,  # [N.m.s/rad, N.m]
+                                  coulomb_width=0.01)  # [rad/s]
     plant = FlexibleJointPlant(rigid, K, J, friction)
     reference = SinusoidReference(amplitude=np.full(n, 0.5), frequency=np.full(n, 0.5),  # [rad, Hz]
                                   phase=np.full(n, -np.pi / 2), offset=np.array([0.3, 0.6]))  # [rad]
     gains = suggest_gains(rigid, K, J, reference, bandwidth=10.0, ratio=2.0, sample_rate=rate, base=base).dsc_gains()
-    controller = AdaptiveDSC(rigid, base, gains, ThetaHat.fraction_of(ThetaHat(base.nominal, 1 / K, K, J), 0.8), reference)
+    theta_hat0 = ThetaHat.fraction_of(ThetaHat(base.nominal, 1 / K, K, J), 0.8)
+    controller = AdaptiveDSC(rigid, base, gains, theta_hat0, reference)
 
     # What sits between the law and the arm: 17-bit link encoders, 17-bit motor encoders behind a 100:1
     # gear (so 2^17 * 100 counts per joint revolution of q_m), velocities by backward difference, one

@@ -45,7 +45,8 @@ if __name__ == "__main__":
     # Gains by the bandwidth ladder (docs/gain_selection.md), sized for a 1 kHz loop:
     # the DSC filters need tau >= 2 / rate, and rho = 2 keeps the loops fast within that cap.
     suggestion = suggest_gains(rigid, K, J, reference, bandwidth=10.0, ratio=2.0, sample_rate=rate, base=base)
-    units = {"Lambda1": "1/s", "Lambda2": "N.m.s/rad", "Lambda3": "1/s", "Lambda4": "N.m.s/rad", "tau1": "s", "tau2": "s"}
+    units = {"Lambda1": "1/s", "Lambda2": "N.m.s/rad", "Lambda3": "1/s", "Lambda4": "N.m.s/rad",
+             "tau1": "s", "tau2": "s"}
     for name, unit in units.items():
         print(f"{name:8s} = {np.round(suggestion.gains[name], 5)} [{unit}]")
     print("Gamma1..4, eta1..4: adaptation gains normalised to a 1 s adaptation time [1/(units of the excitation^2 s)]")

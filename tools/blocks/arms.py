@@ -31,7 +31,8 @@ def _row(label: str, r: dict) -> str:
     return f"| {label} | {_outcome(r)} | {_pct(e)} | {limit} |"
 
 
-_HEAD = ["| run | outcome | steady max error / amplitude (worst joint) | peak \\|u\\| / URDF effort limit (worst joint) |",
+_HEAD = ["| run | outcome | steady max error / amplitude (worst joint) "
+         "| peak \\|u\\| / URDF effort limit (worst joint) |",
          "| --- | --- | --- | --- |"]
 
 
@@ -72,7 +73,8 @@ def _sets(data: dict, group: str) -> list[str]:
 
 def gains_blocks(data: dict) -> dict[str, str]:
     """docs/gain_selection.md's blocks, by marker name."""
-    per_joint = ["| run | steady error / amplitude, per joint | peak \\|u\\| / effort limit (max) |", "| --- | --- | --- |"]
+    per_joint = ["| run | steady error / amplitude, per joint | peak \\|u\\| / effort limit (max) |",
+                 "| --- | --- | --- |"]
     for k, r in data["sampled"].items():
         errors = "diverged" if r["diverged"] else ", ".join(_pct(e) for e in r["steady_error_ratio"])
         _, u = _worst(r["torque_to_limit"])
@@ -85,6 +87,8 @@ def gains_blocks(data: dict) -> dict[str, str]:
         "sampled": "\n".join([_machine(data), "", *per_joint]),
         "arms-kj": "\n".join(kj),
         "arms": _section(data, "arms", _machine(data) + " Estimates from 50 %, continuous mode:"),
-        "arms-from-zero": _section(data, "arms_from_zero", f"From θ̂(0) = 0 (`--set {_sets(data, 'arms_from_zero')[0]}`):"),
-        "arms-sampled": _section(data, "arms_sampled_5k", "Sampled (`--set " + " --set ".join(_sets(data, "arms_sampled_5k")) + "`):"),
+        "arms-from-zero": _section(data, "arms_from_zero",
+                                   f"From θ̂(0) = 0 (`--set {_sets(data, 'arms_from_zero')[0]}`):"),
+        "arms-sampled": _section(data, "arms_sampled_5k",
+                                 "Sampled (`--set " + " --set ".join(_sets(data, "arms_sampled_5k")) + "`):"),
     }

@@ -84,6 +84,8 @@ def render(data: dict) -> str:
         for r in data["what_it_takes"]])
     need, drive = data["paper_arm_needed"], data["paper_arm_drive"]
     paper = next(r for r in data["rates"] if r["gains"] == "paper" and r["ramp"] == 0.0)
+    monotone = ("monotone" if paper["monotone"] else "not monotone: the slowest stable rate tried is "
+                f"{paper['slowest_stable']:.0f} Hz, with unstable rates above it")
     return f"""# A real arm's loop: rate, margin and torque
 
 Measured by `python benchmarks/real_loop.py` from the configs in `configs/real_loop/` (data:
@@ -119,14 +121,15 @@ given at the rate the suggested gains were sized for, with the rate margin (own 
 
 The paper's gains (no start ramp): the bisection brackets the boundary by **{paper['failing']:.0f} Hz (unstable)
 and {paper['rate']:.0f} Hz (stable)**; every rate tried from **{paper['safe_rate']:.0f} Hz** on is stable
-({'monotone' if paper['monotone'] else f"not monotone: the slowest stable rate tried is {paper['slowest_stable']:.0f} Hz, with unstable rates above it"}); torque-gain
+({monotone}); torque-gain
 margin at {paper['safe_rate']:.0f} Hz: {_margin_text(paper['margin'])}.
 
 {rates}
 ![stability against rate, paper's gains]({figures['rates']})
 
 The verdicts hold over each config's duration (5 s for the paper's arm, 4 s for UR5 and Panda); the paper's
-continuous loop itself breaks into torque bursts later in a longer run (the report of `fjdsc reproduce` times them), so a
+continuous loop itself breaks into torque bursts later in a longer run (the report of `fjdsc reproduce` times \
+them), so a
 longer horizon is another question. The compiled engine's verdict at the paper's two printed rates is checked against
 `Controller.step` in Python (the scipy engine) by `tests/docs/test_real_loop_doc.py`.
 
@@ -174,7 +177,8 @@ def _answers(data: dict) -> str:
     """A bullet per question, every number from the data."""
     out = []
     for r in data["rates"]:
-        own = "" if r["design_rate"] is None else f" (its own rate: {r['design_rate']:.0f} Hz, {r['design_rate'] / r['safe_rate']:.3g}x that)"
+        own = "" if r["design_rate"] is None else (
+            f" (its own rate: {r['design_rate']:.0f} Hz, {r['design_rate'] / r['safe_rate']:.3g}x that)")
         out.append(f"- {r['config']}, {r['gains']} gains, start ramp {r['ramp']:g} s: stable at every rate tried from "
                    f"**{r['safe_rate']:.0f} Hz** on{own}; torque-gain margin there {_margin_text(r['margin'])}"
                    + ("" if r["monotone"] else f"; not monotone below it (stable at {r['slowest_stable']:.0f} Hz too)"))
@@ -182,7 +186,8 @@ def _answers(data: dict) -> str:
         drive = "" if "drive_ratio" not in r else (
             f"; against the stated drive {r['drive_ratio']:.3g}, {'within' if r['within_drive'] else 'PAST'} it")
         out.append(f"- {r['config']}, start ramp {r['ramp']:g} s: peak |u| / URDF limit {r['worst_ratio']:.3g} "
-                   f"({r['worst_joint']}){drive}: {'within' if r['within'] else 'past'} the URDF limits from the first sample")
+                   f"({r['worst_joint']}){drive}: {'within' if r['within'] else 'past'} "
+                   "the URDF limits from the first sample")
     ok = [r for r in data["what_it_takes"] if r["within_drive"]]
     first = (f"a start ramp of {ok[0]['ramp']:g} s (the shortest tried)" if ok else
              f"none of the start ramps tried (up to {data['what_it_takes'][-1]['ramp']:g} s)")
@@ -207,9 +212,11 @@ def _divergence_text(data: dict) -> str:
     """Whether every divergence came in the start-up transient (the first 0.2 s), from the data."""
     late = [r for r in data["rates"] if (r["latest_divergence"] or 0.0) > 0.2]
     early = [r for r in data["rates"] if r not in late and r["latest_divergence"] is not None]
-    said = f"In {len(early)} of the {len(data['rates'])} searches every divergence came in the first 0.2 s (the start-up transient)"
+    said = (f"In {len(early)} of the {len(data['rates'])} searches every divergence came in the first 0.2 s "
+            "(the start-up transient)")
     if not late:
         return said + "."
     return said + "; not in " + ", ".join(f"{r['config']} (start ramp {r['ramp']:g} s: as late as "
                                          f"{r['latest_divergence']:.3g} s)" for r in late) + \
-        ": there a loop near its slowest rate can run for seconds before it diverges, and a longer run could move the boundary up."
+        ": there a loop near its slowest rate can run for seconds before it diverges, " \
+        "and a longer run could move the boundary up."

@@ -80,7 +80,8 @@ def effects_section(data: dict, table) -> str:
 duration: 5 s for the paper arm, 4 s for UR5 and Panda) of a `configs/real_loop/*_{{1,4}}khz.yaml` config (gains
 suggested for its rate) with one effect of `fjdsc.analysis.typical_effects` merged in, or all of them ("all":
 {ALL_TEXT}), or all of them but the encoders (the noise kept, velocities measured). A limited torque at its
-limit shows as the limit in the peak column. The sections of every row are in `benchmarks/results/real_loop.json` (key `effects`); rerun one with
+limit shows as the limit in the peak column. The sections of every row are in `benchmarks/results/real_loop.json` \
+(key `effects`); rerun one with
 `fjdsc run CONFIG` after adding them to a copy of the config.
 
 Values and their sources (orders of magnitude; `fjdsc/analysis/typical_effects.py` and `docs/loop_effects.md`):
@@ -94,7 +95,8 @@ Values and their sources (orders of magnitude; `fjdsc/analysis/typical_effects.p
   difference, or a 200 Hz first-order filter;
 - delay: 1 and 2 samples (the torque computed at sample k written on the next bus cycle; a drive that latches the
   set point on its own cycle adds another);
-- friction: Coulomb {FRICTION_FRACTION * 100:g} % of the torque limit on the motor [N.m] and the same number as viscous [N.m.s/rad]
+- friction: Coulomb {FRICTION_FRACTION * 100:g} % of the torque limit on the motor [N.m] and the same number as \
+viscous [N.m.s/rad]
   (harmonic drives: a few percent of the rated torque; Tuttle & Seering 1996, Kircanski & Goldenberg 1997), the
   Coulomb term smoothed over 0.01 rad/s;
 - payload: {', '.join(f'{m:g} kg at `{f}`' for f, m in PAYLOADS)} (UR5, Panda, paper arm; unknown to the
@@ -106,6 +108,7 @@ What they do, 1 kHz against 4 kHz (steady error: the worst joint's final-second 
 
 {effects_summary(rows)}
 One count of the 17-bit link encoder is {ONE_COUNT_17:.3g} rad, so a backward difference moves in steps of
-{ONE_COUNT_17 * 1000:.3g} rad/s at 1 kHz and {ONE_COUNT_17 * 4000:.3g} rad/s at 4 kHz (one count over one sample period): the
+{ONE_COUNT_17 * 1000:.3g} rad/s at 1 kHz and {ONE_COUNT_17 * 4000:.3g} rad/s at 4 kHz (one count over one sample \
+period): the
 faster loop's velocity estimate is the coarser, and its higher-bandwidth gains pass more of it to the torque.
 """

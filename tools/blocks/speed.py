@@ -19,7 +19,8 @@ def render(results: dict) -> str:
     paper, arms, step = results["paper"], results["arms"], results["step"]
     lines = [f"Measured {m['date']} on this project's {m['cores']}-core shared machine (Python {m['python']}, "
              f"pin {m['pin']}, casadi {m['casadi']}); the 1-minute load average is given with each table.", "",
-             f"Paper baseline, 5 s simulated (load {paper['load']:.2f}); accuracy against a CVODES run at rtol 1e-10:", "",
+             f"Paper baseline, 5 s simulated (load {paper['load']:.2f}); "
+             "accuracy against a CVODES run at rtol 1e-10:", "",
              "| implementation | wall | speed-up vs plain | max \\|q − q_tight\\| [rad] |", "| --- | --- | --- | --- |"]
     for row in paper["rows"]:
         speedup = f"{row['speedup']:.1f}×" if row["speedup"] is not None else "-"
@@ -38,7 +39,8 @@ def render(results: dict) -> str:
         for row in chains["rows"]:
             run = "stopped: the loop crawls under these gains" if row["stopped"] else _s(row["wall_per_sim_s"])
             lines.append(f"| {row['n']} | {row['jacobian_ms']:.2g} ms | {run} |")
-    lines += ["", f"`Controller.step` (load {step['load']:.2f}), against the plain twin of the law in the same process:", "",
+    lines += ["", f"`Controller.step` (load {step['load']:.2f}), "
+              "against the plain twin of the law in the same process:", "",
               "| arm | step median / p99 | plain median / p99 | speed-up (median) |", "| --- | --- | --- | --- |"]
     for row in step["rows"]:
         lines.append(f"| {row['arm']} | {row['median_us']:.1f} µs / {row['p99_us']:.0f} µs | "
@@ -57,6 +59,7 @@ def render_study(study: dict) -> str:
              f"integration and {1e3 * warm['engine_overhead_s']:.2g} ms engine overhead "
              f"(finding the shared loop: {1e3 * warm['loop_lookup_s']:.2g} ms).", "",
              "| executor | runs/s | median run [s] | load (1 min) |", "| --- | --- | --- | --- |"]
-    lines += [f"| {name} | {r['runs_per_s']:.3g} | {r['median_cost_s']:.3g} | {r['load_1min']:.2f} |" for name, r in rows]
+    lines += [f"| {name} | {r['runs_per_s']:.3g} | {r['median_cost_s']:.3g} | {r['load_1min']:.2f} |"
+              for name, r in rows]
     lines += ["", f"2 local workers over 1: {rates['speedup_2_over_1']:.2f}x."]
     return "\n".join(lines)

@@ -25,5 +25,6 @@ def render(data: dict) -> str:
              "|e| [rad] / peak |u| [N.m] per controller and control rate [Hz]:", ""]
     rates = sorted({rate for c in sr["cells"].values() for rate in c}, key=float)
     lines += ["| controller | " + " | ".join(rates) + " |", "| --- |" + " --- |" * len(rates)]
-    lines += [f"| {kind} | " + " | ".join(cells.get(r, "—") for r in rates) + " |" for kind, cells in sr["cells"].items()]
+    lines += [f"| {kind} | " + " | ".join(cells.get(r, "—") for r in rates) + " |"
+              for kind, cells in sr["cells"].items()]
     return "\n".join(lines)

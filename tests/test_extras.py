@@ -59,7 +59,8 @@ import numpy as np
 import fjdsc
 from fjdsc.cli.main import main
 
-assert main(["run", "paper/baseline", "--duration", "0.02", "--no-plots", "--out", {str(tmp_path / "run")!r}, "-q"]) == 0
+assert main(["run", "paper/baseline", "--duration", "0.02", "--no-plots",
+             "--out", {str(tmp_path / "run")!r}, "-q"]) == 0
 assert main(["params", "two_link_fj"]) == 0
 arm = fjdsc.load_robot(fjdsc.RobotSpec(name="two_link_fj", gravity=(0.0, -9.8, 0.0)))
 base = fjdsc.compute_base_parameters(arm)

@@ -49,14 +49,16 @@ SIBLING_IMPORTS = {("experiment", "config"), ("config", "schema_types"), ("files
                    ("analysis", "compare"), ("report", "runs")}
 #: What code outside fjdsc/controllers/ may import from it: the package's public names and the interface.
 PUBLIC_CONTROLLER_MODULES = ("fjdsc.controllers", "fjdsc.controllers.base", "fjdsc.controllers.plugin",
-                             "fjdsc.controllers.dsc.schedule", "fjdsc.controllers.dsc.section", "fjdsc.controllers.dsc.build",
+                             "fjdsc.controllers.dsc.schedule", "fjdsc.controllers.dsc.section",
+                             "fjdsc.controllers.dsc.build",
                              "fjdsc.controllers.dsc.tuning.suggest", "fjdsc.controllers.dsc.tuning.defaults")
 PUBLIC_CONTROLLER_NAMES = {"AdaptiveDSC", "DSCGains", "ThetaHat", "Controller", "LawOutput", "Measurement",
                            "ReferenceSample", "StateBlock", "CONTROLLER_TYPES", "DEFAULT_TYPE", "controller_class"}
 
 
 def module_name(path: Path) -> str:
-    """``fjdsc/simulation/compiled/graph.py`` -> ``fjdsc.simulation.compiled.graph``; a package's ``__init__`` -> the package."""
+    """``fjdsc/simulation/compiled/graph.py`` -> ``fjdsc.simulation.compiled.graph``; a package's ``__init__`` -> the
+    package."""
     parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 

@@ -21,7 +21,8 @@ def test_energy_conserved_without_input(weightless_plant):
     """With u = 0, no gravity and no disturbance the total energy stays constant."""
     plant = weightless_plant
     x0 = np.array([0.3, -0.5, 1.0, 2.0, 0.6, -0.2, -1.0, 3.0])
-    sol = solve_ivp(lambda t, x: plant.derivative(x, np.zeros(2)), (0, 1.0), x0, method="DOP853", rtol=1e-11, atol=1e-12)
+    sol = solve_ivp(lambda t, x: plant.derivative(x, np.zeros(2)), (0, 1.0), x0, method="DOP853",
+                    rtol=1e-11, atol=1e-12)
     energies = [plant.energy(x) for x in sol.y.T]
     assert np.ptp(energies) < 1e-7 * energies[0]
 

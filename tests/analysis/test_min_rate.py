@@ -57,7 +57,8 @@ def test_scaled_torque_scales_the_law_only():
     scaled = loop_functions(setup.plant, _ScaledTorque(setup.controller, k), setup.reference, None)
     rng = np.random.default_rng(3)
     x = setup.x0 + 0.1 * rng.standard_normal(8)
-    xc = setup.controller.initial_state(0.0, Measurement(*setup.plant.split(x)), ReferenceSample(*setup.reference.sample(0.0)))
+    xc = setup.controller.initial_state(0.0, Measurement(*setup.plant.split(x)),
+                                        ReferenceSample(*setup.reference.sample(0.0)))
     y = np.concatenate([x, xc + 0.01 * rng.standard_normal(xc.size)])
     for t in (0.0, 0.37):
         u, dx = (np.array(v).ravel() for v in plain.law(t, y, plain.values))
@@ -158,7 +159,8 @@ def _trials(pattern: str) -> tuple:
 @pytest.mark.parametrize("pattern, safe, monotone", [("xxooo", 3000.0, True), ("xoxoo", 4000.0, False),
                                                      ("ooooo", 1000.0, True), ("oxxxo", 5000.0, False)])
 def test_safe_rate_and_monotonicity(pattern, safe, monotone):
-    """The safe rate is the lowest from which every tried rate is stable; a stable rate below an unstable one is not monotone."""
+    """The safe rate is the lowest from which every tried rate is stable; a stable rate below an unstable one is not
+    monotone."""
     from fjdsc.analysis.bisect import Boundary
     from fjdsc.analysis.min_rate import GainMargin, RateFinding, safe_rate
 
@@ -194,4 +196,5 @@ def test_a_long_delay_line_keeps_each_call_bounded():
     n, k = setup.plant.n, setup.plant.state_size
     period = sampled.sample_period_function(functions, setup.controller, n, k, 1e-3, 10, ca.MX, setup.effects)
     assert period.size1_in(0) * sampled.CHUNK > sampled.CHUNK_VALUES  # the bound binds at this length
-    assert 1 <= sampled.chunk_length(period) and sampled.chunk_length(period) * period.size1_in(0) <= sampled.CHUNK_VALUES
+    assert 1 <= sampled.chunk_length(period)
+    assert sampled.chunk_length(period) * period.size1_in(0) <= sampled.CHUNK_VALUES

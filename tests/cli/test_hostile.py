@@ -127,10 +127,12 @@ def test_console_script_one_line(workdir, args):
 
 def test_version_and_help_are_fast_and_light(workdir):
     """--version answers without importing Pinocchio (lazy imports)."""
-    code = "import sys, fjdsc.cli.main; fjdsc.cli.main.build_parser(); print('pinocchio' in sys.modules, 'scipy' in sys.modules)"
+    code = ("import sys, fjdsc.cli.main; fjdsc.cli.main.build_parser(); "
+            "print('pinocchio' in sys.modules, 'scipy' in sys.modules)")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.stdout.split() == ["False", "False"], proc.stdout + proc.stderr
-    proc = subprocess.run([sys.executable, "-m", "fjdsc.cli.main", "--version"], capture_output=True, text=True, timeout=60)
+    proc = subprocess.run([sys.executable, "-m", "fjdsc.cli.main", "--version"], capture_output=True, text=True,
+                          timeout=60)
     assert proc.returncode == 0 and proc.stdout.startswith("fjdsc ")
 
 

@@ -119,7 +119,8 @@ def test_console_script_entry_point(tmp_path):
 
 def test_several_configs_share_an_output_folder(tmp_path):
     """``fjdsc run A B --out DIR`` writes DIR/<name> for each experiment."""
-    code = main(["run", "paper/baseline", "paper/initial_50", "--out", str(tmp_path), "--duration", "0.05", "--no-plots"])
+    code = main(["run", "paper/baseline", "paper/initial_50", "--out", str(tmp_path), "--duration", "0.05",
+                 "--no-plots"])
     assert code == 0
     assert {p.name for p in tmp_path.iterdir()} == {"baseline", "initial_50"}
     assert json.loads((tmp_path / "initial_50" / "metrics.json").read_text())["experiment"] == "initial_50"
@@ -219,7 +220,8 @@ def test_reference_outside_joint_limits_is_warned():
     from fjdsc.errors import FjdscWarning
     from fjdsc.experiment.build import build
 
-    with pytest.warns(FjdscWarning, match=r"joint 'shoulder_pan_joint' moves over \[5.6, 6.4\], outside its URDF limits \[-6.283, 6.283\]"):
+    with pytest.warns(FjdscWarning, match=r"joint 'shoulder_pan_joint' moves over \[5.6, 6.4\], "
+                                          r"outside its URDF limits \[-6.283, 6.283\]"):
         build(load_experiment("ur5_fj", parse_assignment("reference.offset=6.0")))
 
 

@@ -99,7 +99,8 @@ def test_command_line(tmp_path):
 
 
 def test_a_baseline_run_folder_reruns_and_plays(outcome, tmp_path):
-    """A baseline's run folder is a whole run: its config.yaml runs again to the same metrics, and it exports to HTML."""
+    """A baseline's run folder is a whole run: its config.yaml runs again to the same metrics, and it exports to
+    HTML."""
     from fjdsc.experiment.build import build, run
     from fjdsc.viewer.html import export_html
 

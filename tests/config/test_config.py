@@ -73,16 +73,21 @@ def test_overrides_apply():
     (["joints", "motor_inertia"], 0.0, r"joints.motor_inertia: expected a positive number, got 0.0"),
     (["controller", "gains", "Lambda2"], 0.0, r"controller.gains.Lambda2: expected a positive number, got 0.0"),
     (["controller", "gains", "tau1"], -0.001, r"controller.gains.tau1: expected a positive number, got -0.001"),
-    (["controller", "gains", "Gamma1"], {"schedule": "cos", "amplitude": 1.0}, r"controller.gains.Gamma1.schedule: unknown value 'cos', expected 'sin'"),
-    (["controller", "gains", "eta1"], "big", r"controller.gains.eta1: expected a positive number or a list of them, got 'big'"),
+    (["controller", "gains", "Gamma1"], {"schedule": "cos", "amplitude": 1.0},
+     r"controller.gains.Gamma1.schedule: unknown value 'cos', expected 'sin'"),
+    (["controller", "gains", "eta1"], "big",
+     r"controller.gains.eta1: expected a positive number or a list of them, got 'big'"),
     (["controller", "gains", "Lambda1"], _DELETE, r"controller.gains.Lambda1: missing required key"),
     (["controller", "type"], "pid", r"controller.type: unknown value 'pid', expected 'adaptive_dsc'"),
-    (["controller", "theta_hat0"], {"fraction": -0.5}, r"controller.theta_hat0.fraction: expected a number >= 0, got -0.5"),
+    (["controller", "theta_hat0"], {"fraction": -0.5},
+     r"controller.theta_hat0.fraction: expected a number >= 0, got -0.5"),
     (["controller", "theta_hat0"], {"theta1": [0.0] * 6}, r"theta_hat0: missing theta2, theta3, theta4"),
     (["reference", "type"], "spline", r"reference.type: unknown value 'spline', expected 'sinusoid'"),
     (["reference", "frequency"], 0.0, r"reference.frequency: expected a positive number, got 0.0"),
-    (["robot", "gravity"], [0.0, -9.8], r"robot.gravity: expected 3 numbers \(gx, gy, gz\) \[m/s\^2\], got \[0.0, -9.8\]"),
-    (["simulation", "method"], "Euler", r"simulation.method: unknown value 'Euler', expected 'BDF', 'Radau' or 'LSODA'"),
+    (["robot", "gravity"], [0.0, -9.8],
+     r"robot.gravity: expected 3 numbers \(gx, gy, gz\) \[m/s\^2\], got \[0.0, -9.8\]"),
+    (["simulation", "method"], "Euler",
+     r"simulation.method: unknown value 'Euler', expected 'BDF', 'Radau' or 'LSODA'"),
     (["simulation", "duration"], 0.0, r"simulation.duration: expected a positive number, got 0.0"),
     (["simulation", "duration"], "long", r"simulation.duration: expected a positive number, got 'long'"),
     (["joints"], _DELETE, r"joints: missing required key"),
@@ -96,10 +101,13 @@ def test_bad_values_name_the_key(tmp_path, baseline_dict, keys, value, match):
 
 
 @pytest.mark.parametrize("keys, value, match", [
-    (["joints", "stiffness"], [100.0, 100.0, 100.0], r"joints.stiffness: expected a scalar or 2 entries \(one per joint\), got 3"),
+    (["joints", "stiffness"], [100.0, 100.0, 100.0],
+     r"joints.stiffness: expected a scalar or 2 entries \(one per joint\), got 3"),
     (["initial_state", "q"], [0.0], r"initial_state.q: expected a scalar or 2 entries \(one per joint\), got 1"),
-    (["reference", "amplitude"], [1.0, 1.0, 1.0], r"reference.amplitude: expected a scalar or 2 entries \(one per joint\), got 3"),
-    (["controller", "gains", "Gamma1"], [1e-5] * 5, r"controller.gains.Gamma1: expected a scalar or 6 entries \(one per base parameter\), got 5"),
+    (["reference", "amplitude"], [1.0, 1.0, 1.0],
+     r"reference.amplitude: expected a scalar or 2 entries \(one per joint\), got 3"),
+    (["controller", "gains", "Gamma1"], [1e-5] * 5,
+     r"controller.gains.Gamma1: expected a scalar or 6 entries \(one per base parameter\), got 5"),
     (["controller", "theta_hat0"], {"theta1": [0.0] * 5, "theta2": 0.0, "theta3": 0.0, "theta4": 0.0},
      r"theta_hat0.theta1: expected 6 entries \(one per base parameter\), got 5"),
 ])
@@ -151,7 +159,8 @@ def test_broken_yaml(tmp_path):
 
 def test_missing_config_lists_bundled():
     """A config that does not exist, with no bundled name near it, lists the bundled ones of its folder."""
-    with pytest.raises(ConfigError, match="no such config file; none is near it; bundled configs in paper/: baseline, "):
+    with pytest.raises(ConfigError,
+                       match="no such config file; none is near it; bundled configs in paper/: baseline, "):
         resolve_config_path("paper/nope")
 
 
@@ -165,7 +174,8 @@ def test_yaml_tags_are_not_executed(tmp_path):
 
 def test_exponent_numbers_yaml_reads_as_strings(tmp_path, baseline_dict):
     """1e-3 and 2.0e4, which YAML 1.1 reads as strings, are taken as the numbers they spell."""
-    text = yaml.safe_dump(baseline_dict).replace("tau1: 0.001", "tau1: 1e-3").replace("stiffness: 100.0", "stiffness: 1.0e2")
+    text = (yaml.safe_dump(baseline_dict).replace("tau1: 0.001", "tau1: 1e-3")
+            .replace("stiffness: 100.0", "stiffness: 1.0e2"))
     assert "tau1: 1e-3" in text and "stiffness: 1.0e2" in text
     path = tmp_path / "exp.yaml"
     path.write_text(text)

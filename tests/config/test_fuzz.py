@@ -30,9 +30,11 @@ scalars = st.one_of(
 )
 #: Values of the right kind but perhaps the wrong size or range, so that many examples reach ``build``.
 plausible = st.one_of(
-    st.floats(min_value=1e-4, max_value=1e3), st.lists(st.floats(min_value=-3.0, max_value=300.0), min_size=1, max_size=7),
-    st.just([1.0, 1.0]), st.just(0.0), st.sampled_from([{"fraction": 0.5}, {"suggest": {}}, {"suggest": {"bandwidth": 15.0}},
-                                                        {"schedule": "sin", "amplitude": 1e-4}]),
+    st.floats(min_value=1e-4, max_value=1e3),
+    st.lists(st.floats(min_value=-3.0, max_value=300.0), min_size=1, max_size=7),
+    st.just([1.0, 1.0]), st.just(0.0),
+    st.sampled_from([{"fraction": 0.5}, {"suggest": {}}, {"suggest": {"bandwidth": 15.0}},
+                     {"schedule": "sin", "amplitude": 1e-4}]),
 )
 arbitrary = st.recursive(scalars, lambda inner: st.one_of(st.lists(inner, max_size=4),
                                                        st.dictionaries(st.text(max_size=8), inner, max_size=3)),

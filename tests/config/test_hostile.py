@@ -367,7 +367,8 @@ def test_bad_set_values_are_blamed_on_the_command_line(assignment, key):
     assert "baseline.yaml" not in str(info.value)
 
 
-@pytest.mark.parametrize("text", ["novalue", "=1", "a..b=1", ".a=1", "a.=1", "x=[unclosed", "x=" + "[" * 200 + "]" * 200])
+@pytest.mark.parametrize("text", ["novalue", "=1", "a..b=1", ".a=1", "a.=1", "x=[unclosed",
+                                  "x=" + "[" * 200 + "]" * 200])
 def test_malformed_set_assignments(text):
     """A --set that is not KEY=VALUE (or whose value is not YAML) is one line naming --set."""
     with pytest.raises(ConfigError) as info:

@@ -265,7 +265,8 @@ CLI_CASES = {
     "export deflection negative": (["export-html", "folder", "--deflection-scale", "-1"], "--deflection-scale"),
     **{f"export {label}": (["export-html", CORRUPT + label.replace(" ", "_")], name)
        for label, (name, _) in CORRUPT_RUNS.items()},
-    **{f"view {label}": (["view", CORRUPT + label.replace(" ", "_")], name) for label, (name, _) in CORRUPT_RUNS.items()},
+    **{f"view {label}": (["view", CORRUPT + label.replace(" ", "_")], name)
+       for label, (name, _) in CORRUPT_RUNS.items()},
 }
 
 
@@ -390,9 +391,11 @@ EXTENDS = {
     "an empty string": lambda d: _write(d / "a.yaml", _extending("")),
     "a nul byte": lambda d: _write(d / "a.yaml", _extending("base\0.yaml")),
     "a huge name": lambda d: _write(d / "a.yaml", _extending("x" * 5000)),
-    "a binary file": lambda d: ((d / "bin.yaml").write_bytes(b"\xff\xfe\x00"), _write(d / "a.yaml", _extending("bin.yaml")))[1],
+    "a binary file": lambda d: ((d / "bin.yaml").write_bytes(b"\xff\xfe\x00"),
+                                _write(d / "a.yaml", _extending("bin.yaml")))[1],
     "a list file": lambda d: (_write(d / "list.yaml", "- a\n"), _write(d / "a.yaml", _extending("list.yaml")))[1],
-    "a bad yaml file": lambda d: (_write(d / "bad.yaml", "robot: [\n"), _write(d / "a.yaml", _extending("bad.yaml")))[1],
+    "a bad yaml file": lambda d: (_write(d / "bad.yaml", "robot: [\n"),
+                                  _write(d / "a.yaml", _extending("bad.yaml")))[1],
     "a urdf": lambda d: _write(d / "a.yaml", _extending(str(urdf_dir() / "two_link_fj.urdf"))),
     "up and out": lambda d: _write(d / "a.yaml", _extending("../../../../../../../../etc/passwd")),
     "a fifo": lambda d: (os.mkfifo(d / "pipe.yaml"), _write(d / "a.yaml", _extending("pipe.yaml")))[1],

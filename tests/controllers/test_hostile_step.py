@@ -141,7 +141,8 @@ def _good(**replace):
 
 
 def _refused(pairs, kind, t, inputs, name):
-    """The call is a one-line MeasurementError naming ``name``; time and state unchanged; the next good step as fresh."""
+    """The call is a one-line MeasurementError naming ``name``; time and state unchanged; the next good step as
+    fresh."""
     controller, want = pairs[kind]
     controller.reset()
     controller.step(T0, **_good())

@@ -76,7 +76,8 @@ def _bad_calls(n):
     nan = np.zeros(n)
     nan[-1] = np.nan
     return {
-        "nan q": dict(q=nan), "inf dq_m": dict(dq_m=np.full(n, np.inf)), "nan reference": dict(reference=(nan, good, good)),
+        "nan q": dict(q=nan), "inf dq_m": dict(dq_m=np.full(n, np.inf)),
+        "nan reference": dict(reference=(nan, good, good)),
         "short q_m": dict(q_m=np.zeros(n - 1)), "2-D dq": dict(dq=np.zeros((n, 1))), "text q": dict(q=["a"] * n),
         "reference of 2": dict(reference=(good, good)), "same time": dict(t=0.001), "earlier time": dict(t=0.0),
         "nan time": dict(t=np.nan),
@@ -85,7 +86,8 @@ def _bad_calls(n):
 
 @pytest.mark.parametrize("case", sorted(_bad_calls(2)))
 def test_step_rejects_bad_input_and_keeps_state(paper_arm, base_sets, rng, case):
-    """NaN, wrong shapes and non-increasing time raise MeasurementError and leave time, state and the next u as if never called."""
+    """NaN, wrong shapes and non-increasing time raise MeasurementError and leave time, state and the next u as if
+    never called."""
     fast, _ = _pair(paper_arm, base_sets["paper"], rng)
     twin = _twin(fast)
     y = [np.array([0.1, -0.2]), np.array([0.3, 0.1]), np.array([0.12, -0.18]), np.array([0.2, 0.0])]
@@ -134,4 +136,5 @@ def test_without_a_compiler_step_falls_back_to_numpy(paper_arm, base_sets, rng, 
     with pytest.warns(FjdscWarning, match="numpy evaluation of the law: no C compiler"):
         assert not fast.compile_step()
     for t, q, dq, q_m, dq_m in _samples(2, rng, count=10):
-        np.testing.assert_allclose(fast.step(t, q, dq, q_m, dq_m), plain.step(t, q, dq, q_m, dq_m), rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(fast.step(t, q, dq, q_m, dq_m), plain.step(t, q, dq, q_m, dq_m),
+                                   rtol=1e-9, atol=1e-9)

@@ -122,7 +122,8 @@ def test_paper_table_is_what_the_runs_give():
         rel = accuracy(setup.experiment.options)  # the table was measured in another process
         for cell, key in zip(cells, ("max_abs_error", "steady_max_abs_error", "max_abs_torque")):
             printed = [v.strip() for v in cell.split(",")]
-            assert all(agrees(p, v, rel) for p, v in zip(printed, getattr(metrics, key))), (name, key, printed, getattr(metrics, key))
+            assert all(agrees(p, v, rel) for p, v in zip(printed, getattr(metrics, key))), (
+                name, key, printed, getattr(metrics, key))
 
 
 @pytest.mark.parametrize("name", ["paper", "ur5"])

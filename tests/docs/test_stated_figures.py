@@ -3,9 +3,9 @@
 A *figure* is a number with a decimal point or an exponent, or a number with a unit (s, ms, µs, Hz,
 kHz, %, ×, "times", rad, N.m, GB, ...), or a count of outcomes ("13 of 18", "18 hold"). Outside the
 generated blocks (each between two ``<!-- ... -->`` markers, rendered by ``tools/docs.py`` from data saved
-under ``benchmarks/results/``; a test runs its ``--check``), outside code and inline code, a figure may only be an *input*: a value
-of a bundled config, a number printed in the paper, or one of ``STATED`` below, each with the reason it
-is not a measurement. Anything else is a measurement typed by hand, which drifts from what the code
+under ``benchmarks/results/``; a test runs its ``--check``), outside code and inline code, a figure may only be
+an *input*: a value of a bundled config, a number printed in the paper, or one of ``STATED`` below, each with the
+reason it is not a measurement. Anything else is a measurement typed by hand, which drifts from what the code
 gives: render it from saved data, or say it without a number.
 """
 
@@ -20,7 +20,8 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 #: Pages written whole by a generator from saved data (and held to it by their own tests).
-GENERATED_PAGES = {"docs/real_loop.md": "rendered whole by tools/docs.py from benchmarks/results/real_loop.json (tests/docs/test_real_loop_doc.py)"}
+GENERATED_PAGES = {"docs/real_loop.md": "rendered whole by tools/docs.py from benchmarks/results/real_loop.json "
+                                         "(tests/docs/test_real_loop_doc.py)"}
 PAGES = ["README.md", "examples/README.md", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md"))]
 
 #: Figures that are not measurements, with the reason.
@@ -139,7 +140,8 @@ def test_prose_states_no_measured_figure(page, inputs, quoted):
         pytest.skip(GENERATED_PAGES.get(page, "no such page"))
     typed = [f"{page}:{n}: {written}" for n, line in prose_lines(path.read_text())
              for written, value, unit in figures(line)
-             if written not in STATED and written.split()[0] not in STATED and not is_input(value, unit, inputs, quoted)]
+             if written not in STATED and written.split()[0] not in STATED
+             and not is_input(value, unit, inputs, quoted)]
     assert not typed, ("figures typed by hand, not from saved data (render them in a generated block, or say them "
                        "without a number):\n" + "\n".join(typed))
 
@@ -150,7 +152,8 @@ def test_the_check_catches_a_typed_measurement(inputs):
             "<!-- generated:x (tools/docs.py) -->\nIt took 33.2 s.\n<!-- generated:x end -->\n\n"
             "    fjdsc run paper/baseline --duration 99.5\n\n"
             "The loop runs at 1 kHz with `tau1 = 0.00123`.\n")
-    found = [w for _, line in prose_lines(page) for w, value, unit in figures(line) if not is_input(value, unit, inputs)]
+    found = [w for _, line in prose_lines(page) for w, value, unit in figures(line)
+             if not is_input(value, unit, inputs)]
     assert found == ["20.7 s", "13 of 18"]
 
 

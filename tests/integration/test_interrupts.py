@@ -171,13 +171,14 @@ def tagged(tag: str) -> list[tuple[int, str]]:
 
 
 def start_command(argv: list[str], tmp: Path, **env: str) -> tuple[subprocess.Popen, str]:
-    """``python -m fjdsc.cli.main ARGV`` with a private TMPDIR (tmp/tmpdir), a private build cache and a tag; (process, tag)."""
+    """``python -m fjdsc.cli.main ARGV`` with a private TMPDIR (tmp/tmpdir), a private build cache and a tag;
+    (process, tag)."""
     (tmp / "tmpdir").mkdir(exist_ok=True)
     tag = f"{os.getpid()}-{time.monotonic_ns()}"
     environ = dict(os.environ, PYTHONPATH=str(ROOT), TMPDIR=str(tmp / "tmpdir"), FJDSC_CACHE=str(tmp / "cache"),
                    FJDSC_TEST_TAG=tag, FJDSC_TEST_MARK_INTEGRATING=str(tmp / "integrating"), **env)
-    proc = subprocess.Popen([sys.executable, "-m", "fjdsc.cli.main", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, env=environ, cwd=tmp)
+    proc = subprocess.Popen([sys.executable, "-m", "fjdsc.cli.main", *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=environ, cwd=tmp)
     return proc, tag
 
 
@@ -231,7 +232,8 @@ def test_min_rate_interrupted_while_compiling_leaves_nothing(tmp_path):
 
 def test_a_compile_over_its_time_falls_back_with_a_warning(tmp_path):
     """A build over FJDSC_CC_TIMEOUT is stopped: the sampled run goes on in CasADi's virtual machine with one warning
-    line, no compiler is left running and TMPDIR is clean (a timeout of 1 us no build can meet: no clock in the test)."""
+    line, no compiler is left running and TMPDIR is clean (a timeout of 1 us no build can meet: no clock in the
+    test)."""
     out = tmp_path / "out"
     proc, tag = start_command(["run", "sampled/paper_arm_1khz", "--out", str(out), "--duration", "0.05", "--no-plots"],
                               tmp_path, FJDSC_CC_TIMEOUT="1e-6")
@@ -303,7 +305,8 @@ def test_an_interrupt_casadi_turns_into_its_error_stays_an_interrupt(capsys):
             try:
                 signals.function(1.0)
             except RuntimeError:
-                assert interrupts.pending()  # an engine reading it as a failure and going on: the block still ends interrupted
+                # an engine reading it as a failure and going on: the block still ends interrupted
+                assert interrupts.pending()
     assert "KeyboardInterrupt" not in capsys.readouterr().err
     assert not interrupts.pending() and signal.getsignal(signal.SIGINT) is signal.default_int_handler
 

@@ -79,7 +79,8 @@ def test_torque_limit_urdf_and_saturate():
 
 
 def test_quantised_values_lie_on_the_grid(rng):
-    """Encoder positions are multiples of 2π/counts, within half a count of the true value, in numpy and CasADi alike."""
+    """Encoder positions are multiples of 2π/counts, within half a count of the true value, in numpy and CasADi
+    alike."""
     n, counts = 2, np.array([2**12, 3000])
     sensors = Sensors(n, 1e-3, link_counts=counts, motor_counts=2**14)
     for _ in range(20):
@@ -91,7 +92,8 @@ def test_quantised_values_lie_on_the_grid(rng):
             np.testing.assert_allclose(ratio, np.round(ratio), atol=1e-9)
             assert np.all(np.abs(value - true) <= step / 2 + 1e-12)
         symbolic, _ = sensors.start(ca.DM(x), ca.DM.zeros(4 * n), ca)
-        np.testing.assert_array_equal(np.array(ca.vertcat(*symbolic)).ravel(), np.concatenate([q, x[n:2 * n], q_m, x[3 * n:]]))
+        np.testing.assert_array_equal(np.array(ca.vertcat(*symbolic)).ravel(),
+                                      np.concatenate([q, x[n:2 * n], q_m, x[3 * n:]]))
 
 
 def test_measurements_in_order():
@@ -143,7 +145,8 @@ def test_delay_line_shifts_by_d():
 def test_delay_shifts_applied_torque_in_the_loop(engine):
     """In a run, the torque applied at sample k is the law's command of sample k − d (a stateless law, re-evaluated)."""
     d = 3
-    setup, result, _ = _run(delay={"samples": d}, controller={"type": "computed_torque_rigid"}, simulation={"engine": engine})
+    setup, result, _ = _run(delay={"samples": d}, controller={"type": "computed_torque_rigid"},
+                            simulation={"engine": engine})
     law = setup.controller.law
     commands = np.array([law(t, np.zeros(0), Measurement(q, dq, qm, dqm), ReferenceSample(*setup.reference.sample(t))).u
                          for t, q, dq, qm, dqm in zip(result.t, result.q, result.dq, result.q_m, result.dq_m)])
@@ -162,12 +165,14 @@ def test_friction_dissipates_energy(paper_arm, rng):
     """Without input the plant's energy rate is −(b_m q̇_m² + f_c q̇_m tanh(q̇_m/w) + b_l q̇²) with friction, 0 without;
     over a free motion the energy falls with friction and is conserved without."""
     K, J = np.array([100.0, 100.0]), np.array([0.0197, 0.0197])
-    friction = Friction.per_joint(2, motor_viscous=[0.05, 0.1], motor_coulomb=0.3, coulomb_width=0.02, link_viscous=0.02)
+    friction = Friction.per_joint(2, motor_viscous=[0.05, 0.1], motor_coulomb=0.3, coulomb_width=0.02,
+                                  link_viscous=0.02)
     free, damped = FlexibleJointPlant(paper_arm, K, J), FlexibleJointPlant(paper_arm, K, J, friction)
     for _ in range(10):
         x = rng.uniform(-1, 1, 8)
         dq, dq_m = x[2:4], x[6:8]
-        loss = (friction.motor_viscous * dq_m**2 + friction.motor_coulomb * dq_m * np.tanh(dq_m / friction.coulomb_width)
+        loss = (friction.motor_viscous * dq_m**2
+                + friction.motor_coulomb * dq_m * np.tanh(dq_m / friction.coulomb_width)
                 + friction.link_viscous * dq**2).sum()
         assert abs(_energy_rate(free, x)) < 1e-6 * (1 + abs(loss))
         assert _energy_rate(damped, x) == pytest.approx(-loss, rel=1e-5, abs=1e-9)
@@ -175,8 +180,8 @@ def test_friction_dissipates_energy(paper_arm, rng):
 
     x0 = np.array([0.3, 0.6, 1.0, -1.0, 0.35, 0.55, 2.0, 0.0])
     for plant, check in ((free, "conserved"), (damped, "falls")):
-        sol = solve_ivp(lambda t, x: plant.derivative(x, np.zeros(2)), (0, 0.5), x0, rtol=1e-10, atol=1e-12,
-                        t_eval=np.linspace(0, 0.5, 51), method="DOP853")
+        sol = solve_ivp(lambda t, x, plant=plant: plant.derivative(x, np.zeros(2)), (0, 0.5), x0,
+                        rtol=1e-10, atol=1e-12, t_eval=np.linspace(0, 0.5, 51), method="DOP853")
         energy = np.array([plant.energy(x) for x in sol.y.T])
         if check == "conserved":
             assert np.max(np.abs(energy - energy[0])) < 1e-6 * abs(energy[0]) + 1e-6
@@ -187,7 +192,8 @@ def test_friction_dissipates_energy(paper_arm, rng):
 def test_symbolic_plant_with_friction_equals_numeric(paper_arm, rng):
     """The compiled plant's friction is the numpy plant's (eqs. 1-2 with friction), at random states and torques."""
     K, J = np.array([100.0, 80.0]), np.array([0.02, 0.03])
-    friction = Friction.per_joint(2, motor_viscous=0.05, motor_coulomb=[0.3, 0.2], coulomb_width=0.02, link_viscous=0.02)
+    friction = Friction.per_joint(2, motor_viscous=0.05, motor_coulomb=[0.3, 0.2], coulomb_width=0.02,
+                                  link_viscous=0.02)
     plant = FlexibleJointPlant(paper_arm, K, J, friction)
     sym = SymbolicRigidModel(paper_arm.model)
     x, u = ca.SX.sym("x", 8), ca.SX.sym("u", 2)
@@ -245,7 +251,8 @@ def test_continuous_engines_agree_under_plant_effects():
 @pytest.mark.parametrize("controller", ["dsc_known", "computed_torque_rigid", "pd_gravity", "singular_perturbation"])
 def test_every_controller_accepts_the_effects(controller):
     """Every controller type runs under all effects together, the two sampled engines agreeing."""
-    section = {"type": controller} if controller != "dsc_known" else {"type": controller, "gains": {"suggest": {"ratio": 2.0}}}
+    section = ({"type": controller} if controller != "dsc_known"
+               else {"type": controller, "gains": {"suggest": {"ratio": 2.0}}})
     setup = _setup(controller=section, **ALL)
     a, _ = run(setup)
     b, _ = run(_setup(controller=section, simulation={"engine": "scipy"}, **ALL))
@@ -270,7 +277,8 @@ def test_payload_raises_gravity_torque_by_m_g_r():
 
 
 def test_mismatch_changes_the_true_plant_not_the_controller():
-    """Scaled K, J and link masses change the simulated plant; the controller's nominal θ and θ̂(0) stay those of the config."""
+    """Scaled K, J and link masses change the simulated plant; the controller's nominal θ and θ̂(0) stay those of the
+    config."""
     ideal = _setup()
     setup = _setup(mismatch={"link_mass_scale": [1.5, 0.5], "stiffness_scale": 0.8, "motor_inertia_scale": [1.2, 1.0]})
     np.testing.assert_allclose(setup.plant.stiffness, 0.8 * ideal.plant.stiffness)

@@ -1,5 +1,6 @@
-"""Hostile arguments to the loop parts of a user's own loop (``fjdsc.loop_effects``): fjdsc's own error naming the argument,
-never ValueError, TypeError, MemoryError or a silently wrong result; a refused sample leaves the part as it was."""
+"""Hostile arguments to the loop parts of a user's own loop (``fjdsc.loop_effects``): fjdsc's own error naming the
+argument, never ValueError, TypeError, MemoryError or a silently wrong result; a refused sample leaves the part as it
+was."""
 
 from __future__ import annotations
 
@@ -86,7 +87,8 @@ SETTINGS = {  # (callable, error type, words the message must hold)
     "Friction n 0": (lambda: Friction.per_joint(0), ["n"]),
     "Friction n negative": (lambda: Friction.per_joint(-1), ["n"]),
     "Friction direct text": (lambda: Friction("a", 1.0, 1.0, 1.0), ["motor_viscous"]),
-    "Friction direct negative": (lambda: Friction(-np.ones(N), np.zeros(N), np.ones(N), np.zeros(N)), ["motor_viscous", ">= 0"]),
+    "Friction direct negative": (lambda: Friction(-np.ones(N), np.zeros(N), np.ones(N), np.zeros(N)),
+                                 ["motor_viscous", ">= 0"]),
     "Friction direct lengths": (lambda: Friction(np.zeros(2), np.zeros(3), np.ones(2), np.zeros(2)), ["motor_coulomb"]),
     "Friction direct width 0": (lambda: Friction(0.0, 0.0, 0.0, 0.0), ["coulomb_width", "> 0"]),
 }
@@ -168,7 +170,8 @@ def test_measure_refuses_a_sample_index_that_is_not_an_integer(k):
 @pytest.mark.parametrize(("first", "count", "name"), [(-1, 1, "first"), ("a", 1, "first"), (0, -5, "count"),
                                                       (0, 10**12, "count"), (0, 2.5, "count")])
 def test_noise_rows_are_bounded(first, count, name):
-    """noise_rows refuses a negative or non-integer start and a count past its bound (10^12 rows: MemoryError before)."""
+    """noise_rows refuses a negative or non-integer start and a count past its bound (10^12 rows: MemoryError
+    before)."""
     with pytest.raises(MeasurementError) as info:
         _sensors().noise_rows(first, count)
     assert info.value.name == name

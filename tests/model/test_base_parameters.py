@@ -29,7 +29,8 @@ def test_base_regressor_reproduces_full_regressor(arms, base_sets, rng, name):
 def test_base_columns_identifiable(arms, base_sets, rng, name):
     """The base regressor stacked over random states has full column rank (β is identifiable)."""
     arm, base = arms[name], base_sets[name]
-    rows = [base.base_regressor(arm.regressor(*(rng.uniform(-3, 3, arm.n) for _ in range(4)))) for _ in range(40 * arm.n)]
+    rows = [base.base_regressor(arm.regressor(*(rng.uniform(-3, 3, arm.n) for _ in range(4))))
+            for _ in range(40 * arm.n)]
     assert np.linalg.matrix_rank(np.vstack(rows)) == base.count
 
 

@@ -45,7 +45,8 @@ MOVABLE = ("revolute", "continuous", "prismatic")
 def test_the_list_is_the_whole_package():
     """The files come from the installed package: all of them (69 in example-robot-data 6.0.0), none named here."""
     assert len(FILES) >= 60
-    assert FILES == sorted(str(p.relative_to(ROBOTS)) for p in ROBOTS.rglob("*.urdf") if p.parent.parent.parent == ROBOTS)
+    assert FILES == sorted(str(p.relative_to(ROBOTS)) for p in ROBOTS.rglob("*.urdf")
+                           if p.parent.parent.parent == ROBOTS)
 
 
 @cache
@@ -198,7 +199,8 @@ def test_a_short_closed_loop_run_finishes(relative):
             warnings.simplefilter("ignore", FjdscWarning)  # references outside URDF limits, the gain procedure's notes
             result, metrics = run(build(parse_experiment(experiment(relative))), diagnostics=False)
         finite = bool(np.all(np.isfinite(result.q)))
-        _RUNS[key] = (bool(metrics.diverged), float(result.t[-1]), float(np.max(np.abs(result.q))) if finite else np.inf)
+        _RUNS[key] = (bool(metrics.diverged), float(result.t[-1]),
+                      float(np.max(np.abs(result.q))) if finite else np.inf)
     diverged, end, largest = _RUNS[key]
     assert not diverged
     assert end == pytest.approx(0.03, abs=1e-9)
@@ -230,7 +232,7 @@ def test_tiago_no_hand_with_its_arm_free_loads_and_runs():
 def test_cli_params_of_tiago_no_hand(tmp_path):
     """`fjdsc params tiago_no_hand.urdf --lock ...` prints the arm's base parameters, exit 0, no warning."""
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[2]))
-    proc = subprocess.run([sys.executable, "-m", "fjdsc.cli.main", "params", str(ROBOTS / TIAGO), "--lock", *TIAGO_LOCKED],
-                          capture_output=True, text=True, env=env, timeout=300, cwd=tmp_path)
+    proc = subprocess.run([sys.executable, "-m", "fjdsc.cli.main", "params", str(ROBOTS / TIAGO),
+                           "--lock", *TIAGO_LOCKED], capture_output=True, text=True, env=env, timeout=300, cwd=tmp_path)
     assert proc.returncode == 0 and proc.stderr == "", proc.stderr
     assert "7 joints (arm_1_joint" in proc.stdout and "base parameters" in proc.stdout

@@ -453,7 +453,8 @@ ROUNDED = [
 
 @pytest.mark.parametrize("case, inertia", ROUNDED, ids=[c[0] for c in ROUNDED])
 def test_rounding_of_the_files_digits_is_tolerated(tmp_path, case, inertia):
-    """An inertia A + B >= C misses by the rounding of its own digits (or round-off at the link's scale) loads silently."""
+    """An inertia A + B >= C misses by the rounding of its own digits (or round-off at the link's scale) loads
+    silently."""
     arm, said = _load_warned(_write(tmp_path, _arm(l2=_inertial(inertia=inertia)), f"{case}.urdf"))
     assert said == [] and arm.n == 2
 
@@ -468,7 +469,8 @@ def test_links_that_no_controlled_joint_moves_are_not_judged(tmp_path):
     """Links fixed to the base or behind locked joints never stop a run: tiago's antenna, a negative mass, no word."""
     static = (_link("antenna", TIAGO_ANTENNA) + _joint("antenna_joint", "base", "antenna", jtype="fixed")
               + _link("wheel", _inertial(mass="-2")) + _joint("wheel_joint", "base", "wheel", jtype="continuous")
-              + _link("tyre", _inertial(inertia=_inertia(izz="0.5"))) + _joint("tyre_joint", "wheel", "tyre", jtype="fixed"))
+              + _link("tyre", _inertial(inertia=_inertia(izz="0.5")))
+              + _joint("tyre_joint", "wheel", "tyre", jtype="fixed"))
     path = _write(tmp_path, _arm(more=static))
     arm, said = _load_warned(path, locked_joints=("wheel_joint",))
     assert arm.joint_names == ("j1", "j2") and said == []
@@ -535,7 +537,8 @@ from fjdsc.model.base_parameters import compute_base_parameters  # noqa: E402
 _TARGETS = [
     ("link[@name='l1']/inertial/mass", "value"), ("link[@name='l2']/inertial/mass", "value"),
     ("link[@name='l1']/inertial/origin", "xyz"), ("link[@name='l2']/inertial/origin", "rpy"),
-    *[(f"link[@name='{l}']/inertial/inertia", k) for l in ("l1", "l2") for k in ("ixx", "iyy", "izz", "ixy", "iyz")],
+    *[(f"link[@name='{link}']/inertial/inertia", k)
+      for link in ("l1", "l2") for k in ("ixx", "iyy", "izz", "ixy", "iyz")],
     ("joint[@name='j1']/origin", "xyz"), ("joint[@name='j2']/origin", "rpy"),
     ("joint[@name='j1']/axis", "xyz"), ("joint[@name='j2']/axis", "xyz"),
     ("joint[@name='j1']/limit", "lower"), ("joint[@name='j2']/limit", "upper"),
@@ -550,7 +553,8 @@ _VALUES = st.one_of(st.sampled_from(_WORDS), st.floats(allow_nan=True, allow_inf
                     st.lists(st.floats(-10, 10), min_size=1, max_size=4).map(lambda v: " ".join(map(repr, v))))
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(max_examples=300, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(changes=st.lists(st.tuples(st.sampled_from(_TARGETS), _VALUES), min_size=1, max_size=4))
 def test_random_hostile_values_give_a_right_model_or_one_line(tmp_path, changes):
     """Any values anywhere: load_robot either raises one RobotModelError line or gives a model whose D(q) is

@@ -166,7 +166,7 @@ def test_native_output_silenced_restores_descriptors(capfd):
     with pytest.raises(ZeroDivisionError):
         with native_output_silenced():
             os.write(2, b"hidden-too\n")
-            1 / 0
+            _ = 1 / 0
     os.write(1, b"shown-out\n")
     os.write(2, b"shown-err\n")
     out, err = capfd.readouterr()

@@ -8,7 +8,8 @@ from fjdsc.errors import FjdscWarning, RobotModelError
 from fjdsc.model.rigid import RobotSpec, load_robot
 from fjdsc.model.urdf_check import check_urdf
 
-LINK = '<link name="{name}"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>{extra}</link>'
+LINK = ('<link name="{name}"><inertial><mass value="1"/>'
+        '<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>{extra}</link>')
 
 
 def _joint(name, jtype, parent, child, extra=""):
@@ -24,7 +25,8 @@ def _write(tmp_path, body, name="arm.urdf"):
 
 
 def _arm(joint_type="revolute", link_extra=""):
-    return LINK.format(name="base", extra="") + LINK.format(name="l1", extra=link_extra) + _joint("j1", joint_type, "base", "l1")
+    return (LINK.format(name="base", extra="") + LINK.format(name="l1", extra=link_extra)
+            + _joint("j1", joint_type, "base", "l1"))
 
 
 def test_valid_urdf_passes(tmp_path):
@@ -61,7 +63,8 @@ def test_missing_mesh_is_left_out_with_a_warning(tmp_path, filename):
     """A mesh on no search path (romeo's absolute paths) is named in one warning and left out; the arm loads."""
     visual = f'<visual><geometry><mesh filename="{filename}"/></geometry></visual>'
     path = _write(tmp_path, _arm(link_extra=visual + visual.replace("visual", "collision")))
-    with pytest.warns(FjdscWarning, match=f"link 'l1' visual mesh '{filename}' not found and 1 more .*left out") as said:
+    with pytest.warns(FjdscWarning,
+                      match=f"link 'l1' visual mesh '{filename}' not found and 1 more .*left out") as said:
         arm = load_robot(RobotSpec(urdf=str(path)))
     assert len(said) == 1 and filename not in arm.urdf.xml
     assert arm.joint_names == ("j1",) and len(arm.visual_model().geometryObjects) == 0
@@ -111,7 +114,8 @@ def test_continuous_joint_becomes_one_angle(tmp_path):
 
 def test_unknown_locked_joint(tmp_path):
     """Locking a joint that does not exist names it and lists the movable ones."""
-    with pytest.raises(RobotModelError, match="locked joint.* 'gripper' not movable joints of .*arm.urdf; movable joints: 'j1'"):
+    with pytest.raises(RobotModelError,
+                       match="locked joint.* 'gripper' not movable joints of .*arm.urdf; movable joints: 'j1'"):
         load_robot(RobotSpec(urdf=str(_write(tmp_path, _arm())), locked_joints=("gripper",)))
 
 

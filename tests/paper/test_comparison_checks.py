@@ -56,7 +56,8 @@ def test_less_error_needs_every_figure_lower_on_every_link():
     assert checks.less_error(_evidence(dsc_diverged, _row(NN, 0.3))).verdict is Verdict.DOES_NOT_HOLD
 
 
-@pytest.mark.parametrize("check", [checks.nn_error, checks.nn_time, checks.simpler_faster, checks.less_error, checks.faster])
+@pytest.mark.parametrize("check", [checks.nn_error, checks.nn_time, checks.simpler_faster, checks.less_error,
+                                   checks.faster])
 def test_missing_or_short_comparisons_cannot_be_checked(check):
     with pytest.raises(NotCheckable, match="no comparison"):
         check(Evidence({}))

@@ -14,8 +14,8 @@ from fjdsc.simulation import DEFAULT_CACHE, LoopCache, SimulationOptions, simula
 
 def _run(config, cache: LoopCache = DEFAULT_CACHE, **simulation):
     setup = build(load_experiment(config, {"simulation": simulation}))
-    return simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options, setup.disturbance,
-                    cache=cache)
+    return simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options,
+                    setup.disturbance, cache=cache)
 
 
 def test_unknown_engine_rejected():
@@ -96,7 +96,8 @@ def test_config_engine_key_is_checked():
     from fjdsc.errors import ConfigError
 
     assert load_experiment("paper/baseline", {"simulation": {"engine": "scipy"}}).options.engine == "scipy"
-    with pytest.raises(ConfigError, match="--set: simulation.engine: unknown value 'euler', expected 'cvodes' or 'scipy'"):
+    with pytest.raises(ConfigError,
+                       match="--set: simulation.engine: unknown value 'euler', expected 'cvodes' or 'scipy'"):
         load_experiment("paper/baseline", {"simulation": {"engine": "euler"}})
     with pytest.raises(ConfigError, match="simulation.engine"):
         load_experiment("paper/baseline", {"simulation": {"engine": 7}})

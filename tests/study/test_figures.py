@@ -1,4 +1,5 @@
-"""The Monte Carlo figures of ``study.md``: no empty panel, log axes over decades, readable ticks, diverged runs marked."""
+"""The Monte Carlo figures of ``study.md``: no empty panel, log axes over decades, readable ticks, diverged runs
+marked."""
 
 from __future__ import annotations
 

@@ -78,10 +78,12 @@ class Page:
         self.page.goto(url, wait_until="commit")
 
     def pose(self, node: str) -> tuple[float, np.ndarray]:
-        """The animator's time [s] and the pose (4x4) of one arm node in meshcat's z-up world, read through ``viewer``."""
+        """The animator's time [s] and the pose (4x4) of one arm node in meshcat's z-up world, read through
+        ``viewer``."""
         t, m, scene = self.page.evaluate(
             """(path) => { const o = viewer.scene_tree.find(path).object; o.updateWorldMatrix(true, false);
-                           return [viewer.animator.time, o.matrixWorld.toArray(), viewer.scene.matrixWorld.toArray()]; }""",
+                           return [viewer.animator.time, o.matrixWorld.toArray(),
+                                   viewer.scene.matrixWorld.toArray()]; }""",
             ARM_NODE + [node])
         # three.js is y-up: meshcat turns its whole scene; undo that to compare with the z-up poses
         return t, np.linalg.solve(np.array(scene).reshape(4, 4).T, np.array(m).reshape(4, 4).T)
@@ -102,7 +104,8 @@ class Page:
 
         from PIL import Image
 
-        self.page.evaluate("""(v) => new Promise((done) => { viewer.scene_tree.find(["meshcat", "fjdsc"]).object.visible = v;
+        self.page.evaluate("""(v) => new Promise((done) => {
+                               viewer.scene_tree.find(["meshcat", "fjdsc"]).object.visible = v;
                                viewer.set_dirty(); requestAnimationFrame(() => requestAnimationFrame(done)); })""",
                            scene_visible)
         return np.asarray(Image.open(io.BytesIO(self.page.screenshot())).convert("RGB"), dtype=int)
@@ -201,7 +204,8 @@ def test_missing_mesh_is_one_warning(runs, tmp_path, capsys):
     """A run whose URDF names a mesh that is gone is drawn without it, after one warning line naming the mesh
     (the dynamics never read meshes: a published URDF with a stale mesh path still runs and plays)."""
     mesh = tmp_path / "wrist3.dae"
-    shutil.copy(example_robot_data_share() / "example-robot-data/robots/ur_description/meshes/ur5/visual/wrist3.dae", mesh)
+    shutil.copy(example_robot_data_share() / "example-robot-data/robots/ur_description/meshes/ur5/visual/wrist3.dae",
+                mesh)
     urdf = (urdf_dir() / "two_link_fj.urdf").read_text().replace(
         "<geometry><sphere radius=\"0.02\"/></geometry>", f"<geometry><mesh filename=\"{mesh}\"/></geometry>")
     (tmp_path / "arm.urdf").write_text(urdf)
@@ -266,7 +270,8 @@ def test_html_plays_offline_in_chromium(browser, runs, html_files, arm):
     page = Page(browser)
     url = html_files[arm].resolve().as_uri()
     page.goto(url)
-    page.page.wait_for_function("typeof viewer !== 'undefined' && viewer.animator.playing && viewer.animator.duration > 0")
+    page.page.wait_for_function("typeof viewer !== 'undefined' && viewer.animator.playing "
+                                "&& viewer.animator.duration > 0")
     node = last_joint(runs[arm])
     assert page.moves(node), "the arm does not move"
     # paused on a key frame, the browser's pose is the run's (scene root included)

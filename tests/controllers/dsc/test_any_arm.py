@@ -77,8 +77,8 @@ def test_flexible_plant_tends_to_rigid_as_stiffness_grows(arms):
     for K in (1e2, 1e3, 1e4):
         plant = FlexibleJointPlant(rigid, np.full(n, K), J)
         x0 = np.concatenate([q0, np.zeros(n), q0 + G0 / K, np.zeros(n)])
-        sol = solve_ivp(lambda t, x: plant.derivative(x, u(t)), (0, 0.2), x0, method="LSODA", t_eval=t_eval,
-                        rtol=1e-9, atol=1e-11)
+        sol = solve_ivp(lambda t, x, plant=plant: plant.derivative(x, u(t)), (0, 0.2), x0, method="LSODA",
+                        t_eval=t_eval, rtol=1e-9, atol=1e-11)
         gaps.append(np.max(np.abs(sol.y[:n] - rigid_q)))
     assert gaps[0] > gaps[1] > gaps[2]
     assert gaps[2] < 0.05 * gaps[0]
@@ -177,7 +177,8 @@ def test_gains_command_needs_stiffness(capsys):
 
 def test_suggested_gains_keep_xarm7_bounded_with_motor_inertia_estimates_positive():
     """On xarm7 (no tuned config) suggested gains track for 1 s from 50 % estimates, every Ĵ staying positive."""
-    setup = build(load_experiment("arms/xarm7_fj", {"simulation": {"duration": 1.0}}))  # its 120 s budget guards a crawl
+    # its 120 s budget guards a crawl
+    setup = build(load_experiment("arms/xarm7_fj", {"simulation": {"duration": 1.0}}))
     result, metrics = run(setup)
     n, p = setup.rigid.n, setup.base.count
     assert not metrics.diverged

@@ -50,7 +50,8 @@ def test_theta1_adaptation_is_minus_gamma_Y_transpose_r1(paper_arm, base_sets, r
 def test_initial_state_starts_filters_on_their_inputs(paper_arm, base_sets, rng):
     """α1(0) = ᾱ1(0) and α2(0) = ᾱ2(0) (eqs. 12, 21), so both filters start at rest."""
     base = base_sets["paper"]
-    ctrl = AdaptiveDSC(paper_arm, base, random_gains(2, 6, rng), ThetaHat(base.nominal, np.full(2, 0.01), np.full(2, 100.0), np.full(2, 0.02)))
+    ctrl = AdaptiveDSC(paper_arm, base, random_gains(2, 6, rng),
+                       ThetaHat(base.nominal, np.full(2, 0.01), np.full(2, 100.0), np.full(2, 0.02)))
     y = Measurement(*(rng.uniform(-1, 1, 2) for _ in range(4)))
     ref = ReferenceSample(*(rng.uniform(-1, 1, 2) for _ in range(3)))
     s = ctrl.signals(0.0, ctrl.initial_state(0.0, y, ref), y, ref)
@@ -63,7 +64,8 @@ def test_sampled_filter_advance_is_exact_for_held_input(paper_arm, base_sets, rn
     """Over one sample the filter state follows α(t+h) = ᾱ + (α − ᾱ) e^(−h/τ) for the held ᾱ."""
     base = base_sets["paper"]
     gains = random_gains(2, 6, rng)
-    ctrl = AdaptiveDSC(paper_arm, base, gains, ThetaHat(base.nominal, np.full(2, 0.01), np.full(2, 100.0), np.full(2, 0.02)))
+    ctrl = AdaptiveDSC(paper_arm, base, gains,
+                       ThetaHat(base.nominal, np.full(2, 0.01), np.full(2, 100.0), np.full(2, 0.02)))
     y = Measurement(*(rng.uniform(-1, 1, 2) for _ in range(4)))
     ref = ReferenceSample(*(rng.uniform(-1, 1, 2) for _ in range(3)))
     x = np.concatenate([rng.uniform(-1, 1, 4), ctrl.theta_hat0.stacked()])
@@ -80,8 +82,10 @@ def test_scheduled_gains_follow_time(paper_arm, base_sets):
     rng = np.random.default_rng(0)
     g = random_gains(2, 6, rng)
     sched = Sinusoidal(np.full(6, 5e-5), omega=1.0)
-    gains = DSCGains(**{**{k: getattr(g, k) for k in g.__dataclass_fields__}, "Gamma1": sched, "eta1": Constant(np.zeros(1) + 1e-12)})
-    ctrl = AdaptiveDSC(paper_arm, base, gains, ThetaHat(base.nominal, np.full(2, 0.01), np.full(2, 100.0), np.full(2, 0.02)))
+    gains = DSCGains(**{**{k: getattr(g, k) for k in g.__dataclass_fields__}, "Gamma1": sched,
+                        "eta1": Constant(np.zeros(1) + 1e-12)})
+    ctrl = AdaptiveDSC(paper_arm, base, gains,
+                       ThetaHat(base.nominal, np.full(2, 0.01), np.full(2, 100.0), np.full(2, 0.02)))
     y = Measurement(*(rng.uniform(-1, 1, 2) for _ in range(4)))
     ref = ReferenceSample(*(rng.uniform(-1, 1, 2) for _ in range(3)))
     x = np.concatenate([np.zeros(4), ctrl.theta_hat0.stacked()])
@@ -93,7 +97,8 @@ def test_non_positive_gain_rejected(paper_arm, base_sets, rng):
     """A zero or negative constant gain is rejected, naming the gain."""
     base = base_sets["paper"]
     g = random_gains(2, 6, rng)
-    bad = DSCGains(**{**{k: getattr(g, k) for k in g.__dataclass_fields__}, "Lambda3": Constant(np.array([150.0, 0.0]))})
+    bad = DSCGains(**{**{k: getattr(g, k) for k in g.__dataclass_fields__},
+                      "Lambda3": Constant(np.array([150.0, 0.0]))})
     with pytest.raises(FjdscError, match="Lambda3 must have a positive value"):
         AdaptiveDSC(paper_arm, base, bad, ThetaHat(base.nominal, np.ones(2), np.ones(2), np.ones(2)))
 

@@ -104,7 +104,8 @@ def test_law_is_its_equations_numerically_symbolically_and_in_step(arms, rng, ar
         np.testing.assert_allclose(np.array(sdx).ravel(), dx, rtol=1e-10, atol=1e-10)
     ctrl.reset()  # step: the law at the initial state, which starts the filters on their inputs
     x0 = ctrl.initial_state(0.0, y, ref)
-    np.testing.assert_allclose(ctrl.step(0.0, *y, reference=ref), _expected(ctrl, x0, y, ref)[0], rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(ctrl.step(0.0, *y, reference=ref), _expected(ctrl, x0, y, ref)[0],
+                               rtol=1e-10, atol=1e-10)
     np.testing.assert_allclose(x0[2 * n : 3 * n], ctrl.theta2_0)
     assert np.all(x0[3 * n :] == 0.0)
     u0, dx0 = _expected(ctrl, x0, y, ref)

@@ -55,7 +55,8 @@ def test_runs_that_differ_in_numbers_share_one_loop():
 def test_a_run_on_a_shared_loop_equals_the_run_on_its_own_loop(config, mode):
     """The second run on the first run's loop gives the samples it gives on a loop built for it, exactly."""
     extra = {"simulation": {"mode": mode, "sample_rate": 50000.0}} if mode == "sampled" else {}
-    numbers = {k: v for k, v in OTHER_NUMBERS.items() if "suggest" not in str(load_experiment(config).raw) or k != "controller"}
+    numbers = {k: v for k, v in OTHER_NUMBERS.items()
+               if "suggest" not in str(load_experiment(config).raw) or k != "controller"}
     first, cache = setup_of(config, extra), LoopCache()
     run_in(first, cache)
     second = setup_of(config, {**numbers, **extra})

@@ -34,16 +34,16 @@ import yaml
 from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from bench_step import inputs, time_steps  # noqa: E402
-from plain_dsc import PlainDSC  # noqa: E402  (the plain twin of the tests)
 
 from fjdsc.config import load_experiment  # noqa: E402
 from fjdsc.controllers.base import Measurement, ReferenceSample  # noqa: E402
 from fjdsc.experiment.build import build  # noqa: E402
 from fjdsc.simulation import simulate  # noqa: E402
+from tests.oracles.paper_dsc import PlainDSC  # noqa: E402  (the plain twin of the tests)
 
 CONFIGS = ROOT / "configs"
 PLANAR = False

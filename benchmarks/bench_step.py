@@ -26,8 +26,8 @@ import numpy as np
 from fjdsc.config import load_experiment
 from fjdsc.experiment.build import build, run
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from plain_dsc import PlainDSC  # noqa: E402  (the plain twin of the tests)
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from tests.oracles.paper_dsc import PlainDSC  # noqa: E402  (the plain twin of the tests)
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 ARMS = {"paper (2 DoF)": CONFIGS / "paper" / "baseline.yaml",

@@ -20,11 +20,19 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from contextvars import ContextVar
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, NamedTuple, Protocol
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from fjdsc.controllers.law_io import (  # the interface's data types, re-exported here
+    LawOutput,
+    Measurement,
+    ReferenceSample,
+    Signals,
+    StateBlock,
+    Symbolic,
+    block_slices,
+)
 from fjdsc.errors import MeasurementError, SimulationError, quoted
 from fjdsc.reference import Reference
 from fjdsc.validation.runtime import Refused, real_array, real_number
@@ -35,83 +43,15 @@ CONSTANT_HOOK: ContextVar = ContextVar("fjdsc_constant_hook", default=None)
 
 if TYPE_CHECKING:
     from fjdsc.controllers.dsc.law import Projection
-    from fjdsc.controllers.ops import Array  # a numpy array, or a CasADi SX in the symbolic law
     from fjdsc.model.rigid import RigidModel
     from fjdsc.model.symbolic import SymbolicRigidModel
     from fjdsc.plant import FlexibleJointPlant
 
-#: A CasADi SX expression (the symbolic law's inputs and outputs).
-Symbolic = Any
 
-
-class Signals(Protocol):
-    """What ``symbolic_signals`` returns (a NamedTuple of the law's intermediates): at least u and ẋ_c."""
-
-    @property
-    def u(self) -> Symbolic: ...
-
-    @property
-    def dx(self) -> Symbolic: ...
+__all__ = ["CONSTANT_HOOK", "Controller", "LawOutput", "Measurement", "ReferenceSample", "Signals", "StateBlock",
+           "Symbolic", "block_slices"]
 
 _INF = math.inf
-
-
-class Measurement(NamedTuple):
-    """What the controller measures (Assumption 1: the whole state), each of length n.
-
-    Attributes:
-        q: link positions [rad].
-        dq: link velocities [rad/s].
-        q_m: motor positions, reflected to the joint [rad].
-        dq_m: motor velocities [rad/s].
-    """
-
-    q: Array
-    dq: Array
-    q_m: Array
-    dq_m: Array
-
-
-class ReferenceSample(NamedTuple):
-    """q_d, q̇_d, q̈_d at one instant [rad, rad/s, rad/s^2]."""
-
-    q_d: Array
-    dq_d: Array
-    ddq_d: Array
-
-
-@dataclass(frozen=True)
-class StateBlock:
-    """A named block of a controller's internal state x_c, in the order the blocks are stacked.
-
-    Attributes:
-        name: the block's name, also the prefix of its ``timeseries.csv`` columns (``theta_hat2`` ->
-            ``theta_hat2_1..size``).
-        size: its number of entries.
-        unit: the unit of its entries (e.g. ``rad``), or a description where they differ.
-        estimate: whether it holds parameter estimates (written to the run files and metrics).
-    """
-
-    name: str
-    size: int
-    unit: str
-    estimate: bool = False
-
-
-def block_slices(blocks) -> dict[str, slice]:
-    """Where each of ``blocks`` (``StateBlock``s, stacked in order) lies in the stacked vector, by name."""
-    out, start = {}, 0
-    for b in blocks:
-        out[b.name] = slice(start, start + b.size)
-        start += b.size
-    return out
-
-
-class LawOutput(NamedTuple):
-    """The law at one instant: motor torque u [N.m] and the derivative of the internal state."""
-
-    u: np.ndarray
-    dx: np.ndarray
 
 
 class Controller(ABC):

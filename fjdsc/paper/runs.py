@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fjdsc.controllers.dsc.controller import AdaptiveDSC
+from fjdsc.controllers import AdaptiveDSC
 from fjdsc.controllers.dsc.section import ThetaHat0
 from fjdsc.experiment.build import Setup
 from fjdsc.paper.criteria import BEGINNING_PHASE_S, STEADY_WINDOW_S

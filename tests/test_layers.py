@@ -174,3 +174,14 @@ def test_the_check_passes_what_is_allowed():
     source = ("from .controllers import AdaptiveDSC, DSCGains\nfrom .controllers.base import StateBlock\n"
               "from .model.rigid import RigidModel\nfrom .errors import ConfigError\n")
     assert violations("fjdsc.experiment.build", source) == []
+
+
+#: The most lines a module of fjdsc may have: small modules, one concept each.
+MAX_MODULE_LINES = 400
+
+
+def test_every_module_stays_small():
+    """Every module of fjdsc has at most MAX_MODULE_LINES lines."""
+    sizes = {module: len(path.read_text(encoding="utf-8").splitlines()) for module, path in package_modules()}
+    assert len(sizes) > 100, "the check sees too few modules"
+    assert not {m: n for m, n in sizes.items() if n > MAX_MODULE_LINES}

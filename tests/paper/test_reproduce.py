@@ -31,7 +31,6 @@ SHORT = 0.3  # [s] simulated per run
 SIGNAL_FIGURES = ("torque_baseline", "torque_start", "theta_hat_baseline", "theta_error", "lyapunov")
 ROOT = Path(__file__).resolve().parents[2]
 #: The packages of the report: the document layer and the paper.
-REPORT_DIRS = (ROOT / "fjdsc" / "report", ROOT / "fjdsc" / "paper")
 #: Keys every CITATION.cff must have (Citation File Format 1.2.0), and every entry of its references.
 CFF_KEYS = ("cff-version", "message", "title", "authors")
 CFF_REFERENCE_KEYS = ("type", "title", "authors")
@@ -302,14 +301,6 @@ def test_an_interrupted_parallel_reproduce_exits_130_keeps_the_old_report_and_en
     assert {p.relative_to(target): p.read_bytes() for p in target.rglob("*") if p.is_file()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]  # no half-written folder beside it
     assert children and not [pid for pid in children if _alive(int(pid))]
-
-
-def test_report_modules_stay_small():
-    """Every module of fjdsc/report and fjdsc/paper has fewer than 400 lines."""
-    modules = [path for folder in REPORT_DIRS for path in folder.rglob("*.py")]
-    assert len(modules) > 20, "the check sees too few modules"
-    for path in modules:
-        assert len(path.read_text(encoding="utf-8").splitlines()) < 400, path
 
 
 # -- the torque bursts: long runs, their cause, and the projected runs ------------------------------

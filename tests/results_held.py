@@ -59,8 +59,8 @@ def run_config(file: Path) -> dict[str, Any]:
 def run_study(name: str, repeat: int) -> list[dict[str, str]]:
     """The rows of a bundled study run with ``repeat`` runs per grid point, empty cells dropped."""
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([sys.executable, "-m", "fjdsc", "-q", "study", f"studies/{name}", "--repeat", str(repeat),
-                        "--workers", "1", "-o", f"{tmp}/study"], check=True, cwd=ROOT)
+        command = ["-q", "study", f"studies/{name}", "--repeat", str(repeat), "--workers", "1", "-o", f"{tmp}/study"]
+        subprocess.run([sys.executable, "-m", "fjdsc.cli.main", *command], check=True, cwd=ROOT)
         with open(f"{tmp}/study/table.csv", newline="") as fh:
             return [{k: v for k, v in row.items() if v != "" and k not in UNCOMPARED_COLUMNS}
                     for row in csv.DictReader(fh)]

@@ -120,13 +120,9 @@ def violations(module: str, source: str, is_package: bool = False) -> list[str]:
     return out
 
 
-#: Modules above every layer: ``python -m fjdsc``, the command itself, which only calls ``fjdsc.cli.main``.
-ENTRY_POINTS = ("fjdsc.__main__",)
-
-
 def package_modules() -> list[tuple[str, Path]]:
     """Every module of the package but its entry points, with its file."""
-    return sorted((module_name(p), p) for p in PACKAGE.rglob("*.py") if module_name(p) not in ENTRY_POINTS)
+    return sorted((module_name(p), p) for p in PACKAGE.rglob("*.py"))
 
 
 def test_every_module_has_a_layer():

@@ -72,7 +72,7 @@ class FlexibleJointPlant:
             u: the motor torque [N.m].
             tau_ext: the link-side torque [N.m], or None.
             ops: the array operations (``concat``, ``const``) of the law's namespaces, e.g. CasADi's
-                (``fjdsc.controllers.dsc.law.casadi_ops``); None: numpy.
+                (``fjdsc.controllers.ops.casadi_ops``); None: numpy.
             dynamics: what gives q̈ (``forward_dynamics(q, q̇, τ)``), e.g. the symbolic model; None: ``rigid``.
         """
         concat, const = (np.concatenate, np.asarray) if ops is None else (ops.concat, ops.const)

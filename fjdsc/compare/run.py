@@ -6,14 +6,14 @@ run's ``controller`` section is the experiment's own for its own type, the
 config's ``compare.<type>`` section when it gives one, else ``{type: <type>}``
 (the type's documented default gains). It writes
 
-    DIR/<kind>/        one run folder per controller (``run_files.write_run``)
+    DIR/<kind>/        one run folder per controller (``fjdsc.runs.files.write_run``)
     DIR/compare.md     the table below, one row per controller
     DIR/compare.json   the same figures per joint, with each run's status
     DIR/figures/       per joint: tracking error and motor torque of every controller, one axis each
 
 The tables give max / steady (last second) / RMS |e| [rad], peak |u| and RMS u
 [N.m], peak spring deflection |q_m − q| [rad] (each the largest over the
-joints), and the cost of each law (``compare_cost``: graph operations, CPU time
+joints), and the cost of each law (``fjdsc.compare.cost``: graph operations, CPU time
 per law evaluation and per ``Controller.step``, CPU time of the run), measured
 in this process. A config error in any controller's section stops the
 comparison before anything runs, naming its key; a controller that fails to
@@ -56,7 +56,7 @@ class CompareRow:
         max_abs_torque, rms_torque: |u| per joint [N.m].
         max_abs_deflection: |q_m − q| per joint [rad].
         state_size: length of the controller's internal state x_c.
-        graph_ops: operations of the law's symbolic graph (``compare_cost``).
+        graph_ops: operations of the law's symbolic graph (``fjdsc.compare.cost``).
         graph_eval_us: CPU time of one law evaluation in CasADi's virtual machine [µs].
         law_cpu_us: CPU time of one ``Controller.law`` call (numpy, Pinocchio) [µs].
         step_cpu_us: CPU time of one ``Controller.step`` [µs].
@@ -288,7 +288,7 @@ def table_rows(rows: list[CompareRow]) -> list[tuple[str, ...]]:
 
 
 def cost_rows(rows: list[CompareRow]) -> list[tuple[str, ...]]:
-    """The cells of the cost table (``compare_cost``): per law evaluation, per step and per run."""
+    """The cells of the cost table (``fjdsc.compare.cost``): per law evaluation, per step and per run."""
     return [(r.controller, _number(r.state_size, "d"), _number(r.graph_ops, "d"), _number(r.graph_eval_us),
              _number(r.law_cpu_us), _number(r.step_cpu_us), _number(r.run_cpu_s)) for r in rows]
 

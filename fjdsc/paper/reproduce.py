@@ -2,7 +2,7 @@
 
 Layout of the output folder::
 
-    DIR/<experiment>/      one run folder per experiment (``run_files.write_run``; no PNG plots: the report
+    DIR/<experiment>/      one run folder per experiment (``fjdsc.runs.files.write_run``; no PNG plots: the report
                            draws every run, once)
     DIR/figures/*.png      the report's figures
     DIR/report.md          the report (refers to figures/)

@@ -570,3 +570,22 @@ def test_a_run_that_is_fine_reads_back(run_folder):
     """The untouched run reads back with its joints and every row of its table."""
     run = read_run(run_folder)
     assert run.n == 2 and len(run.series["t"]) > 1
+
+
+@pytest.mark.parametrize("config, kind", [("ur5_fj", "adaptive_dsc"), ("paper/baseline", "rbf_nn_backstepping")])
+def test_resolved_config_of_suggested_gains_writes_them_without_a_warning(config, kind):
+    """A section whose gains are suggested is written back as the union member it is (no serializer warning)."""
+    import warnings
+
+    from fjdsc.config import load_experiment
+    from fjdsc.errors import FjdscWarning
+    from fjdsc.experiment.build import build
+    from fjdsc.runs.files import resolved_config
+
+    exp = load_experiment(config, {"controller": {"type": kind}})  # both sections suggest their gains
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warnings.simplefilter("ignore", FjdscWarning)  # the gain procedure's notes on the paper arm
+        setup = build(exp)
+        config = resolved_config(setup)
+    assert config["controller"]["type"] == kind and config["controller"]["gains"]

@@ -125,8 +125,10 @@ class SuggestedGains(Section):
 
 
 def gains_form(value: Any) -> str:
-    """The member of a gains union ``value`` is: ``*suggest`` (a mapping with ``suggest``) or ``*explicit``."""
-    return "*suggest" if isinstance(value, dict) and "suggest" in value else "*explicit"
+    """The member of a gains union ``value`` is: ``*suggest`` (a mapping with ``suggest`` when read, a
+    ``SuggestedGains`` when written back) or ``*explicit``."""
+    suggested = isinstance(value, SuggestedGains) or (isinstance(value, dict) and "suggest" in value)
+    return "*suggest" if suggested else "*explicit"
 
 
 Gains = Annotated[

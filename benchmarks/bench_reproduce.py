@@ -39,6 +39,17 @@ from saved_data import RESULTS, save
 ROOT = Path(__file__).resolve().parent.parent
 
 
+#: The ``fjdsc`` command of ``source``: its entry point is ``fjdsc.cli.main:main``, ``fjdsc.cli:main`` in a tree
+#: from before the command line was a package (the ``--before`` commit).
+COMMAND = """import sys
+try:
+    from fjdsc.cli.main import main
+except ImportError:
+    from fjdsc.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
 def _children_cpu() -> float:
     """CPU time [s] of the finished subprocesses of this process and theirs (user + system)."""
     usage = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -49,7 +60,7 @@ def timed(label: str, argv: list[str], env: dict, out: Path, source: Path) -> di
     """Run ``fjdsc reproduce --out out`` + ``argv`` from ``source`` in a subprocess; its wall and CPU time, load,
     exit code and verdicts."""
     before_load, cpu, start = os.getloadavg()[0], _children_cpu(), time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "fjdsc.cli.main", "reproduce", "--out", str(out), *argv],
+    proc = subprocess.run([sys.executable, "-c", COMMAND, "reproduce", "--out", str(out), *argv],
                           env={**env, "PYTHONPATH": str(source)}, cwd=source, capture_output=True, text=True)
     wall, cpu = time.perf_counter() - start, _children_cpu() - cpu
     claims = out / "claims.json"
@@ -85,7 +96,9 @@ def measure(jobs: int, before: str | None) -> dict:
         if before is not None:
             commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", before], capture_output=True,
                                     text=True, check=True).stdout.strip()
-            row = timed("before", [], env, tmp / "before", export(commit, tmp))
+            source = export(commit, tmp)
+            timed("before-cold", [], env, tmp / "before_cold", source)  # its own loops compiled: then it is warm
+            row = timed("before", [], env, tmp / "before", source)
             row["commit"] = commit
             rows.append(row)
         shutil.rmtree(tmp / "cache", ignore_errors=True)

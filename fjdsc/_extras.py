@@ -7,6 +7,7 @@ comes with an extra, imported only where it is used:
 - ``fjdsc[study]``: dask[distributed], pyarrow, tqdm (``fjdsc study``: its tables, progress bar and
   Dask executors);
 - ``fjdsc[viewer]``: meshcat (``fjdsc view`` and the HTML animation);
+- ``fjdsc[trajectories]``: ruckig (``reference.type: move``), pin-pink and daqp (``reference.type: cartesian``);
 - ``fjdsc[all]``: every one of them.
 """
 
@@ -22,6 +23,7 @@ EXTRAS: dict[str, tuple[str, ...]] = {
     "plots": ("matplotlib",),
     "study": ("dask[distributed]", "pyarrow", "tqdm"),
     "viewer": ("meshcat",),
+    "trajectories": ("ruckig", "pin-pink", "daqp"),
 }
 
 

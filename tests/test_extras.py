@@ -12,7 +12,9 @@ from fjdsc._extras import EXTRAS, MissingExtra, require
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The top-level modules the extras bring.
-OPTIONAL_MODULES = ("matplotlib", "dask", "distributed", "pyarrow", "tqdm", "meshcat")
+OPTIONAL_MODULES = ("matplotlib", "dask", "distributed", "pyarrow", "tqdm", "meshcat", "ruckig", "pink", "daqp")
+#: The module a distribution of an extra installs, where the names differ.
+MODULE_OF = {"pin-pink": "pink"}
 
 
 def test_require_names_what_needs_the_module_and_the_extra(monkeypatch):
@@ -79,5 +81,5 @@ assert np.all(np.isfinite(u))
 
 def test_every_extra_s_modules_are_the_optional_ones():
     """The extras' distributions bring exactly the optional modules this test blocks."""
-    names = {d.split("[")[0] for dists in EXTRAS.values() for d in dists}
+    names = {MODULE_OF.get(d.split("[")[0], d.split("[")[0]) for dists in EXTRAS.values() for d in dists}
     assert names | {"distributed"} == set(OPTIONAL_MODULES)

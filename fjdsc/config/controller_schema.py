@@ -19,15 +19,22 @@ from fjdsc.schema_types.section import Section
 def controller_union(types: dict[str, ControllerType], default: str) -> Any:
     """``controller``: one section per type, chosen by ``type`` (``default`` when it names none); an unknown
     type's error lists the known ones."""
-    unknown = create_model("UnknownController", __config__=ConfigDict(extra="ignore", frozen=True),
-                           __doc__="A ``controller`` whose type is none of the known ones: its error lists them.",
-                           type=(Literal[tuple(types)], ...))
+    return tagged_union({name: t.section for name, t in types.items()}, default, "Controller")
+
+
+def tagged_union(sections: dict[str, type[Section]], default: str, label: str) -> Any:
+    """A section chosen by its ``type`` among ``sections`` (``default`` when it names none); an unknown type's
+    error lists the known ones. ``label`` names the union's models (``Controller``, ``Reference``)."""
+    unknown = create_model(f"Unknown{label}", __config__=ConfigDict(extra="ignore", frozen=True),
+                           __doc__=f"A section whose type is none of the known {label.lower()} types (its error "
+                                   "lists them).",
+                           type=(Literal[tuple(sections)], ...))
 
     def form(value: Any) -> str:
         kind = value.get("type", default) if isinstance(value, dict) else default
-        return f"*{kind}" if isinstance(kind, str) and kind in types else "*unknown"
+        return f"*{kind}" if isinstance(kind, str) and kind in sections else "*unknown"
 
-    members = tuple(Annotated[t.section, Tag(f"*{name}")] for name, t in types.items())
+    members = tuple(Annotated[section, Tag(f"*{name}")] for name, section in sections.items())
     union = Union[members + (Annotated[unknown, Tag("*unknown")],)]  # type: ignore[valid-type]  # noqa: UP007
     return Annotated[union, Discriminator(form)]
 

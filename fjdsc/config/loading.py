@@ -290,7 +290,7 @@ def parse_experiment(data: dict, source: Path | None = None, origins: dict[str, 
         key = "robot.urdf"
         raise ConfigError(f"URDF file not found: {spec.urdf}", source=source_of(key, origins, src), key=key)
     options = SimulationOptions(**config.simulation.model_dump())
-    ramp = config.reference.start_ramp
+    ramp = getattr(config.reference, "start_ramp", 0.0)  # the sinusoid's smooth start
     if ramp > options.duration:  # legal (the first part of a longer ramp), but the sinusoid is never reached
         warnings.warn(
             f"{source_of('reference.start_ramp', origins, src)}: reference.start_ramp = {ramp:g} s is longer "

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 from pydantic import Field, StrictBool, create_model, model_validator
 from pydantic_core import PydanticCustomError
 
-from fjdsc.config.controller_schema import compare_section, controller_union
+from fjdsc.config.controller_schema import compare_section, controller_union, tagged_union
 from fjdsc.config.loop_schema import (
     ActuatorSection,
     DelaySection,
@@ -37,11 +37,11 @@ from fjdsc.controllers.dsc.section import (  # noqa: F401 - re-exported: the sch
     gain_named_by,
 )
 from fjdsc.controllers.plugin import ControllerType, default_of, registered
+from fjdsc.reference.plugin import DISTURBANCE_MODULES, REFERENCE_MODULES, ReferenceType, types_of
 from fjdsc.schema_types.section import Section
 from fjdsc.schema_types.values import (
     Gravity,
     NameList,
-    NonNegativeNumber,
     NumberList,
     PositiveNumber,
     PositiveOrInf,
@@ -98,26 +98,6 @@ class InitialStateSection(Section):
     dq: Vector | None = None
     q_m: Vector | None = None
     dq_m: Vector | None = None
-
-
-class ReferenceSection(Section):
-    """``reference``: q_d = offset + amplitude sin(2π frequency t + phase) [rad, Hz, rad]."""
-
-    type: Literal["sinusoid"] = "sinusoid"
-    amplitude: Vector
-    frequency: PositiveVector
-    phase: Vector = 0.0
-    offset: Vector = 0.0
-    start_ramp: NonNegativeNumber = 0.0  # [s]: q_d blended from the initial posture into the sinusoid (0: none)
-
-
-class DisturbanceSection(Section):
-    """``disturbance``: a link-side torque amplitude sin(2π frequency t + phase) [N.m, Hz, rad]."""
-
-    type: Literal["sinusoid"] = "sinusoid"
-    amplitude: Vector
-    frequency: PositiveVector
-    phase: Vector = 0.0
 
 
 class _SimulationLimits(Section):
@@ -200,7 +180,7 @@ class _OneSectionPerType(Section):
 def experiment_config() -> type[Section]:
     """The model of a whole experiment file (after ``extends`` and ``--set`` are merged in), for the controller
     types of ``fjdsc.controllers.plugin.MODULES``."""
-    return _experiment_config(registered())
+    return _experiment_config(registered(), types_of(REFERENCE_MODULES), types_of(DISTURBANCE_MODULES))
 
 
 def __getattr__(name: str) -> Any:
@@ -210,9 +190,14 @@ def __getattr__(name: str) -> Any:
 
 
 @cache
-def _experiment_config(records: tuple[tuple[str, ControllerType], ...]) -> type[Section]:
-    """``experiment_config`` for the controller types ``records`` ((name, record) pairs): a function of them alone."""
+def _experiment_config(records: tuple[tuple[str, ControllerType], ...],
+                       references: tuple[tuple[str, ReferenceType], ...] = (),
+                       disturbances: tuple[tuple[str, ReferenceType], ...] = ()) -> type[Section]:
+    """``experiment_config`` for the controller, reference and disturbance types given ((name, record) pairs):
+    a function of them alone (the first reference and disturbance type is the default)."""
     types = dict(records)
+    references = references or types_of(REFERENCE_MODULES)
+    disturbances = disturbances or types_of(DISTURBANCE_MODULES)
     return create_model(
         "ExperimentConfig", __base__=_OneSectionPerType,
         __doc__="A whole experiment file (after ``extends`` and ``--set`` are merged in).",
@@ -221,8 +206,9 @@ def _experiment_config(records: tuple[tuple[str, ControllerType], ...]) -> type[
         robot=(RobotSection, ...),
         joints=(JointsSection, ...),
         initial_state=(InitialStateSection | None, None),
-        reference=(ReferenceSection, ...),
-        disturbance=(DisturbanceSection | None, None),
+        reference=(tagged_union({k: t.section for k, t in references}, references[0][0], "Reference"), ...),
+        disturbance=(tagged_union({k: t.section for k, t in disturbances}, disturbances[0][0], "Disturbance")
+                     | None, None),
         controller=(controller_union(types, default_of(types)), ...),
         simulation=(SimulationSection, SimulationSection()),
         # loop effects (fjdsc.loop_effects), each off when left out

@@ -19,7 +19,8 @@ from fjdsc.loop_effects import LoopEffects
 from fjdsc.model.base_parameters import BaseParameters, compute_base_parameters
 from fjdsc.model.rigid import RigidModel, load_robot
 from fjdsc.plant import FlexibleJointPlant
-from fjdsc.reference import SinusoidDisturbance, SinusoidReference
+from fjdsc.reference import Reference
+from fjdsc.reference.plugin import TrajectoryContext, disturbance_types, reference_types
 from fjdsc.runs.loop_metrics import loop_metrics
 from fjdsc.runs.metrics import LoopMetrics, Metrics, compute_metrics
 from fjdsc.simulation import Progress, interrupts, simulate
@@ -50,8 +51,8 @@ class Setup:
     base: BaseParameters
     plant: FlexibleJointPlant
     controller: Controller
-    reference: SinusoidReference
-    disturbance: SinusoidDisturbance | None
+    reference: Reference
+    disturbance: Callable | None
     x0: np.ndarray
     nominal: ThetaHat
     gains_section: dict
@@ -81,22 +82,15 @@ def build(exp: Experiment) -> Setup:
     J = vector_for_joints(cfg.joints.motor_inertia, n, src("joints.motor_inertia"), "joints.motor_inertia")
     plant = FlexibleJointPlant(rigid, K, J)
 
-    r = cfg.reference
-    amplitude, frequency, phase, offset = (
-        vector_for_joints(getattr(r, k), n, src(f"reference.{k}"), f"reference.{k}")
-        for k in ("amplitude", "frequency", "phase", "offset")
-    )
-    reference = SinusoidReference(amplitude=amplitude, frequency=frequency, phase=phase, offset=offset)
+    given_q = getattr(cfg.initial_state, "q", None)
+    context = TrajectoryContext(exp.name, rigid, exp.options.duration, src,
+                                None if given_q is None else vector_for_joints(given_q, n, src("initial_state.q"),
+                                                                               "initial_state.q"))
+    reference = reference_types()[cfg.reference.type].build(context, cfg.reference)
     _warn_outside_limits(rigid, reference, exp)
-    if r.start_ramp > 0.0:  # the smooth start begins where the arm stands: the given q, else the sinusoid's q_d(0)
-        start = initial_state(cfg.initial_state, plant, reference, src)[:n]
-        reference = replace(reference, start_ramp=r.start_ramp, start=start)
     disturbance = None
     if (d := cfg.disturbance) is not None:
-        disturbance = SinusoidDisturbance(**{
-            k: vector_for_joints(getattr(d, k), n, src(f"disturbance.{k}"), f"disturbance.{k}")
-            for k in ("amplitude", "frequency", "phase")
-        })
+        disturbance = disturbance_types()[d.type].build(replace(context, section="disturbance"), d)
 
     true_plant, effects = loop_parts(exp, plant)  # loop effects: the true plant (mismatch, friction), the loop's
     x0 = initial_state(cfg.initial_state, true_plant, reference, src)
@@ -123,11 +117,10 @@ def _load_arm(exp: Experiment) -> RigidModel:
         raise
 
 
-def _warn_outside_limits(rigid: RigidModel, reference: SinusoidReference, exp: Experiment) -> None:
+def _warn_outside_limits(rigid: RigidModel, reference: Reference, exp: Experiment) -> None:
     """Warn when q_d leaves a joint's URDF range (the arm would hit its stop)."""
     lower, upper = rigid.position_limits()
-    span = np.abs(reference.amplitude)
-    low, high = reference.offset - span, reference.offset + span
+    low, high = reference.position_range(exp.options.duration)
     bounded = (upper > lower) & (upper - lower < 1e3)  # a joint stated without limits has none here
     for j in np.flatnonzero(bounded & ((low < lower - 1e-9) | (high > upper + 1e-9))):
         warnings.warn(
@@ -145,7 +138,7 @@ def _warn_initial_outside_limits(rigid: RigidModel, q0: np.ndarray, exp: Experim
                       f"URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]", FjdscWarning, stacklevel=3)
 
 
-def initial_state(init: InitialStateSection | dict | None, plant: FlexibleJointPlant, reference: SinusoidReference,
+def initial_state(init: InitialStateSection | dict | None, plant: FlexibleJointPlant, reference: Reference,
                   source: str | Callable[[str], str] | None = None) -> np.ndarray:
     """x0 = (q, q̇, q_m, q̇_m) from the ``initial_state`` section; what it leaves out starts on the reference.
 

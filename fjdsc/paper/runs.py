@@ -15,6 +15,7 @@ from fjdsc.controllers import AdaptiveDSC
 from fjdsc.controllers.dsc.section import ThetaHat0
 from fjdsc.experiment.build import Setup
 from fjdsc.paper.criteria import BEGINNING_PHASE_S, STEADY_WINDOW_S
+from fjdsc.reference import SinusoidDisturbance
 from fjdsc.runs.metrics import Metrics
 from fjdsc.simulation.result import Result
 
@@ -90,8 +91,7 @@ class RunRecord:
             parts.append("θ̂(0) given explicitly")
         if not self.dsc.gains.is_constant:
             parts.append("Γ, η modulated by sin(t)")
-        if self.setup.disturbance is not None:
-            d = self.setup.disturbance
+        if isinstance(d := self.setup.disturbance, SinusoidDisturbance):
             terms = ", ".join(f"{a:g} sin(2π·{f:g}t)" for a, f in zip(d.amplitude, d.frequency))
             parts.append(f"disturbance [{terms}] N·m")
         return "; ".join(parts)

@@ -1,57 +1,17 @@
-"""Desired link trajectories q_d(t) with their first two derivatives (Assumption 3)."""
+"""The paper's reference: one sinusoid per joint, with an optional smooth start (section 4)."""
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, replace
+from typing import Any, Literal
 
 import numpy as np
 
 from fjdsc.errors import ConfigError, quoted
-
-
-class Reference(ABC):
-    """A desired trajectory; ``sample(t)`` gives (q_d, q̇_d, q̈_d) [rad, rad/s, rad/s^2].
-
-    ``sample(t, ops)`` evaluates the same expressions in another namespace of array operations (those of
-    the law's ``ArrayOps``, ``concat``, ``sin``, ``const``, ``where``, and ``cos``), e.g. on CasADi symbols:
-    the compiled engines run any reference that implements it (``fjdsc.simulation.compiled.graph``).
-    """
-
-    n: int
-
-    @abstractmethod
-    def sample(self, t: Any, ops: Any = None) -> tuple[Any, Any, Any]:
-        """q_d(t), q̇_d(t), q̈_d(t), each of length n; numbers when ``ops`` is None, else in ``ops``' namespace."""
-
-    def amplitude_per_joint(self) -> np.ndarray:
-        """Half the peak-to-peak range of q_d per joint [rad] over 10 s, the scale of relative errors."""
-        t = np.linspace(0.0, 10.0, 2001)
-        qd = np.array([self.sample(ti)[0] for ti in t])
-        return 0.5 * (qd.max(axis=0) - qd.min(axis=0))
-
-
-def smoothstep5(x):
-    """The quintic smoothstep w(x) = 10x³ − 15x⁴ + 6x⁵ on x in [0, 1] and w', w'' (C²: w' = w'' = 0 at both ends).
-
-    Works on numbers, arrays and CasADi expressions alike (no branches); clip x to [0, 1] first.
-    """
-    w = x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
-    dw = 30.0 * x * x * (1.0 - x) * (1.0 - x)
-    ddw = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x)
-    return w, dw, ddw
-
-
-def ramped(start, T: float, tau, q, dq, ddq):
-    """q_d blended from ``start`` into (q, q̇, q̈) by w(t/T): q_d = start + w·(q − start), and its derivatives.
-
-    ``tau = t / T`` clipped to [0, 1]; the chain rule gives q̇_d = w'/T·(q − start) + w·q̇ and
-    q̈_d = w''/T²·(q − start) + 2w'/T·q̇ + w·q̈. Numbers, arrays or CasADi expressions.
-    """
-    w, dw, ddw = smoothstep5(tau)
-    d = q - start
-    return start + w * d, dw / T * d + w * dq, ddw / (T * T) * d + 2.0 * dw / T * dq + w * ddq
+from fjdsc.reference.base import Reference, functions, ramped
+from fjdsc.reference.plugin import ReferenceType, TrajectoryContext
+from fjdsc.schema_types.section import Section
+from fjdsc.schema_types.values import NonNegativeNumber, PositiveVector, Vector
 
 
 @dataclass(frozen=True)
@@ -90,7 +50,7 @@ class SinusoidReference(Reference):
 
     def sinusoid(self, t: Any, ops: Any = None) -> tuple[Any, Any, Any]:
         """The sinusoid alone at t (no start ramp); numbers, or in the namespace ``ops``."""
-        const, sin, cos = _functions(ops)
+        const, sin, cos = functions(ops)
         amplitude, w = const(self.amplitude), 2.0 * np.pi * const(self.frequency)
         arg = w * t + const(self.phase)
         s, c = sin(arg), cos(arg)
@@ -117,27 +77,34 @@ class SinusoidReference(Reference):
     def amplitude_per_joint(self) -> np.ndarray:
         return np.abs(self.amplitude)
 
-
-@dataclass(frozen=True)
-class SinusoidDisturbance:
-    """A link-side torque ``amplitude · sin(2π · frequency · t + phase)`` per joint [N.m]."""
-
-    amplitude: np.ndarray
-    frequency: np.ndarray
-    phase: np.ndarray
-
-    #: The numbers that are inputs of a compiled loop.
-    __parameters__ = ("amplitude", "frequency", "phase")
-
-    def __call__(self, t: Any, ops: Any = None) -> Any:
-        """τ_ext(t) [N.m]; numbers, or in the namespace ``ops`` (as ``Reference.sample``)."""
-        const, sin, _ = _functions(ops)
-        w = 2.0 * np.pi * const(self.frequency)
-        return const(self.amplitude) * sin(w * t + const(self.phase))
+    def position_range(self, duration: float = 10.0) -> tuple[np.ndarray, np.ndarray]:
+        """offset ± |amplitude| [rad] (the sinusoid's whole range; a smooth start stays between it and its start)."""
+        span = np.abs(self.amplitude)
+        return self.offset - span, self.offset + span
 
 
-def _functions(ops: Any) -> tuple[Any, Any, Any]:
-    """(const, sin, cos) of the namespace ``ops`` (numpy when None)."""
-    if ops is None:
-        return (lambda v: v), np.sin, np.cos
-    return ops.const, ops.sin, ops.cos
+class SinusoidSection(Section):
+    """``reference`` (``type: sinusoid``, the default): q_d = offset + amplitude sin(2π frequency t + phase)
+    [rad, Hz, rad]."""
+
+    type: Literal["sinusoid"] = "sinusoid"
+    amplitude: Vector
+    frequency: PositiveVector
+    phase: Vector = 0.0
+    offset: Vector = 0.0
+    start_ramp: NonNegativeNumber = 0.0  # [s]: q_d blended from the initial posture into the sinusoid (0: none)
+
+
+def build(ctx: TrajectoryContext, section: SinusoidSection) -> SinusoidReference:
+    """The sinusoid of ``section``; its smooth start begins where the arm stands (``initial_state.q``, else
+    the sinusoid's q_d(0))."""
+    amplitude, frequency, phase, offset = (ctx.vector(getattr(section, k), k)
+                                           for k in ("amplitude", "frequency", "phase", "offset"))
+    reference = SinusoidReference(amplitude, frequency, phase, offset)
+    if section.start_ramp > 0.0:
+        start = reference.sinusoid(0.0)[0] if ctx.start is None else ctx.start
+        reference = replace(reference, start_ramp=section.start_ramp, start=start)
+    return reference
+
+
+TYPE = ReferenceType("sinusoid", SinusoidSection, build)

@@ -1,0 +1,14 @@
+"""Desired link trajectories q_d(t) with their first two derivatives (Assumption 3), and link-side disturbances.
+
+Every reference is a ``Reference``: ``sample(t)`` gives (q_d, q̇_d, q̈_d) as numbers, ``sample(t, ops)`` the
+same expressions on CasADi symbols for the compiled engines. The paper's sinusoid is closed-form; planned,
+interpolated and recorded trajectories are ``PiecewisePolynomialReference`` pieces.
+"""
+
+from fjdsc.reference.base import Reference, ramped, smoothstep5
+from fjdsc.reference.disturbance import SinusoidDisturbance
+from fjdsc.reference.piecewise import PiecewisePolynomialReference, quintic_hermite
+from fjdsc.reference.sinusoid import SinusoidReference
+
+__all__ = ["PiecewisePolynomialReference", "Reference", "SinusoidDisturbance", "SinusoidReference", "quintic_hermite",
+           "ramped", "smoothstep5"]

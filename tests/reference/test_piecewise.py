@@ -1,0 +1,95 @@
+"""Polynomial pieces: their own definition (derivatives, continuity, ends), on CasADi symbols and on the engines."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline
+
+from fjdsc.config import load_experiment
+from fjdsc.errors import ConfigError
+from fjdsc.experiment.build import build
+from fjdsc.reference import PiecewisePolynomialReference, quintic_hermite
+from fjdsc.simulation import simulate
+from fjdsc.simulation.compiled.graph import symbolic_ops
+
+RNG = np.random.default_rng(7)
+T = np.array([0.0, 0.4, 1.1, 1.5, 2.5])
+Q, DQ, DDQ = (RNG.normal(size=(5, 3)) for _ in range(3))
+
+
+def _finite_differences(reference, times, h=1e-6):
+    for t in times:
+        q, dq, ddq = reference.sample(t)
+        (qp, dqp, _), (qm, dqm, _) = reference.sample(t + h), reference.sample(t - h)
+        np.testing.assert_allclose((qp - qm) / (2 * h), dq, atol=1e-6 * (1 + np.abs(dq).max()))
+        np.testing.assert_allclose((dqp - dqm) / (2 * h), ddq, atol=1e-5 * (1 + np.abs(ddq).max()))
+
+
+def test_quintic_hermite_meets_every_given_sample_from_both_sides():
+    """Each piece starts and ends on the given (q, q̇, q̈): the trajectory is C² at every joint of pieces."""
+    r = quintic_hermite(T, Q, DQ, DDQ)
+    for i, t in enumerate(T):
+        for side in (-1e-12, 1e-12):
+            if T[0] <= t + side <= T[-1]:
+                for got, want in zip(r.sample(t + side), (Q[i], DQ[i], DDQ[i])):
+                    np.testing.assert_allclose(got, want, atol=1e-8)
+
+
+def test_derivatives_are_those_of_q_d():
+    """q̇_d and q̈_d are the derivatives of q_d (central differences at random times)."""
+    _finite_differences(quintic_hermite(T, Q, DQ, DDQ), RNG.uniform(T[0] + 1e-3, T[-1] - 1e-3, 25))
+
+
+def test_scipy_spline_converts_exactly():
+    """A scipy cubic spline and its pieces give the same q_d, q̇_d, q̈_d."""
+    spline = CubicSpline(T, Q, bc_type="clamped")
+    r = PiecewisePolynomialReference.from_ppoly(spline)
+    for t in RNG.uniform(T[0], T[-1], 20):
+        for order, got in enumerate(r.sample(t)):
+            np.testing.assert_allclose(got, spline(t, order), atol=1e-12)
+
+
+def test_outside_its_breaks_it_holds_its_ends_at_rest():
+    """Before t_0 and after t_S, q_d is the end posture and q̇_d = q̈_d = 0."""
+    r = quintic_hermite(T, Q, DQ, DDQ)
+    for t, i in ((-1.0, 0), (T[-1] + 2.0, -1)):
+        q, dq, ddq = r.sample(t)
+        np.testing.assert_allclose(q, Q[i], atol=1e-12)
+        assert not dq.any() and not ddq.any()
+
+
+def test_on_symbols_it_equals_the_numbers():
+    """sample(t, ops) on CasADi symbols (one lookup call) gives what sample(t) gives, inside and outside."""
+    r = quintic_hermite(T, Q, DQ, DDQ)
+    t = ca.SX.sym("t")
+    f = ca.Function("f", [t], list(r.sample(t, symbolic_ops())))
+    for ti in [*RNG.uniform(T[0], T[-1], 20), *T, -0.5, 9.0]:
+        for got, want in zip(f(ti), r.sample(ti)):
+            np.testing.assert_allclose(np.array(got).ravel(), want, atol=1e-12)
+
+
+@pytest.mark.parametrize("breaks, coefficients", [
+    ([0.0], np.zeros((6, 2))), ([1.0, 0.0], np.zeros((6, 2))), ([0.0, np.nan], np.zeros((6, 2))),
+    ([0.0, 1.0, 2.0], np.zeros((5, 2))), ([0.0, 1.0], np.full((6, 2), np.inf))])
+def test_bad_pieces_are_refused(breaks, coefficients):
+    """Fewer than two breaks, decreasing or non-finite breaks, a table that is not pieces x d rows: refused."""
+    with pytest.raises(ConfigError):
+        PiecewisePolynomialReference(np.array(breaks), coefficients)
+
+
+@pytest.mark.parametrize("config", ["paper/baseline", "configs/sampled/paper_arm_1khz.yaml"])
+def test_every_engine_tracks_the_same_pieces(config):
+    """The compiled engines (CVODES, compiled sampled) and the scipy engines run one piecewise reference alike."""
+    runs = {}
+    for engine in ("cvodes", "scipy"):
+        setup = build(load_experiment(config, {"simulation": dict(duration=0.3, engine=engine, rtol=1e-9,
+                                                                  atol=1e-11)}))
+        q = np.vstack([setup.x0[:2], RNG.uniform(-0.4, 0.4, (3, 2))]) if not runs else runs["q"]
+        reference = quintic_hermite(np.array([0.0, 0.1, 0.2, 0.4]), q, np.zeros_like(q), np.zeros_like(q))
+        runs["q"] = q
+        runs[engine] = simulate(setup.plant, setup.controller, reference, setup.x0, setup.experiment.options)
+    a, b = runs["cvodes"], runs["scipy"]
+    np.testing.assert_allclose(a.q, b.q, atol=1e-7)
+    np.testing.assert_allclose(a.u, b.u, atol=1e-5 * np.abs(b.u).max())

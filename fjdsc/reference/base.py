@@ -27,6 +27,11 @@ class Reference(ABC):
         samples = [self.sample(float(ti)) for ti in np.asarray(t, dtype=float)]
         return tuple(np.array(x, dtype=float).reshape(len(samples), -1) for x in zip(*samples))  # type: ignore[return-value]
 
+    def horizon(self) -> float:
+        """The span [s] over which the reference shows all it does, from t = 0: one period of a periodic one, the
+        length of a finite one (10 s unless a type knows better). Gain procedures sample it."""
+        return 10.0
+
     def position_range(self, duration: float = 10.0) -> tuple[np.ndarray, np.ndarray]:
         """The lowest and highest q_d per joint [rad] over [0, duration] (2,001 times; exact where a type knows)."""
         q = self.on_grid(np.linspace(0.0, duration, 2001))[0]

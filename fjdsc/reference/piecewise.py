@@ -71,6 +71,10 @@ class PiecewisePolynomialReference(Reference):
         """t_S [s], the time the trajectory ends (and holds from on)."""
         return float(self.breaks[-1])
 
+    def horizon(self) -> float:
+        """t_S [s]: the trajectory holds its end from then on."""
+        return max(self.duration, 1e-3)
+
     def sample(self, t: Any, ops: Any = None) -> tuple[Any, Any, Any]:
         if ops is not None:
             out = lookup(self.pieces, self.order, self.n)(t, ops.const(self.breaks), ops.const(self.coefficients))

@@ -77,6 +77,18 @@ class SinusoidReference(Reference):
     def amplitude_per_joint(self) -> np.ndarray:
         return np.abs(self.amplitude)
 
+    def on_grid(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """q_d, q̇_d, q̈_d at every time of ``t``, shape (len(t), n): one broadcast call without a smooth start."""
+        t = np.asarray(t, dtype=float)
+        if self.start_ramp > 0.0:
+            return super().on_grid(t)
+        return tuple(np.broadcast_to(v, (len(t), self.n)).copy() for v in self.sample(t[:, None]))  # type: ignore[return-value]
+
+    def horizon(self) -> float:
+        """One period of the slowest joint [s] (1 s when no joint moves)."""
+        f = np.asarray(self.frequency, dtype=float)
+        return (1.0 / float(np.min(f[f > 0])) if np.any(f > 0) else 1.0)
+
     def position_range(self, duration: float = 10.0) -> tuple[np.ndarray, np.ndarray]:
         """offset ± |amplitude| [rad] (the sinusoid's whole range; a smooth start stays between it and its start)."""
         span = np.abs(self.amplitude)

@@ -30,7 +30,7 @@ def record(loop: ClosedLoop, grid: np.ndarray, y_grid: np.ndarray, step_t: np.nd
     with np.errstate(all="ignore"):
         u_steps = u_steps if u_steps is not None else _torques(loop, step_t, step_y)
         u = u if u is not None else _torques(loop, grid, y_grid)
-    ref = _sampled(loop.reference.sample, grid, 3 * n)
+    ref = np.hstack(loop.reference.on_grid(grid)) if len(grid) else np.zeros((0, 3 * n))
     q, dq, q_m, dq_m = (y_grid[:, i * n : (i + 1) * n] for i in range(4))
     xc = y_grid[:, k:]
     peak = np.nanmax(np.abs(np.vstack([u, u_steps])), axis=0)

@@ -235,7 +235,7 @@ class AdaptiveDSC(FilteredState, Controller):
         from fjdsc.controllers.dsc.lyapunov import lyapunov_terms
 
         theta_true = np.concatenate([self.base.nominal, *plant.nominal_theta()])
-        ref = np.array([np.concatenate(reference.sample(ti)) for ti in t]).reshape(len(t), 3 * self.n)
+        ref = np.hstack(reference.on_grid(t)).reshape(len(t), 3 * self.n)
         return lyapunov_terms(self, plant, theta_true, np.asarray(t, dtype=float), y, x, ref)
 
     def theta_hat(self, x: np.ndarray | None = None) -> ThetaHat:

@@ -82,9 +82,8 @@ class IdealMotion(NamedTuple):
 
 
 def ideal_motion(rigid, reference, samples: int = 200) -> IdealMotion:
-    """The extremes of q = q_d (``reference``, a sinusoid) on the rigid arm, from which the default ranges come."""
-    period = 1.0 / float(np.min(np.asarray(reference.frequency, dtype=float)))
-    qs, dqs, ddqs = (np.array(v) for v in zip(*(reference.sample(t) for t in np.linspace(0.0, period, samples))))
+    """The extremes of q = q_d (``reference`` over its ``horizon``) on the rigid arm, from which the default ranges come."""
+    qs, dqs, ddqs = reference.on_grid(np.linspace(0.0, reference.horizon(), samples))
     tau = np.array([rigid.inverse_dynamics(q, dq, ddq) for q, dq, ddq in zip(qs, dqs, ddqs)])
     peaks = np.max(np.abs(tau), axis=0)
     dq_max = float(np.max(np.abs(dqs)))

@@ -46,7 +46,7 @@ from fjdsc.controllers.dsc.tuning.joint_model import joint_closed_loop, sinusoid
 from fjdsc.errors import ConfigError
 from fjdsc.model.base_parameters import BaseParameters, compute_base_parameters
 from fjdsc.model.rigid import RigidModel
-from fjdsc.reference import Reference, SinusoidReference
+from fjdsc.reference import Reference
 from fjdsc.validation.arguments import per_joint, positive_number
 
 #: Smallest number of control samples per filter time constant τ in sampled use.
@@ -136,13 +136,8 @@ def _yaml_number(value) -> str:
 
 
 def _reference_samples(reference: Reference, n: int, samples: int) -> tuple[np.ndarray, ...]:
-    if isinstance(reference, SinusoidReference):
-        f = np.asarray(reference.frequency, dtype=float)
-        horizon = 1.0 / float(np.min(f[f > 0])) if np.any(f > 0) else 1.0
-    else:
-        horizon = 10.0
-    t = np.linspace(0.0, horizon, samples, endpoint=False)
-    qd, dqd, ddqd = (np.array(x) for x in zip(*(reference.sample(ti) for ti in t)))
+    t = np.linspace(0.0, reference.horizon(), samples, endpoint=False)
+    qd, dqd, ddqd = reference.on_grid(t)
     if qd.shape[1] != n:
         raise ConfigError(f"the reference has {qd.shape[1]} joints, the arm {n}", key="reference")
     return t, qd, dqd, ddqd

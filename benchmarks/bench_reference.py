@@ -113,7 +113,8 @@ def case(label: str, config: str, overrides: dict) -> dict:
         "rms_error_ratio": float(np.max(np.asarray(metrics.rms_error) / np.asarray(metrics.reference_amplitude))),
     }
     print(f"  {label:28s} S={row['pieces']:4d}  reference {row['reference_us']:7.3f} us  rhs {row['rhs_us']:7.2f} us"
-          f"  run {wall:6.3f} s ({row['steps']} steps)  error / amplitude: max {row['max_error_ratio']:.2e}, rms {row['rms_error_ratio']:.2e}")
+          f"  run {wall:6.3f} s ({row['steps']} steps)  error / amplitude: max {row['max_error_ratio']:.2e}, "
+          f"rms {row['rms_error_ratio']:.2e}")
     return row
 
 

@@ -82,7 +82,7 @@ class SinusoidReference(Reference):
         t = np.asarray(t, dtype=float)
         if self.start_ramp > 0.0:
             return super().on_grid(t)
-        return tuple(np.broadcast_to(v, (len(t), self.n)).copy() for v in self.sample(t[:, None]))  # type: ignore[return-value]
+        return tuple(np.broadcast_to(v, (len(t), self.n)).copy() for v in self.sample(t[:, None]))
 
     def horizon(self) -> float:
         """One period of the slowest joint [s] (1 s when no joint moves)."""

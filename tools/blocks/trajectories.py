@@ -20,7 +20,8 @@ def _row(label: str, r: dict) -> str:
 def render(data: dict) -> str:
     m = data["machine"]
     head = [f"Run by `python benchmarks/trajectory_runs.py` ({m['date']}, {m['cores']} cores, load "
-            f"{m['load_before']:.2f} before, {m['load_after']:.2f} after); each row is `fjdsc run configs/<config>.yaml`. "
+            f"{m['load_before']:.2f} before, {m['load_after']:.2f} after); each row is "
+            "`fjdsc run configs/<config>.yaml`. "
             "Errors are the worst joint's, over that joint's own amplitude (half the range of its q_d); the "
             "wall time is the whole run with its diagnostics.", "",
             "| config | reference | max error / amplitude | RMS error / amplitude | peak \\|u\\| / effort limit "

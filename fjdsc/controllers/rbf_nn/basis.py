@@ -82,7 +82,7 @@ class IdealMotion(NamedTuple):
 
 
 def ideal_motion(rigid, reference, samples: int = 200) -> IdealMotion:
-    """The extremes of q = q_d (``reference`` over its ``horizon``) on the rigid arm, from which the default ranges come."""
+    """The extremes of q = q_d (``reference`` over its ``horizon``) on the rigid arm, whence the default ranges."""
     qs, dqs, ddqs = reference.on_grid(np.linspace(0.0, reference.horizon(), samples))
     tau = np.array([rigid.inverse_dynamics(q, dq, ddq) for q, dq, ddq in zip(qs, dqs, ddqs)])
     peaks = np.max(np.abs(tau), axis=0)

@@ -93,3 +93,31 @@ def test_every_engine_tracks_the_same_pieces(config):
     a, b = runs["cvodes"], runs["scipy"]
     np.testing.assert_allclose(a.q, b.q, atol=1e-7)
     np.testing.assert_allclose(a.u, b.u, atol=1e-5 * np.abs(b.u).max())
+
+
+def test_trajectories_of_one_shape_share_one_compiled_loop():
+    """Two trajectories with the same number of pieces share one loop, each run with its own numbers (equal to
+    a loop built for it alone); another number of pieces is another structure."""
+    from fjdsc.simulation.compiled.cache import LoopCache
+    from fjdsc.simulation.compiled.graph import loop_functions
+
+    setup = build(load_experiment("paper/baseline"))
+    cache = LoopCache()
+    t = np.array([0.0, 0.5, 1.0, 1.5])
+
+    def reference(q):
+        return quintic_hermite(t[: len(q)], q, np.zeros_like(q), np.zeros_like(q))
+
+    def functions(ref, into=cache):
+        return loop_functions(setup.plant, setup.controller, ref, None, None, into)
+
+    ra, rb = reference(RNG.normal(size=(4, 2))), reference(RNG.normal(size=(4, 2)))
+    a, b = functions(ra), functions(rb)
+    assert a.rhs is b.rhs and len(cache.loops()) == 1 and not np.array_equal(a.values, b.values)
+    alone = functions(rb, LoopCache(share=False))
+    y = np.concatenate([setup.x0, np.full(alone.y.numel() - setup.x0.size, 0.1)])
+    for time in (0.2, 0.7, 1.3):
+        np.testing.assert_allclose(np.array(b.rhs(time, y, b.values)), np.array(alone.rhs(time, y, alone.values)),
+                                   rtol=1e-12, atol=1e-12)
+    c = functions(reference(RNG.normal(size=(3, 2))))
+    assert c.rhs is not a.rhs and len(cache.loops()) == 2

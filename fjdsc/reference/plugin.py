@@ -33,6 +33,8 @@ REFERENCE_MODULES: tuple[str, ...] = (
 #: Modules that define a disturbance ``TYPE``; the first is the default.
 DISTURBANCE_MODULES: tuple[str, ...] = (
     ".disturbance",
+    ".disturbance_step",
+    ".disturbance_pulse",
 )
 
 

@@ -64,8 +64,9 @@ class FlexibleJointPlant:
         """K (q_m − q) [N.m]: the torque the joint spring puts on the link."""
         return self.stiffness * (q_m - q)
 
-    def derivative(self, x: Any, u: Any, tau_ext: Any = None, ops: Any = None, dynamics: Any = None) -> Any:
-        """ẋ for motor torque u [N.m] and link-side torque τ_ext [N.m], eqs. (1)-(2).
+    def derivative(self, x: Any, u: Any, tau_ext: Any = None, ops: Any = None, dynamics: Any = None,
+                   t: Any = 0.0) -> Any:
+        """ẋ for motor torque u [N.m] and link-side torque τ_ext [N.m], eqs. (1)-(2), at time t [s].
 
         Args:
             x: the state (q, q̇, q_m, q̇_m), numbers or symbols.
@@ -74,9 +75,11 @@ class FlexibleJointPlant:
             ops: the array operations (``concat``, ``const``) of the law's namespaces, e.g. CasADi's
                 (``fjdsc.controllers.ops.casadi_ops``); None: numpy.
             dynamics: what gives q̈ (``forward_dynamics(q, q̇, τ)``), e.g. the symbolic model; None: ``rigid``.
+            t: the time [s], a number or a symbol; every engine passes it. This plant's dynamics do not depend
+                on it; a plant whose links change during a run does (``fjdsc.loop_effects.payload.PayloadPlant``).
         """
         concat, const = (np.concatenate, np.asarray) if ops is None else (ops.concat, ops.const)
-        rigid = self.rigid if dynamics is None else dynamics
+        rigid = self.link_dynamics(t, ops, dynamics)
         q, dq, q_m, dq_m = self.split(x)
         stiffness, motor_inertia = const(self.stiffness), const(self.motor_inertia)
         spring = stiffness * (q_m - q)
@@ -90,6 +93,11 @@ class FlexibleJointPlant:
         ddq_m = motor / motor_inertia  # eq. (2)
         return concat([dq, ddq, dq_m, ddq_m])
 
+    def link_dynamics(self, t: Any, ops: Any = None, dynamics: Any = None) -> Any:
+        """What gives the links' q̈ = D⁻¹(τ − C q̇ − G) at time t [s] (``forward_dynamics(q, q̇, τ)``):
+        ``dynamics`` when given (the symbolic model of ``rigid``), else ``rigid``; time-invariant here."""
+        return self.rigid if dynamics is None else dynamics
+
     def integrate_held(self, x: np.ndarray, u: np.ndarray, h: float, substeps: int = 1, t: float = 0.0,
                        tau_ext: Callable[[float], np.ndarray] | None = None) -> np.ndarray:
         """The state after h [s] from x at time t [s] with u [N.m] held, by ``substeps`` RK4 steps (``integrate_held``).
@@ -97,7 +105,7 @@ class FlexibleJointPlant:
         ``tau_ext``: the link-side torque [N.m] as a function of time, or None.
         """
         def f(ti: float, xi: np.ndarray) -> np.ndarray:
-            return self.derivative(xi, u, None if tau_ext is None else tau_ext(ti))
+            return self.derivative(xi, u, None if tau_ext is None else tau_ext(ti), t=ti)
 
         return integrate_held(f, t, x, h / substeps, substeps)
 

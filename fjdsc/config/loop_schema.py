@@ -1,4 +1,5 @@
-"""The loop-effect sections of an experiment file: ``actuator``, ``sensors``, ``delay``, ``friction``, ``mismatch``.
+"""The loop-effect sections of an experiment file: ``actuator``, ``sensors``, ``delay``, ``friction``, ``mismatch``,
+``payload``.
 
 Each is optional and off when left out (``fjdsc.loop_effects`` says what each does).
 Sizes against the arm are checked by ``fjdsc.experiment.loop_effects`` once the arm
@@ -16,7 +17,7 @@ from pydantic_core import PydanticCustomError
 from fjdsc.errors import quoted
 from fjdsc.loop_effects.delay import MAX_DELAY_SAMPLES
 from fjdsc.schema_types.section import Section
-from fjdsc.schema_types.values import PositiveNumber, PositiveVector, Text, number, vector
+from fjdsc.schema_types.values import NonNegativeNumber, PositiveNumber, PositiveVector, Text, number, vector
 from fjdsc.validation.runtime import MAX_INDEX
 
 
@@ -150,4 +151,29 @@ class MismatchSection(Section):
     motor_inertia_scale: PositiveVector = 1.0
 
 
+class PickedPayloadSection(Section):
+    """``payload``: a body the plant picks up at ``pick_up`` and releases at ``release`` [s] (never when left out);
+    the controller is not told (``fjdsc.loop_effects.payload``).
 
+    ``mass`` [kg] centred at ``frame``'s origin plus ``offset`` [m] (in the frame), ``inertia`` about its centre
+    (ixx, ixy, ixz, iyy, iyz, izz) [kg.m^2] in the frame's axes (default: a point mass); its mass is blended in
+    and out over ``transition`` [s] by the quintic smoothstep, so the dynamics stay smooth for the integrators.
+
+    Example::
+
+        payload:
+          mass: 2.0          # [kg]
+          frame: tool0
+          offset: [0.0, 0.0, 0.05]   # [m], in tool0
+          pick_up: 1.0       # [s]
+          release: 2.5       # [s], after pick_up
+          transition: 0.02   # [s]
+    """
+
+    mass: PositiveNumber
+    frame: Text
+    offset: Point3 = (0.0, 0.0, 0.0)
+    inertia: Inertia6 = (0.0,) * 6
+    pick_up: NonNegativeNumber = 0.0
+    release: PositiveNumber | None = None
+    transition: PositiveNumber = 0.02

@@ -102,7 +102,8 @@ def _nearest_names(text: str) -> str:
 #: Top-level keys only a study file has, and keys only an experiment file has.
 STUDY_KEYS = frozenset({"base", "grid", "draws", "repeat", "seed", "seed_key", "set", "torque_limit"})
 EXPERIMENT_KEYS = frozenset({"extends", "robot", "joints", "initial_state", "reference", "disturbance", "controller",
-                             "simulation", "actuator", "sensors", "delay", "friction", "mismatch", "compare"})
+                             "simulation", "actuator", "sensors", "delay", "friction", "mismatch", "payload",
+                             "compare"})
 
 
 def file_kind(data: Any) -> str | None:

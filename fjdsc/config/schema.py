@@ -22,6 +22,7 @@ from fjdsc.config.loop_schema import (
     DelaySection,
     FrictionSection,
     MismatchSection,
+    PickedPayloadSection,
     SensorsSection,
 )
 from fjdsc.controllers.dsc.section import (  # noqa: F401 - re-exported: the schema's names in one place
@@ -217,6 +218,7 @@ def _experiment_config(records: tuple[tuple[str, ControllerType], ...],
         delay=(DelaySection | None, None),
         friction=(FrictionSection | None, None),
         mismatch=(MismatchSection | None, None),
+        payload=(PickedPayloadSection | None, None),
         compare=(compare_section(types) | None, None),
     )
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from fjdsc.errors import ConfigError
 from fjdsc.experiment.sizing import vector_for_joints
-from fjdsc.loop_effects import Friction, LoopEffects, Sensors, torque_limits, true_plant
+from fjdsc.loop_effects import Friction, LoopEffects, Payload, Sensors, holding, torque_limits, true_plant
 from fjdsc.plant import FlexibleJointPlant
 
 #: The sections that act per sample, refused in continuous mode.
@@ -30,7 +30,7 @@ def _keyed(exp, key: str, build):
 
 
 def loop_parts(exp, nominal: FlexibleJointPlant) -> tuple[FlexibleJointPlant, LoopEffects]:
-    """The true plant (mismatch, friction) and the effects between law and plant of experiment ``exp``.
+    """The true plant (mismatch, payload, friction) and the effects between law and plant of experiment ``exp``.
 
     Args:
         exp: the checked ``Experiment``.
@@ -38,7 +38,8 @@ def loop_parts(exp, nominal: FlexibleJointPlant) -> tuple[FlexibleJointPlant, Lo
 
     Raises:
         ConfigError: sensors or delay in continuous mode, ``torque_limit: urdf`` on an arm without
-            effort limits, an unknown payload frame, or a value of the wrong size.
+            effort limits, an unknown payload frame (``mismatch.payload``, ``payload``), a payload released before
+            it is picked up, or a value of the wrong size.
     """
     cfg, n = exp.config, nominal.n
 
@@ -56,6 +57,10 @@ def loop_parts(exp, nominal: FlexibleJointPlant) -> tuple[FlexibleJointPlant, Lo
         payload = None if m.payload is None else m.payload.model_dump()
         scales = [joints("mismatch", k) for k in ("link_mass_scale", "stiffness_scale", "motor_inertia_scale")]
         plant = _keyed(exp, "mismatch", lambda: true_plant(nominal, payload, *scales))
+    if (p := cfg.payload) is not None:
+        carried = _keyed(exp, "payload", lambda: Payload.at_frame(
+            plant.rigid, p.frame, p.mass, p.offset, p.inertia, p.pick_up, p.release, p.transition))
+        plant = holding(plant, carried)
     if cfg.friction is not None:
         values = [joints("friction", k) for k in ("motor_viscous", "motor_coulomb", "coulomb_width", "link_viscous")]
         friction = _keyed(exp, "friction", lambda: Friction.per_joint(n, *values))

@@ -5,6 +5,7 @@
 - ``delay``: the torque of sample k applied at k + d (``DelayLine``);
 - ``friction``: motor- and link-side friction of the plant (``Friction``);
 - ``mismatch``: the true plant against the nominal one (``true_plant``);
+- ``payload``: a payload picked up and released during the run (``PayloadPlant``);
 - ``effects``: what a run applies between law and plant (``LoopEffects``).
 
 Each works from a user's own loop as well as from ``simulate``; see
@@ -16,7 +17,8 @@ from fjdsc.loop_effects.delay import DelayLine
 from fjdsc.loop_effects.effects import LoopEffects
 from fjdsc.loop_effects.friction import Friction
 from fjdsc.loop_effects.mismatch import true_plant, with_payload
+from fjdsc.loop_effects.payload import Payload, PayloadPlant, holding
 from fjdsc.loop_effects.sensors import Sensors
 
-__all__ = ["DelayLine", "Friction", "LoopEffects", "Sensors", "saturate", "saturated_fraction", "torque_limits",
-           "true_plant", "with_payload"]
+__all__ = ["DelayLine", "Friction", "LoopEffects", "Payload", "PayloadPlant", "Sensors", "holding", "saturate",
+           "saturated_fraction", "torque_limits", "true_plant", "with_payload"]

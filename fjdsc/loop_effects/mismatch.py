@@ -45,29 +45,41 @@ def with_payload(rigid: RigidModel, frame: str, mass: float, com: Any = (0.0, 0.
             (ixx, ixy, ixz, iyy, iyz, izz) [kg.m^2].
 
     Raises:
-        ConfigError: an unknown frame (key ``mismatch.payload.frame``, the frames listed), a mass that is not
+        ConfigError: as ``payload_body``, keys ``mismatch.payload.<name>``.
+    """
+    joint, body = payload_body(rigid, frame, mass, com, inertia)
+    model = rigid.model.copy()
+    model.inertias[joint] = model.inertias[joint] + body
+    return dataclasses.replace(rigid, model=model)
+
+
+def payload_body(rigid: RigidModel, frame: str, mass: float, com: Any = (0.0, 0.0, 0.0),
+                 inertia: Any = (0.0,) * 6, key: str = "mismatch.payload") -> tuple[int, pin.Inertia]:
+    """(the joint that carries ``frame``, the payload's inertia in that joint's frame) of a rigid body fixed at
+    ``frame``: mass [kg], centre of mass ``com`` in the frame [m], inertia about it in the frame's axes (ixx, ixy,
+    ixz, iyy, iyz, izz) [kg.m^2].
+
+    Raises:
+        ConfigError: an unknown frame (key ``<key>.frame``, the frames listed), a mass that is not
             finite and > 0, a centre of mass that is not 3 finite numbers, or an inertia that is not 6 finite
-            numbers of a physical body (each named by its key ``mismatch.payload.<name>``).
+            numbers of a physical body (each named by its key ``<key>.<name>``).
     """
     names = frame_names(rigid)
     if not isinstance(frame, str) or frame not in names:
         shown = ", ".join(names[:40]) + (" ..." if len(names) > 40 else "")
-        raise ConfigError(f"no frame {quoted(frame)} in the arm's model; frames: {shown}", key="mismatch.payload.frame")
-    key = "mismatch.payload"
-    m = checked(positive_number, mass, owner="with_payload", name=f"{key}.mass", expected="a finite mass > 0 [kg]")
-    c = checked(real_array, com, (3,), owner="with_payload", name=f"{key}.com", expected="3 finite numbers [m]")
-    ixx, ixy, ixz, iyy, iyz, izz = checked(real_array, inertia, (6,), owner="with_payload", name=f"{key}.inertia",
+        raise ConfigError(f"no frame {quoted(frame)} in the arm's model; frames: {shown}", key=f"{key}.frame")
+    owner = "payload_body"
+    m = checked(positive_number, mass, owner=owner, name=f"{key}.mass", expected="a finite mass > 0 [kg]")
+    c = checked(real_array, com, (3,), owner=owner, name=f"{key}.com", expected="3 finite numbers [m]")
+    ixx, ixy, ixz, iyy, iyz, izz = checked(real_array, inertia, (6,), owner=owner, name=f"{key}.inertia",
                                            expected="6 finite numbers (ixx, ixy, ixz, iyy, iyz, izz) [kg.m^2]")
-    model = rigid.model.copy()
-    f = model.frames[model.getFrameId(frame)]
+    f = rigid.model.frames[rigid.model.getFrameId(frame)]
     tensor = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
     principal = np.linalg.eigvalsh(tensor)
     if principal[0] < -1e-12 * max(1.0, abs(principal[-1])):  # Pinocchio checks the diagonal only
         raise ConfigError(f"not the inertia of a body: expected a positive semi-definite tensor, got principal "
                           f"moments {quoted([float(f'{v:.4g}') for v in principal])} kg.m^2", key=f"{key}.inertia")
-    body = pin.Inertia(m, c, tensor)
-    model.inertias[f.parentJoint] = model.inertias[f.parentJoint] + f.placement.act(body)
-    return dataclasses.replace(rigid, model=model)
+    return int(f.parentJoint), f.placement.act(pin.Inertia(m, c, tensor))
 
 
 def with_mass_scale(rigid: RigidModel, scale: Any) -> RigidModel:

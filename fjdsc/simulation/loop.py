@@ -63,7 +63,7 @@ class ClosedLoop:
         x, xc = y[: self.k], y[self.k :]
         out = self.controller.law(t, xc, *self.inputs(t, x))
         u = self.effects.applied(out.u) if self.effects.active else out.u
-        return np.concatenate((self.plant.derivative(x, u, self.tau_ext(t)), out.dx))
+        return np.concatenate((self.plant.derivative(x, u, self.tau_ext(t), t=t), out.dx))
 
     def exceeded(self, x: np.ndarray, limit: float) -> bool:
         """Whether x is not finite or leaves |x| <= limit."""

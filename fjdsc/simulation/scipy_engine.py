@@ -114,7 +114,7 @@ def run_sampled(loop: ClosedLoop, x0: np.ndarray, options: SimulationOptions, pr
             if k == n_samples:
                 break
             def held(ti: float, xi: np.ndarray, u: np.ndarray = u) -> np.ndarray:  # u held over the period
-                return plant.derivative(xi, u, loop.tau_ext(ti))
+                return plant.derivative(xi, u, loop.tau_ext(ti), t=ti)
 
             x = integrate_held(held, t, x, dt, substeps)
             nfev += 4 * substeps

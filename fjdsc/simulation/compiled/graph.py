@@ -173,7 +173,7 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
         CONSTANT_HOOK.reset(token)
     tau_ext = symbolic_disturbance(disturbance, t, n, ops)
     u = sig.u if effects is None else effects.applied_symbolic(sig.u)  # loop effect: saturation
-    xdot = plant.derivative(x, u, tau_ext, ops, sym)
+    xdot = plant.derivative(x, u, tau_ext, ops, sym, t)
     p = recorder.parameter()
     u_held = ca.SX.sym("u", n)
     x_plant = ca.SX.sym("x", k)
@@ -182,7 +182,7 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
         torque=ca.Function("torque", [t, y, p], [u]),
         law=ca.Function("law", [t, y, p], [sig.u, sig.dx]),
         plant=ca.Function("plant", [t, x_plant, u_held, p],
-                          [plant.derivative(x_plant, u_held, tau_ext, ops, sym)]),
+                          [plant.derivative(x_plant, u_held, tau_ext, ops, sym, t)]),
         t=t, y=y, p=p, signals=sig, sym=sym, values=values(walked, recorder.leaf_places),
         clip=None if clip is None else ca.Function("clip", [xc_in, p], [clip]),
     )

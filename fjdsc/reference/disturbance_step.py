@@ -9,10 +9,12 @@ with A the ``amplitude`` [N.m] and t0 the ``time`` [s] (each one value or one pe
 
 A true step (``rise: 0``, the default) is a jump of the plant's right-hand side. Both engines meet it
 without special handling: CVODES (continuous mode) fails its error test on the step across t0, cuts its step
-size down to the jump and builds up again (a few dozen extra steps, measured in
-``tests/reference/test_disturbance.py``); scipy's BDF does the same; the sampled modes integrate the plant by fixed
-RK4 substeps and see the jump inside one substep (an O(substep) error in that substep only). A smooth ``rise`` of a
-few milliseconds costs the integrators nothing and is the physical model of a load put on.
+size down to the jump and builds up again; scipy's BDF does the same; the sampled modes integrate the plant by fixed
+RK4 substeps and see the jump inside one substep (an O(substep) error in that substep only). Measured on the paper's
+loop (``configs/paper/baseline.yaml``, 0.3 s, steps of 40 and −25 N.m at 0.1 and 0.15 s): CVODES takes 2,362 steps
+against 1,739 undisturbed and 2,087 with a 10 ms rise, and agrees with scipy's BDF to 1e-7 rad
+(``tests/reference/test_disturbance.py``): most of the extra work is the loop's fast response to the load, not the
+jump. A smooth ``rise`` of a few milliseconds is the physical model of a load put on.
 
 Example::
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -38,7 +38,7 @@ class FlexibleJointPlant:
     friction: Any = None
 
     #: The numbers that are inputs of a compiled loop (the model and friction are its structure).
-    __parameters__ = ("stiffness", "motor_inertia")
+    __parameters__: ClassVar[tuple[str, ...]] = ("stiffness", "motor_inertia")
 
     def __post_init__(self) -> None:
         n = self.rigid.n

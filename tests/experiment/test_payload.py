@@ -99,9 +99,11 @@ def test_blended_plant_holds_still_on_the_blended_gravity(loaded, t, w):
                                                           SymbolicRigidModel(arm.model), ts)])
     np.testing.assert_allclose(np.array(f(t, x, u)).ravel(), 0.0, atol=1e-9)
     if w > 0:  # the arm without the payload would not hold still
-        assert np.abs(PayloadPlant.link_dynamics(loaded, 0.0).forward_dynamics(q, 0 * q, G)
-                      - arm.forward_dynamics(q, 0 * q, G)).max() == 0.0
         assert np.abs(arm.forward_dynamics(q, 0 * q, G)).max() > 1e-3
+    else:  # not held: the plant's q̈ is the arm's, bit for bit
+        tau = RNG.normal(0.0, 5.0, arm.n)
+        held = loaded.link_dynamics(t).forward_dynamics(q, 0 * q, tau)
+        assert np.array_equal(held, arm.forward_dynamics(q, 0 * q, tau))
 
 
 def test_symbolic_plant_is_the_numeric_one(loaded):
@@ -190,3 +192,13 @@ def test_bad_payload_is_one_error_naming_its_key(payload, key, words):
         _setup(payload)
     message = str(e.value)
     assert key in message and words in message and "\n" not in message
+
+
+def test_payload_goes_with_mismatch_and_friction():
+    """``payload`` is added to the true plant of ``mismatch`` (K scaled here) and keeps ``friction``."""
+    exp = load_experiment(CONFIG, {"mismatch": {"stiffness_scale": 0.8}, "friction": {"link_viscous": 0.5},
+                                   "simulation": {"duration": 0.1}})
+    setup = build(exp)
+    assert isinstance(setup.plant, PayloadPlant) and setup.plant.friction is not None
+    np.testing.assert_allclose(setup.plant.stiffness, 0.8 * setup.nominal_plant.stiffness)
+    assert setup.plant.payload.mass == 2.0

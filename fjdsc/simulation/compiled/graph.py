@@ -6,8 +6,9 @@ State ``y = (q, q̇, q_m, q̇_m, x_c)`` at time t:
   ``disturbance(t, ops)`` evaluated on SX (any reference that implements it);
 - the law: the package's one ``dsc_law``, evaluated on SX
   (``AdaptiveDSC.symbolic_signals``) with the regressor of the symbolic model;
-- the plant, eqs. (1)-(2): ``FlexibleJointPlant.derivative`` evaluated on SX with the rigid
-  dynamics of the symbolic model (generated from the Pinocchio model, true inertial parameters).
+- the plant, eqs. (1)-(2): ``FlexibleJointPlant.derivative`` evaluated on SX at time t with the rigid
+  dynamics of the symbolic model (generated from the Pinocchio model, true inertial parameters; a
+  ``PayloadPlant`` blends its payload's parameters in by w(t)).
 
 CasADi differentiates the graph exactly (the integrator's Jacobian) and
 evaluates it in its SX virtual machine: no C compiler is needed.

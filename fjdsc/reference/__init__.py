@@ -7,8 +7,10 @@ interpolated and recorded trajectories are ``PiecewisePolynomialReference`` piec
 
 from fjdsc.reference.base import Reference, ramped, smoothstep5
 from fjdsc.reference.disturbance import SinusoidDisturbance
+from fjdsc.reference.excitation import ExcitationReference, draw_excitation
+from fjdsc.reference.move import MoveReference, plan_move
 from fjdsc.reference.piecewise import PiecewisePolynomialReference, quintic_hermite
 from fjdsc.reference.sinusoid import SinusoidReference
 
-__all__ = ["PiecewisePolynomialReference", "Reference", "SinusoidDisturbance", "SinusoidReference", "quintic_hermite",
-           "ramped", "smoothstep5"]
+__all__ = ["ExcitationReference", "MoveReference", "PiecewisePolynomialReference", "Reference", "SinusoidDisturbance",
+           "SinusoidReference", "draw_excitation", "plan_move", "quintic_hermite", "ramped", "smoothstep5"]

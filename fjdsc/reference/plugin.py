@@ -29,6 +29,8 @@ if TYPE_CHECKING:
 #: Modules that define a reference ``TYPE`` (a leading dot: under ``fjdsc.reference``); the first is the default.
 REFERENCE_MODULES: tuple[str, ...] = (
     ".sinusoid",
+    ".move",
+    ".excitation",
 )
 #: Modules that define a disturbance ``TYPE``; the first is the default.
 DISTURBANCE_MODULES: tuple[str, ...] = (

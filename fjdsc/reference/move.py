@@ -52,6 +52,9 @@ JERK_PER_ACCELERATION = 10.0
 #: Breaks closer than this [s] are one break (phases of different joints that end together).
 SAME_BREAK = 1e-12
 KEY = "reference.positions"
+#: Ruckig's result codes (``ruckig/result.hpp``), for those its Python enum does not name.
+RESULT_NAMES = {-1: "Error", -100: "ErrorInvalidInput", -101: "ErrorTrajectoryDuration", -102: "ErrorPositionalLimits",
+                -104: "ErrorZeroLimits", -110: "ErrorExecutionTimeCalculation", -111: "ErrorSynchronizationCalculation"}
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,10 +130,17 @@ def _calculate(ruckig: Any, planner: Any, trajectory: Any, here: np.ndarray, tar
     data.max_velocity, data.max_acceleration, data.max_jerk = (np.asarray(x, dtype=float).tolist() for x in limits)
     try:
         result = planner.calculate(data, trajectory)
-    except ruckig.RuckigError as e:
-        raise ConfigError(f"ruckig refused the move to row {row}: {' '.join(str(e).split())}", key=KEY) from e
+    except ruckig.RuckigError as e:  # its message, without the dump of the whole input that follows it
+        reason = " ".join(str(e).split()).split(" input:")[0].removeprefix("[ruckig] ")
+        raise ConfigError(f"ruckig refused the move to row {row}: {reason}", key=KEY) from e
+    except ValueError as e:  # a result code the binding's enum lacks: "-101 is not a valid Result"
+        code = str(e).split()[0]
+        name = RESULT_NAMES.get(int(code), "an unknown error") if code.lstrip("-").isdigit() else "an unknown error"
+        hint = ": the move would last too long for ruckig (a far target, or small limits)" if name == "ErrorTrajectoryDuration" else ""
+        raise ConfigError(f"ruckig could not plan the move to row {row}: result {code} ({name}){hint}", key=KEY) from e
     if result not in (ruckig.Result.Working, ruckig.Result.Finished):
-        raise ConfigError(f"ruckig could not plan the move to row {row}: {result.name}", key=KEY)
+        raise ConfigError(f"ruckig could not plan the move to row {row}: result {int(result)} ({result.name})",
+                          key=KEY)
 
 
 def phases(profile: Any) -> tuple[np.ndarray, np.ndarray]:

@@ -73,6 +73,11 @@ class MoveReference(PiecewisePolynomialReference):
     #: What the compiled loop never reads (the pieces hold the motion): not part of the loop's key.
     graph_ignored = ("targets", "arrivals")
 
+    @property
+    def duration(self) -> float:
+        """The time the last target is reached at rest [s] (held from then on)."""
+        return float(self.arrivals[-1]) if len(self.arrivals) else super().duration
+
 
 def plan_move(start: np.ndarray, targets: np.ndarray, max_velocity: np.ndarray, max_acceleration: np.ndarray,
               max_jerk: np.ndarray, start_time: float = 0.0, dwell: float = 0.0, first_row: int = 1) -> MoveReference:
@@ -244,8 +249,9 @@ def build(ctx: TrajectoryContext, section: MoveSection) -> MoveReference:
         for j in np.flatnonzero(outside):
             ctx.warn(f"positions row {r}: joint {ctx.rigid.joint_names[j]!r} at {target[j]:.4g} is outside its "
                      f"URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]")
+    limits = limits_of(ctx, section)
     try:
-        reference = plan_move(start, targets, *limits_of(ctx, section), section.start_time, section.dwell, first)
+        reference = plan_move(start, targets, *limits, section.start_time, section.dwell, first)
     except ConfigError as e:
         raise ctx.error(e.message, "positions") from e
     if reference.duration > ctx.duration:

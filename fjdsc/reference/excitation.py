@@ -199,10 +199,10 @@ def build(ctx: TrajectoryContext, section: ExcitationSection) -> ExcitationRefer
                         "draw" if given else "a")
     if section.draw is not None:
         draw = section.draw
+        amplitude = ctx.vector(draw.amplitude, "draw.amplitude")
         try:
-            return draw_excitation(offset, section.harmonics, section.base_frequency,
-                                   ctx.vector(draw.amplitude, "draw.amplitude"), draw.seed, lower, upper,
-                                   velocity_limits(ctx.rigid), draw.margin)
+            return draw_excitation(offset, section.harmonics, section.base_frequency, amplitude, draw.seed, lower,
+                                   upper, velocity_limits(ctx.rigid), draw.margin)
         except ConfigError as e:
             raise ctx.error(e.message, "offset") from e
     coefficients = []

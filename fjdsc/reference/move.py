@@ -141,7 +141,8 @@ def _calculate(ruckig: Any, planner: Any, trajectory: Any, here: np.ndarray, tar
     except ValueError as e:  # a result code the binding's enum lacks: "-101 is not a valid Result"
         code = str(e).split()[0]
         name = RESULT_NAMES.get(int(code), "an unknown error") if code.lstrip("-").isdigit() else "an unknown error"
-        hint = ": the move would last too long for ruckig (a far target, or small limits)" if name == "ErrorTrajectoryDuration" else ""
+        too_long = name == "ErrorTrajectoryDuration"
+        hint = ": the move would last too long for ruckig (a far target, or small limits)" if too_long else ""
         raise ConfigError(f"ruckig could not plan the move to row {row}: result {code} ({name}){hint}", key=KEY) from e
     if result not in (ruckig.Result.Working, ruckig.Result.Finished):
         raise ConfigError(f"ruckig could not plan the move to row {row}: result {int(result)} ({result.name})",

@@ -21,12 +21,12 @@ def rows(value: Any) -> tuple[tuple[float, ...], ...]:
     if not isinstance(value, (list, tuple)) or not value or len(value) > MAX_ENTRIES:
         raise PydanticCustomError("fjdsc", "expected a non-empty list of rows (lists of numbers), got {got}",
                                   {"got": quoted(value)})
-    table = []
+    table: list[tuple[float, ...]] = []
     for r, row in enumerate(value, start=1):
         if not isinstance(row, (list, tuple)) or not row or len(row) > MAX_ENTRIES:
             raise PydanticCustomError("fjdsc", "row {row}: expected a non-empty list of numbers, got {got}",
                                       {"row": r, "got": quoted(row)})
-        entries = []
+        entries: list[float] = []
         for i, item in enumerate(row, start=1):
             try:
                 entries.append(number(item))

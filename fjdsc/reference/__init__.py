@@ -1,8 +1,9 @@
 """Desired link trajectories q_d(t) with their first two derivatives (Assumption 3), and link-side disturbances.
 
 Every reference is a ``Reference``: ``sample(t)`` gives (q_d, q̇_d, q̈_d) as numbers, ``sample(t, ops)`` the
-same expressions on CasADi symbols for the compiled engines. The paper's sinusoid is closed-form; planned,
-interpolated and recorded trajectories are ``PiecewisePolynomialReference`` pieces.
+same expressions on CasADi symbols for the compiled engines. The paper's sinusoid and the Fourier-series
+excitation of identification (``ExcitationReference``) are closed-form; planned (``MoveReference``: ruckig's
+jerk-limited moves), interpolated and recorded trajectories are ``PiecewisePolynomialReference`` pieces.
 """
 
 from fjdsc.reference.base import Reference, ramped, smoothstep5

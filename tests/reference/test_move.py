@@ -18,6 +18,7 @@ from fjdsc.experiment.build import build
 from fjdsc.reference import MoveReference, plan_move
 from fjdsc.reference.move import MoveSection, limits_of
 from fjdsc.reference.plugin import TrajectoryContext
+from fjdsc.simulation.compiled.parameters import undeclared_leaves, walk
 from tests.reference.checks import assert_derivatives, assert_engines_agree, assert_symbols_equal_numbers
 
 RNG = np.random.default_rng(11)
@@ -61,6 +62,12 @@ def test_equals_ruckig_at_random_times(move):
 def test_cubic_pieces_on_every_joint_s_phases(move):
     """d = 4 (constant jerk per piece), and each segment is cut at every joint's phase boundaries."""
     assert move.order == 4 and move.pieces > 3 * 7  # at least 7 phases per segment, plus dwells
+
+
+def test_only_its_pieces_are_inputs_of_the_compiled_loop(move):
+    """Targets and arrivals are not read by the loop (graph_ignored): moves of as many pieces share one loop."""
+    assert not undeclared_leaves((move,))
+    assert not any("targets" in p or "arrivals" in p for p in walk(move).paths)
 
 
 def test_derivatives_are_those_of_q_d(move):

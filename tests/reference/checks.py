@@ -46,3 +46,14 @@ def assert_engines_agree(config, make_reference, duration=0.3):
     assert np.ptp(b.q, axis=0).max() > 1e-3  # the arm moved
     np.testing.assert_allclose(a.q, b.q, atol=1e-7)
     np.testing.assert_allclose(a.u, b.u, atol=1e-5 * np.abs(b.u).max())
+
+
+def assert_one_compiled_loop(first, second, config="paper/baseline"):
+    """Two references of one structure run on one compiled loop (its functions built once), each with its numbers."""
+    from fjdsc.simulation.compiled.cache import LoopCache
+    from fjdsc.simulation.compiled.graph import loop_functions
+
+    setup = build(load_experiment(config, {"simulation": {"duration": 0.1}}))
+    cache = LoopCache()
+    one, two = (loop_functions(setup.plant, setup.controller, r, None, cache=cache) for r in (first, second))
+    assert one.rhs is two.rhs and not np.array_equal(one.values, two.values)

@@ -12,7 +12,12 @@ from fjdsc.errors import ConfigError
 from fjdsc.experiment.build import build
 from fjdsc.reference import ExcitationReference, draw_excitation
 from fjdsc.simulation.compiled.parameters import undeclared_leaves
-from tests.reference.checks import assert_derivatives, assert_engines_agree, assert_symbols_equal_numbers
+from tests.reference.checks import (
+    assert_derivatives,
+    assert_engines_agree,
+    assert_one_compiled_loop,
+    assert_symbols_equal_numbers,
+)
 
 RNG = np.random.default_rng(5)
 F = 0.4  # f_f [Hz]
@@ -69,6 +74,9 @@ def test_its_coefficients_and_offset_are_inputs_of_the_compiled_loop(excitation)
     """Every array is declared in __parameters__: drawn coefficients share one compiled loop."""
     assert not undeclared_leaves((excitation,))
     assert set(ExcitationReference.__parameters__) == {"a", "b", "offset"}
+    n2 = (slice(0, 2), slice(None))
+    assert_one_compiled_loop(ExcitationReference(A_[n2], B_[n2], OFFSET[:2], F),
+                             ExcitationReference(B_[n2], A_[n2], -OFFSET[:2], F))
 
 
 LOWER, UPPER = np.array([-0.5, -3.0, -np.inf]), np.array([3.0, 0.2, np.inf])

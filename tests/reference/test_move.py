@@ -19,7 +19,12 @@ from fjdsc.reference import MoveReference, plan_move
 from fjdsc.reference.move import MoveSection, limits_of
 from fjdsc.reference.plugin import TrajectoryContext
 from fjdsc.simulation.compiled.parameters import undeclared_leaves, walk
-from tests.reference.checks import assert_derivatives, assert_engines_agree, assert_symbols_equal_numbers
+from tests.reference.checks import (
+    assert_derivatives,
+    assert_engines_agree,
+    assert_one_compiled_loop,
+    assert_symbols_equal_numbers,
+)
 
 RNG = np.random.default_rng(11)
 START = np.array([0.0, 0.5, -0.2])
@@ -68,6 +73,9 @@ def test_only_its_pieces_are_inputs_of_the_compiled_loop(move):
     """Targets and arrivals are not read by the loop (graph_ignored): moves of as many pieces share one loop."""
     assert not undeclared_leaves((move,))
     assert not any("targets" in p or "arrivals" in p for p in walk(move).paths)
+    limits = np.full(2, 3.0), np.full(2, 30.0), np.full(2, 300.0)
+    assert_one_compiled_loop(plan_move(np.zeros(2), np.array([[0.4, -0.3]]), *limits),
+                             plan_move(np.zeros(2), np.array([[-0.5, 0.1]]), *limits))
 
 
 def test_derivatives_are_those_of_q_d(move):

@@ -11,6 +11,7 @@ import pytest
 import yaml
 from ruckig import InputParameter, Ruckig, Trajectory
 
+from fjdsc._extras import MissingExtra
 from fjdsc._resources import configs_dir, urdf_dir
 from fjdsc.config import load_experiment
 from fjdsc.errors import ConfigError, FjdscWarning
@@ -225,3 +226,9 @@ def test_bundled_ur5_move_builds_inside_its_limits():
     assert len(move.targets) == 3 and move.duration < setup.experiment.options.duration
     _, dq, _ = move.on_grid(np.linspace(0.0, move.duration, 20001))
     assert np.all(np.abs(dq) <= 0.3 * np.array(setup.rigid.model.velocityLimit) * (1 + 1e-9))
+
+
+def test_without_ruckig_the_error_says_how_to_install_it(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ruckig", None)  # import ruckig now raises ImportError
+    with pytest.raises(MissingExtra, match=r"reference.type: move needs ruckig: pip install 'fjdsc\[trajectories\]'"):
+        plan_move(START, TARGETS, V, A, J)

@@ -13,6 +13,7 @@ from fjdsc.config.schema import InitialStateSection
 from fjdsc.controllers import Controller, ThetaHat
 from fjdsc.controllers.plugin import BuildContext, controller_type
 from fjdsc.errors import ConfigError, FjdscWarning, RobotModelError
+from fjdsc.experiment.feasibility import Feasibility, check_reference, warn_infeasible
 from fjdsc.experiment.loop_effects import loop_parts
 from fjdsc.experiment.sizing import vector_for_joints
 from fjdsc.loop_effects import LoopEffects
@@ -44,6 +45,8 @@ class Setup:
         gains_section: the ``controller.gains`` values used (the suggested ones when asked for).
         nominal_plant: the plant the controller was sized from (``plant`` itself without ``mismatch``).
         effects: the loop effects between law and plant (``fjdsc.loop_effects``), all off by default.
+        feasibility: the reference's positions, velocities and torque against the URDF's limits
+            (``fjdsc.experiment.feasibility``), on the true plant's J.
     """
 
     experiment: Experiment
@@ -58,6 +61,7 @@ class Setup:
     gains_section: dict
     nominal_plant: FlexibleJointPlant | None = None
     effects: LoopEffects | None = None
+    feasibility: Feasibility | None = None
 
 
 
@@ -65,8 +69,9 @@ class Setup:
 def build(exp: Experiment) -> Setup:
     """Load the arm and build plant, reference and controller, checking every size against it once.
 
-    What a user should know but that does not stop the run (a reference outside the URDF's
-    joint limits, the gain procedure's notes) is issued as ``FjdscWarning``.
+    What a user should know but that does not stop the run (a reference beyond the URDF's
+    position, velocity or effort limits: ``fjdsc.experiment.feasibility``; the gain procedure's
+    notes) is issued as ``FjdscWarning``.
 
     Raises:
         ConfigError: a vector whose length does not match the arm, naming the key.
@@ -87,12 +92,13 @@ def build(exp: Experiment) -> Setup:
                                 None if given_q is None else vector_for_joints(given_q, n, src("initial_state.q"),
                                                                                "initial_state.q"))
     reference = reference_types()[cfg.reference.type].build(context, cfg.reference)
-    _warn_outside_limits(rigid, reference, exp)
     disturbance = None
     if (d := cfg.disturbance) is not None:
         disturbance = disturbance_types()[d.type].build(replace(context, section="disturbance"), d)
 
     true_plant, effects = loop_parts(exp, plant)  # loop effects: the true plant (mismatch, friction), the loop's
+    feasibility = check_reference(rigid, reference, exp.options.duration, true_plant.motor_inertia)
+    warn_infeasible(feasibility, f"{exp.name}: reference")
     x0 = initial_state(cfg.initial_state, true_plant, reference, src)
     _warn_initial_outside_limits(rigid, true_plant.split(x0)[0], exp)
 
@@ -103,7 +109,7 @@ def build(exp: Experiment) -> Setup:
                        src, exp.raw["controller"])
     controller, gains_section = controller_type(section.type).build(ctx, section)
     return Setup(exp, rigid, base, true_plant, controller, reference, disturbance, x0, nominal, gains_section,
-                 nominal_plant=plant, effects=effects)
+                 nominal_plant=plant, effects=effects, feasibility=feasibility)
 
 
 def _load_arm(exp: Experiment) -> RigidModel:
@@ -115,18 +121,6 @@ def _load_arm(exp: Experiment) -> RigidModel:
         if key:
             raise ConfigError(str(e), source=exp.source_of(f"robot.{key}"), key=f"robot.{key}") from e
         raise
-
-
-def _warn_outside_limits(rigid: RigidModel, reference: Reference, exp: Experiment) -> None:
-    """Warn when q_d leaves a joint's URDF range (the arm would hit its stop)."""
-    lower, upper = rigid.position_limits()
-    low, high = reference.position_range(exp.options.duration)
-    bounded = (upper > lower) & (upper - lower < 1e3)  # a joint stated without limits has none here
-    for j in np.flatnonzero(bounded & ((low < lower - 1e-9) | (high > upper + 1e-9))):
-        warnings.warn(
-            f"{exp.name}: reference: joint '{rigid.joint_names[j]}' moves over "
-            f"[{low[j]:.4g}, {high[j]:.4g}], outside its URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]",
-            FjdscWarning, stacklevel=3)
 
 
 def _warn_initial_outside_limits(rigid: RigidModel, q0: np.ndarray, exp: Experiment) -> None:

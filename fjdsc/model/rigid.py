@@ -85,6 +85,12 @@ class RigidModel:
         limits = np.array(self.model.effortLimit, dtype=float)
         return np.where(limits > 0, limits, np.nan)
 
+    def velocity_limits(self) -> np.ndarray:
+        """The URDF's velocity limit per joint [rad/s or m/s] (``<limit velocity>``, Pinocchio's ``velocityLimit``
+        of the actuated joints: locked joints are gone from ``model``); NaN where the URDF states none (0 or inf)."""
+        limits = np.array(self.model.velocityLimit, dtype=float)
+        return np.where((limits > 0) & np.isfinite(limits), limits, np.nan)
+
     def position_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper position limits per joint [rad or m]."""
         return np.array(self.model.lowerPositionLimit), np.array(self.model.upperPositionLimit)

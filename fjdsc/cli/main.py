@@ -1,6 +1,6 @@
 """The ``fjdsc`` command: a thin layer over the Python API.
 
-Exit codes: 0 done; 2 a user error (a bad config, a missing URDF, a folder in
+Exit codes: 0 done; 1 ``fjdsc check --strict`` found a reference beyond a URDF limit; 2 a user error (a bad config, a missing URDF, a folder in
 the way, a wrong argument), printed as one line on stderr, with the traceback
 only under ``-v``; 3 a run that diverged (its files kept, marked diverged);
 130 interrupted (SIGINT or SIGTERM). Warnings print as one line each, and
@@ -29,7 +29,8 @@ EXIT_BROKEN_PIPE = 141
 
 #: Modules that add subcommands: each has ``register(subparsers)``.
 COMMAND_MODULES: tuple[str, ...] = ("fjdsc.cli.view", "fjdsc.cli.reproduce", "fjdsc.cli.gains",
-                                    "fjdsc.cli.compare", "fjdsc.cli.min_rate", "fjdsc.cli.study")
+                                    "fjdsc.cli.compare", "fjdsc.cli.min_rate", "fjdsc.cli.study",
+                                    "fjdsc.cli.check")
 
 
 class UsageError(Exception):

@@ -1,10 +1,11 @@
 """The ``fjdsc`` command: a thin layer over the Python API.
 
-Exit codes: 0 done; 1 ``fjdsc check --strict`` found a reference beyond a URDF limit; 2 a user error (a bad config, a missing URDF, a folder in
-the way, a wrong argument), printed as one line on stderr, with the traceback
-only under ``-v``; 3 a run that diverged (its files kept, marked diverged);
-130 interrupted (SIGINT or SIGTERM). Warnings print as one line each, and
-``-q`` leaves only errors. Nothing heavy is imported before a command runs,
+Exit codes: 0 done; 1 ``fjdsc check --strict`` found a reference beyond a URDF
+limit; 2 a user error (a bad config, a missing URDF, a folder in the way, a
+wrong argument), printed as one line on stderr, with the traceback only under
+``-v``; 3 a run that diverged (its files kept, marked diverged); 130
+interrupted (SIGINT or SIGTERM). Warnings print as one line each, and ``-q``
+leaves only errors. Nothing heavy is imported before a command runs,
 so ``fjdsc --help`` and ``fjdsc --version`` answer at once.
 """
 

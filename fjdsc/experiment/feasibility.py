@@ -108,7 +108,8 @@ class Feasibility:
             unit, effort = self.units[j]
             if np.isfinite(self.exit_time[j]):
                 lines.append(f"joint '{name}' moves over [{self.low[j]:.4g}, {self.high[j]:.4g}], outside its URDF "
-                             f"limits [{self.lower[j]:.4g}, {self.upper[j]:.4g}] (first at t = {self.exit_time[j]:.3g} s)")
+                             f"limits [{self.lower[j]:.4g}, {self.upper[j]:.4g}] "
+                             f"(first at t = {self.exit_time[j]:.3g} s)")
             if self.speed[j] > self.velocity_limit[j] * (1 + RTOL):
                 lines.append(f"joint '{name}' moves at {self.speed[j]:.4g} {unit}/s at t = {self.speed_time[j]:.3g} s, "
                              f"above its URDF velocity limit {self.velocity_limit[j]:.4g} {unit}/s")

@@ -15,7 +15,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     from fjdsc.viewer.live import view_run
 
     view_run(args.run_dir, speed=args.speed, port=args.port, fps=args.fps,
-             deflection_scale=args.deflection_scale, open_browser=args.open)
+             deflection_scale=args.deflection_scale, open_browser=args.open, frame=args.frame)
     return 0
 
 
@@ -24,7 +24,7 @@ def cmd_export_html(args: argparse.Namespace) -> int:
     from fjdsc.viewer.html import export_html
 
     out = export_html(args.run_dir, args.output, speed=args.speed, fps=args.fps,
-                      deflection_scale=args.deflection_scale)
+                      deflection_scale=args.deflection_scale, frame=args.frame)
     print(f"animation: {out} ({out.stat().st_size / 1e6:.2f} MB)")
     return 0
 
@@ -35,14 +35,17 @@ def _playback_options(p: argparse.ArgumentParser, fps: float) -> None:
     p.add_argument("--fps", type=positive_float, default=fps, help=f"frames per wall-clock second (default {fps:g})")
     p.add_argument("--deflection-scale", type=positive_float, default=1.0, metavar="S",
                    help="draw the motor needle at q + S (q_m - q) to make small joint deflections visible (default 1)")
+    p.add_argument("--frame", metavar="NAME", help="the URDF frame whose reference path is drawn as a line "
+                   "(default: the last frame of the chain, e.g. tool0)")
 
 
 def register(subparsers) -> None:
     """Add ``view`` and ``export-html`` to the ``fjdsc`` command."""
     p = subparsers.add_parser(
         "view", help="play a run in a meshcat viewer in the browser (127.0.0.1), looping until Ctrl-C",
-        description="Shows the arm at q(t), a green ghost at the reference q_d(t), and per joint a red motor "
-                    "needle (q_m) against a dark link needle (q): their angle is the joint deflection.")
+        description="Shows the arm at q(t), a green ghost at the reference q_d(t) with the path of its tool "
+                    "frame as a line, and per joint a red motor needle (q_m) against a dark link needle (q): "
+                    "their angle is the joint deflection.")
     p.add_argument("run_dir", help="a run folder written by 'fjdsc run'")
     p.add_argument("--port", type=port, help="HTTP port on 127.0.0.1 (default: first free from 7000)")
     p.add_argument("--open", action="store_true", help="also open the URL in the default browser")
@@ -51,8 +54,8 @@ def register(subparsers) -> None:
 
     p = subparsers.add_parser(
         "export-html", help="write a run as one self-contained HTML animation that opens offline",
-        description="Writes <RUN_DIR>/animation.html (or --out FILE): the arm, the reference ghost and the "
-                    "deflection needles, looping; nothing is fetched from the network.")
+        description="Writes <RUN_DIR>/animation.html (or --out FILE): the arm, the reference ghost and its "
+                    "tool frame's path, the deflection needles, looping; nothing is fetched from the network.")
     p.add_argument("run_dir", help="a run folder written by 'fjdsc run'")
     p.add_argument(
         "-o", "--out", "--output", dest="output", help="the HTML file to write (default: RUN_DIR/animation.html)"

@@ -215,6 +215,7 @@ def export_html(
     speed: float = 1.0,
     fps: float = 30.0,
     deflection_scale: float = 1.0,
+    frame: str | None = None,
 ) -> Path:
     """Write a run as one self-contained HTML animation (opens offline, loops forever).
 
@@ -224,6 +225,7 @@ def export_html(
         speed: run seconds per wall-clock second (1 = real time).
         fps: key frames per wall-clock second [1/s].
         deflection_scale: the motor needle shows q + scale (q_m - q); 1 draws the true deflection.
+        frame: the frame whose reference path is drawn (None: the last frame of the chain).
 
     Returns:
         The path of the file written.
@@ -238,7 +240,7 @@ def export_html(
     if out.is_dir():
         raise ViewerError(f"{out} is a folder; give a file name such as {out / 'animation.html'}")
     check_replaceable_page(out)
-    scene = load_scene(run_dir, deflection_scale=deflection_scale)
+    scene = load_scene(run_dir, deflection_scale=deflection_scale, frame=frame)
     commands = [pack(c) for c in scene.static_commands()]
     commands.append(pack(build_animation(scene, speed=speed, fps=fps)))
     page = html_document(scene, commands, speed) + PAGE_SIGNATURE

@@ -207,6 +207,7 @@ def view_run(
     deflection_scale: float = 1.0,
     open_browser: bool = False,
     stop_after: float | None = None,
+    frame: str | None = None,
 ) -> None:
     """Serve a run on 127.0.0.1, print the URL, and play it in real time until Ctrl-C (or ``stop_after``).
 
@@ -220,6 +221,7 @@ def view_run(
         deflection_scale: the motor needle shows q + scale (q_m - q); 1 draws the true deflection.
         open_browser: also open the URL in the default browser.
         stop_after: wall-clock seconds to play for, or None until Ctrl-C.
+        frame: the frame whose reference path is drawn (None: the last frame of the chain).
 
     Raises:
         FjdscError: the folder is not a run, or its robot cannot be loaded.
@@ -227,7 +229,7 @@ def view_run(
     """
     check_playback(speed, fps)
     require("viewer", "meshcat", "fjdsc view")
-    scene = load_scene(run_dir, deflection_scale=deflection_scale)
+    scene = load_scene(run_dir, deflection_scale=deflection_scale, frame=frame)
     status = sys.stderr.isatty()
     span = scene.motion.span
 

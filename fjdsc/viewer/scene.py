@@ -9,7 +9,11 @@ viewer's "Scene" menu can hide each one):
 - ``deflection``: at every joint a dark needle fixed to the link (angle q_j)
   and a red needle at the motor angle q_m_j, both drawn on top of everything,
   so the angle between them is the joint deflection q_m_j - q_j (the spring
-  torque is K (q_m - q), eq. (1)).
+  torque is K (q_m - q), eq. (1));
+- ``reference_path``: a dark green line through FK(q_d) of the ghost's tool
+  frame along the run (the last frame of the chain, or ``frame``), so the
+  path the reference asks of the end of the arm is seen whole
+  (``fjdsc.viewer.trace``).
 
 The scene is a list of meshcat commands (built without any server, so the
 HTML export needs no port) and, for any instant, the pose of every moving
@@ -30,6 +34,7 @@ import pinocchio as pin
 
 from fjdsc.errors import ViewerError
 from fjdsc.viewer.geometry import box_corners, material, meshcat_geometry
+from fjdsc.viewer.trace import PATH_NODE, frame_path, path_command, sample_rows, tool_frame
 
 #: The meshcat path under which the whole scene lives.
 ROOT = ("meshcat", "fjdsc")
@@ -130,6 +135,9 @@ class ArmScene:
         gravity: gravity in the base frame [m/s^2] (drawn pointing down).
         deflection_scale: the motor needle is drawn at q + scale (q_m - q) (1 = true size).
         diverged: the run was marked diverged in metrics.json.
+        frame: the frame whose path is drawn (None: the last frame on the last joint, ``trace.tool_frame``).
+        path_q: the q_d (m, n) the path goes through (None: the run's q_d, at most ``trace.MAX_POINTS`` rows
+            of it); ``trace.reference_q`` gives it for any ``Reference``.
     """
 
     name: str
@@ -139,6 +147,8 @@ class ArmScene:
     gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)
     deflection_scale: float = 1.0
     diverged: bool = False
+    frame: str | None = None
+    path_q: np.ndarray | None = None
     _data: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -155,6 +165,10 @@ class ArmScene:
             jdata = jmodel.createData()
             jmodel.calc(jdata, pin.neutral(self.model))
             self._axes.append(np.asarray(jdata.S, dtype=float).reshape(6))
+        self.frame_id = tool_frame(self.model, self.frame)
+        path_q = self.motion.q_d[sample_rows(len(self.motion.t))] if self.path_q is None else self.path_q
+        #: the reference's path of the tool frame [m, base frame], shape (m, 3)
+        self.path_points = frame_path(self.model, self.frame_id, np.atleast_2d(path_q))
         self.center, self.radius, self.floor = self._bounds()
 
     # -- poses ----------------------------------------------------------------
@@ -221,6 +235,7 @@ class ArmScene:
                 for parent, placement, local in corners:
                     T = poses[parent] @ placement
                     points.append(local @ T[:3, :3].T + T[:3, 3])
+        points.append(self.path_points)
         self._swept = np.vstack(points) @ self.up.T
         lo, hi = self._swept.min(axis=0), self._swept.max(axis=0)
         radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.05)
@@ -264,6 +279,7 @@ class ArmScene:
                 cmds.append(SetObject(geometry, look, path))
                 cmds.append(SetTransform(placement, path))
         cmds += self._needle_commands()
+        cmds.append(path_command(self.path_points, scene_path(PATH_NODE)))
         for path, pose in self.poses_at(float(self.motion.t[0])):
             cmds.append(SetTransform(pose, scene_path(*path)))
         # meshcat's orbit camera always looks at the world origin, where the root put the arm's centre;
@@ -319,16 +335,18 @@ class ArmScene:
         raise AssertionError("unreachable: a basis vector is always off the axis")  # pragma: no cover
 
 
-def load_scene(run_dir: str | Path, *, deflection_scale: float = 1.0) -> ArmScene:
+def load_scene(run_dir: str | Path, *, deflection_scale: float = 1.0, frame: str | None = None) -> ArmScene:
     """Read a run folder and build its scene (the arm is loaded from the run's resolved config).
 
     Args:
         run_dir: a folder written by ``fjdsc run``.
         deflection_scale: the motor needle shows q + scale (q_m - q); 1 draws the true deflection.
+        frame: the frame whose reference path is drawn (None: the last frame of the chain).
 
     Raises:
         FjdscError: the folder is not a run, its robot cannot be loaded, or its joints differ from the robot's.
-        ViewerError: the time series lacks q, q_d or q_m, or the visual geometry cannot be built.
+        ViewerError: the time series lacks q, q_d or q_m, the visual geometry cannot be built, or ``frame``
+            is not a frame of the arm.
     """
     from fjdsc.config import parse_experiment
     from fjdsc.model.rigid import load_robot
@@ -350,4 +368,4 @@ def load_scene(run_dir: str | Path, *, deflection_scale: float = 1.0) -> ArmScen
         raise ViewerError(f"{experiment.robot.urdf_path()}: the URDF has no <visual> geometry to draw")
     return ArmScene(name=str(run.config.get("name", Path(run_dir).name)), model=rigid.model, visuals=visuals,
                     motion=motion, gravity=experiment.robot.gravity, deflection_scale=deflection_scale,
-                    diverged=run.metrics.diverged or motion.dropped_rows > 0)
+                    diverged=run.metrics.diverged or motion.dropped_rows > 0, frame=frame)

@@ -281,6 +281,11 @@ def test_html_plays_offline_in_chromium(browser, runs, html_files, arm):
     expected = scene.root_transform() @ dict(scene.poses_at(scene.motion.t[0] + 10 / 30))[("arm", node)]
     np.testing.assert_allclose(m, expected, atol=1e-4)
     assert_draws_arm(page.screenshot(True), page.screenshot(False))
+    # the reference's path: one three.js Line with a point per row of scene.path_points
+    count = page.page.evaluate("""(p) => { let n = null; viewer.scene_tree.find(p).object.traverse((o) => {
+                                      if (o.isLine) n = o.geometry.attributes.position.count; }); return n; }""",
+                               ["meshcat", "fjdsc", "reference_path"])
+    assert count == len(scene.path_points)
     assert page.requests == [url], f"requests besides the page itself: {page.requests[1:]}"
     assert page.errors == []
     page.page.close()

@@ -98,6 +98,12 @@ class Page:
                 return True
         return False
 
+    def path_points(self) -> int | None:
+        """The number of points of the reference's path (a three.js Line), None if there is none."""
+        return self.page.evaluate("""(p) => { let n = null; viewer.scene_tree.find(p).object.traverse((o) => {
+                                       if (o.isLine) n = o.geometry.attributes.position.count; }); return n; }""",
+                                  ["meshcat", "fjdsc", "reference_path"])
+
     def screenshot(self, scene_visible: bool) -> np.ndarray:
         """An RGB screenshot with the run's scene shown or hidden (the grid and background stay)."""
         import io
@@ -281,11 +287,7 @@ def test_html_plays_offline_in_chromium(browser, runs, html_files, arm):
     expected = scene.root_transform() @ dict(scene.poses_at(scene.motion.t[0] + 10 / 30))[("arm", node)]
     np.testing.assert_allclose(m, expected, atol=1e-4)
     assert_draws_arm(page.screenshot(True), page.screenshot(False))
-    # the reference's path: one three.js Line with a point per row of scene.path_points
-    count = page.page.evaluate("""(p) => { let n = null; viewer.scene_tree.find(p).object.traverse((o) => {
-                                      if (o.isLine) n = o.geometry.attributes.position.count; }); return n; }""",
-                               ["meshcat", "fjdsc", "reference_path"])
-    assert count == len(scene.path_points)
+    assert page.path_points() == len(scene.path_points)  # the reference's path is drawn whole
     assert page.requests == [url], f"requests besides the page itself: {page.requests[1:]}"
     assert page.errors == []
     page.page.close()
@@ -324,11 +326,13 @@ def test_live_viewer_serves_the_moving_arm(browser, runs):
                 "(p) => typeof viewer !== 'undefined' && viewer.scene_tree.find(p).object.children.length > 0",
                 arg=ARM_NODE + [node])
             moves = page.moves(node)
+            path_points = page.path_points()
             shown, hidden = page.screenshot(True), page.screenshot(False)
         finally:
             stop.set()
             player.join()
     assert moves, "the arm does not move"
+    assert path_points == len(scene.path_points)
     assert_draws_arm(shown, hidden)
     assert all(r.startswith((viewer.url.split("/static")[0], "ws://127.0.0.1")) for r in page.requests)
     assert page.errors == []

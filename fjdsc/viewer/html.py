@@ -132,7 +132,9 @@ body {{ margin: 0; }}
 <span class="fjdsc-swatch" style="background:#888"></span>arm at q(t) &nbsp;
 <span class="fjdsc-swatch" style="background:{desired}"></span>ghost at q<sub>d</sub>(t): tracking error &nbsp;
 <span class="fjdsc-swatch" style="background:{motor}"></span>motor q<sub>m</sub> vs
-<span class="fjdsc-swatch" style="background:{link}"></span>link q needles: joint deflection{scale}
+<span class="fjdsc-swatch" style="background:{link}"></span>link q needles: joint deflection{scale} &nbsp;
+<span class="fjdsc-swatch" style="background:{path}; height:3px; vertical-align:3px"></span>path of {frame} along
+q<sub>d</sub>
 </div>
 <script>
 {script}
@@ -169,6 +171,7 @@ def _css(rgb) -> str:
 def html_document(scene: ArmScene, commands: list[bytes], speed: float) -> str:
     """The page: meshcat's script inlined, then the commands, decoded and handled in order."""
     from fjdsc.viewer.scene import DESIRED_RGBA, LINK_NEEDLE_RGB, MOTOR_NEEDLE_RGB
+    from fjdsc.viewer.trace import PATH_RGB
 
     lines = ",\n".join(f'    "{base64.b64encode(c).decode("ascii")}"' for c in commands)
     note = ""
@@ -179,6 +182,7 @@ def html_document(scene: ArmScene, commands: list[bytes], speed: float) -> str:
     return _PAGE.format(
         title=html_text.escape(f"fjdsc: {scene.name}"), name=html_text.escape(scene.name), note=html_text.escape(note),
         desired=_css(DESIRED_RGBA), motor=_css(MOTOR_NEEDLE_RGB), link=_css(LINK_NEEDLE_RGB), scale=scale,
+        path=_css(PATH_RGB), frame=html_text.escape(scene.model.frames[scene.frame_id].name),
         script=viewer_script(), info=json.dumps(info).replace("</", "<\\/"), commands=lines,
     )
 

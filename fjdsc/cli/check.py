@@ -40,11 +40,16 @@ def register(subparsers) -> None:
 
 def cmd_check(args: argparse.Namespace) -> int:
     """Build every config, print its feasibility table; the exit code as the module says."""
+    from dataclasses import replace
+
     from fjdsc.config import command_overrides, load_experiment
     from fjdsc.experiment.build import build
+    from fjdsc.files.paths import run_folder_name
 
     overrides = command_overrides(args.set, args.duration)
     experiments = [load_experiment(config, overrides) for config in args.config]  # every config checked first
+    # named as `fjdsc run` names them (the file's stem), so the warnings read the same
+    experiments = [replace(exp, name=run_folder_name(exp.name, exp.source)) for exp in experiments]
     broken = 0
     for exp in experiments:
         setup = build(exp)

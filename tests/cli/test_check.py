@@ -74,3 +74,12 @@ def test_check_is_in_the_help(capsys):
     except SystemExit:
         pass
     assert "check" in capsys.readouterr().out
+
+
+def test_run_prints_the_same_warnings(tmp_path, capsys):
+    """``fjdsc run`` builds the same check: its broken limits come as ``fjdsc: warning:`` lines before the run."""
+    args = ["run", "arms/ur5_fj", "--set", "reference.frequency=2.0", "--duration", "0.2", "--no-plots",
+            "--out", str(tmp_path / "run")]
+    assert main(args) in (0, 3)
+    warned = [line for line in capsys.readouterr().err.splitlines() if line.startswith("fjdsc: warning:")]
+    assert sum("above its URDF velocity limit" in line for line in warned) == 6

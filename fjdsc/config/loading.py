@@ -24,6 +24,7 @@ from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, GainError, quote
 from fjdsc.files.paths import check_run_name
 from fjdsc.files.yaml_file import parse_yaml, read_yaml
 from fjdsc.model.rigid import RobotSpec
+from fjdsc.reference.plugin import DISTURBANCE_MODULES, REFERENCE_MODULES, types_of
 from fjdsc.simulation import SimulationOptions
 
 if TYPE_CHECKING:
@@ -92,7 +93,7 @@ def load_experiment(path: str | Path, overrides: dict | None = None, overrides_s
         if e.source in (None, str(path)):
             raise
         raise ConfigError(f"a file it extends cannot be used: {e}", source=str(path), key="extends") from e
-    replaced = changes_controller_type(data, overrides)
+    replaced = replaced_sections(data, overrides)
     merge_overrides(data, copy.deepcopy(overrides))
     _record(origins, overrides, overrides_source, replaced)
     origins.update(getattr(overrides, "flags", {}))  # e.g. simulation.duration from --duration
@@ -126,7 +127,7 @@ def _load_layers(path: Path, chain: tuple[Path, ...], origins: dict[str, str]) -
     base = _load_layers(parent_path, chain + (resolved,), origins)
     base.pop("name", None)  # a name belongs to its own file
     origins.pop("name", None)
-    replaced = changes_controller_type(base, data)
+    replaced = replaced_sections(base, data)
     merge_overrides(base, data)
     _record(origins, data, src, replaced)
     return base
@@ -174,11 +175,11 @@ def _parent_file(parent: Any, path: Path, src: str) -> Path:
 def merge_overrides(data: dict, overrides: dict) -> None:
     """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing.
 
-    A ``controller`` section that names another ``type`` than the one below replaces that section
-    whole: one controller's keys mean nothing to another.
+    A ``controller``, ``reference`` or ``disturbance`` section that names another ``type`` than the one
+    below replaces that section whole: one type's keys mean nothing to another.
     """
-    if changes_controller_type(data, overrides):
-        data["controller"] = {}
+    for section in replaced_sections(data, overrides):
+        data[section] = {}
     for key, value in overrides.items():
         if isinstance(value, dict) and isinstance(data.get(key), dict):
             merge_overrides(data[key], value)
@@ -207,19 +208,25 @@ def command_overrides(assignments: list[str] | None, duration: float | None = No
     return overrides
 
 
-def changes_controller_type(data: dict, layer: dict) -> bool:
-    """Whether ``layer`` names a controller type other than the one ``data`` has (default ``adaptive_dsc``)."""
-    below, above = data.get("controller"), layer.get("controller")
-    if not (isinstance(below, dict) and isinstance(above, dict) and "type" in above):
-        return False
-    return above["type"] != below.get("type", default_type())
+def replaced_sections(data: dict, layer: dict) -> tuple[str, ...]:
+    """The sections of ``controller``, ``reference`` and ``disturbance`` for which ``layer`` names a ``type``
+    other than the one ``data`` has (defaults ``adaptive_dsc``, and the first reference and disturbance type)."""
+    defaults = {"controller": default_type(), "reference": types_of(REFERENCE_MODULES)[0][0],
+                "disturbance": types_of(DISTURBANCE_MODULES)[0][0]}
+    replaced = []
+    for section, default in defaults.items():
+        below, above = data.get(section), layer.get(section)
+        if isinstance(below, dict) and isinstance(above, dict) and "type" in above:
+            if above["type"] != below.get("type", default):
+                replaced.append(section)
+    return tuple(replaced)
 
 
-def _record(origins: dict[str, str], layer: dict, source: str, replaced: bool = False) -> None:
+def _record(origins: dict[str, str], layer: dict, source: str, replaced: tuple[str, ...] = ()) -> None:
     """Note that ``source`` wrote every value of ``layer`` (what it replaces below a key is forgotten;
-    ``replaced``: the layer replaced the controller section whole)."""
-    if replaced:
-        for below in [k for k in origins if k == "controller" or k.startswith("controller.")]:
+    ``replaced``: the sections the layer replaced whole)."""
+    for section in replaced:
+        for below in [k for k in origins if k == section or k.startswith(section + ".")]:
             del origins[below]
     for key in _dotted_keys(layer):
         for below in [k for k in origins if k.startswith(key + ".")]:

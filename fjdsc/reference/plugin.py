@@ -29,7 +29,9 @@ if TYPE_CHECKING:
 #: Modules that define a reference ``TYPE`` (a leading dot: under ``fjdsc.reference``); the first is the default.
 REFERENCE_MODULES: tuple[str, ...] = (
     ".sinusoid",
+    ".waypoints",
     ".move",
+    ".file",
     ".excitation",
 )
 #: Modules that define a disturbance ``TYPE``; the first is the default.
@@ -37,6 +39,7 @@ DISTURBANCE_MODULES: tuple[str, ...] = (
     ".disturbance",
     ".disturbance_step",
     ".disturbance_pulse",
+    ".disturbance_file",
 )
 
 

@@ -1,4 +1,4 @@
-"""Write a recorded-looking joint trajectory of the paper's two-link arm: configs/trajectories/data/paper_arm_recorded.csv.
+"""Write configs/trajectories/data/paper_arm_recorded.csv, a recorded-looking trajectory of the paper's arm.
 
 A smooth random motion (seed 2026): per joint a sum of six sinusoids of random frequency (0.15-0.9 Hz),
 phase and amplitude, scaled to a peak of 0.9 rad, started from rest at q = 0 by the quintic smoothstep over

@@ -147,10 +147,10 @@ def _joint_columns(arrays: dict[str, np.ndarray], path: Path) -> dict[str, np.nd
     unknown = sorted(set(arrays) - set(NPZ_ARRAYS))
     if unknown or "t" not in arrays or "joint_names" not in arrays:
         raise fail(f"arrays {', '.join(sorted(arrays))}: with 'q' expected t, q, joint_names and optional dq, ddq")
-    names = arrays["joint_names"]
-    if names.ndim != 1 or names.dtype.kind not in "US":
-        raise fail(f"array 'joint_names' of shape {names.shape} and type {names.dtype}: expected (n,) strings")
-    names = [str(name) for name in names]
+    given = arrays["joint_names"]
+    if given.ndim != 1 or given.dtype.kind not in "US":
+        raise fail(f"array 'joint_names' of shape {given.shape} and type {given.dtype}: expected (n,) strings")
+    names = [str(name) for name in given]
     columns = {"t": _numbers(arrays["t"], "t", path)}
     for key, suffix in (("q", ""), ("dq", ".dq"), ("ddq", ".ddq")):
         if key not in arrays:
@@ -204,7 +204,7 @@ def _check(table: Table) -> None:
     """At least 2 rows, every value finite, t strictly increasing."""
     t = table.t
     if len(t) < 2:
-        raise table.error(f"{len(t)} rows: expected at least 2 samples")
+        raise table.error(f"{len(t)} row{'' if len(t) == 1 else 's'}: expected at least 2 samples")
     for name, values in table.columns.items():
         bad = np.flatnonzero(~np.isfinite(values))
         if len(bad):

@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 
-from fjdsc.cli.main import main
 from fjdsc.config import load_experiment
 from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.experiment.build import build

@@ -33,7 +33,8 @@ CASES = {
     "time repeats": ("a.csv", GOOD.replace("0.2,0.2", "0.1,0.2"), r"column 't', row 3 \(line 4\): times must "
                                                                    r"increase strictly, got 0\.1 s after 0\.1 s"),
     "time goes back": ("a.csv", GOOD.replace("0.3,0.1", "0.15,0.1"), r"column 't', row 4 \(line 5\)"),
-    "nan": ("a.csv", GOOD.replace("0.2,0.2,0.1", "0.2,0.2,nan"), r"column 'joint2', row 3 \(line 4\): expected a finite number, got nan"),
+    "nan": ("a.csv", GOOD.replace("0.2,0.2,0.1", "0.2,0.2,nan"),
+            r"column 'joint2', row 3 \(line 4\): expected a finite number, got nan"),
     "inf": ("a.csv", GOOD.replace("0.1,0.1,0.2", "0.1,1e400,0.2"), r"column 'joint1', row 2 \(line 3\): expected a "
                                                                    r"finite number, got inf"),
     "text": ("a.csv", GOOD.replace("0.1,0.1,0.2", "0.1,up,0.2"), r"column 'joint1', row 2 \(line 3\): expected a "
@@ -46,12 +47,12 @@ CASES = {
     "no t": ("a.csv", GOOD.replace("t,", "time,"), r"no column 't' \(the time \[s\]\); the columns are 'time'"),
     "name twice": ("a.csv", GOOD.replace("joint2", "joint1"), r"columns named twice: joint1"),
     "empty name": ("a.csv", GOOD.replace("joint2", ""), r"column 3: expected a column name"),
-    "one row": ("a.csv", "t,joint1,joint2\n0,0,0\n", r"1 rows: expected at least 2 samples"),
+    "one row": ("a.csv", "t,joint1,joint2\n0,0,0\n", r"1 row: expected at least 2 samples"),
     "header only": ("a.csv", "t,joint1,joint2\n", r"0 rows: expected at least 2 samples"),
     "empty": ("a.csv", "", r"no header line"),
     "binary": ("a.csv", b"\xff\xfe\x00\x81garbage", r"not a CSV file: not UTF-8 text"),
-    "ends before the run": ("a.csv", GOOD.replace("0.4,0.0,0.0\n", ""), r"spans t = 0 \.\. 0\.3 s, which does not "
-                                                                         r"cover the run \(simulation\.duration = 0\.35"),
+    "ends before the run": ("a.csv", GOOD.replace("0.4,0.0,0.0\n", ""),
+                            r"spans t = 0 \.\. 0\.3 s, which does not cover the run \(simulation\.duration = 0\.35"),
     "starts after the run": ("a.csv", "t,joint1,joint2\n1,0,0\n2,0,0\n", r"spans t = 1 \.\. 2 s"),
     "partial velocities": ("a.csv", "t,joint1,joint2,joint1.dq\n0,0,0,0\n0.4,0,0,0\n", r"no column 'joint2\.dq'"),
     "accelerations alone": ("a.csv", "t,joint1,joint2,joint1.ddq,joint2.ddq\n0,0,0,0,0\n0.4,0,0,0,0\n",

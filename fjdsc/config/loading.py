@@ -172,17 +172,18 @@ def _parent_file(parent: Any, path: Path, src: str) -> Path:
                           key="extends") from e
 
 
-def merge_overrides(data: dict, overrides: dict) -> None:
+def merge_overrides(data: dict, overrides: dict, gather: bool = False) -> None:
     """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing.
 
     A ``controller``, ``reference`` or ``disturbance`` section that names another ``type`` than the one
-    below replaces that section whole: one type's keys mean nothing to another.
+    below replaces that section whole: one type's keys mean nothing to another. ``gather``: ``data`` is a
+    layer being gathered (``--set`` after ``--set``), whose sections are partial: nothing is replaced.
     """
-    for section in replaced_sections(data, overrides):
+    for section in () if gather else replaced_sections(data, overrides):
         data[section] = {}
     for key, value in overrides.items():
         if isinstance(value, dict) and isinstance(data.get(key), dict):
-            merge_overrides(data[key], value)
+            merge_overrides(data[key], value, gather)
         else:
             data[key] = value
 
@@ -201,7 +202,7 @@ def command_overrides(assignments: list[str] | None, duration: float | None = No
     (``--duration`` over a ``--set simulation.duration``, and named as the source of that key)."""
     overrides = CommandLayer()
     for assignment in assignments or ():
-        merge_overrides(overrides, parse_assignment(assignment))
+        merge_overrides(overrides, parse_assignment(assignment), gather=True)
     if duration is not None:
         merge_overrides(overrides, {"simulation": {"duration": duration}})
         overrides.flags["simulation.duration"] = "--duration"

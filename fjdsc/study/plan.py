@@ -124,7 +124,7 @@ class Plan(Sequence[PlannedRun]):
         assignments = [f"{k}={yaml_value(v)}" for k, v in [*spec.file.set.items(), *values.items()]]
         overrides: dict = {}
         for assignment in assignments:  # as `fjdsc run --set` reads them, then lays them over the base
-            merge_overrides(overrides, parse_assignment(assignment))
+            merge_overrides(overrides, parse_assignment(assignment), gather=True)
         data = copy.deepcopy(self._base)
         merge_overrides(data, overrides)
         digest = config_hash(data)

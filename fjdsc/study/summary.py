@@ -26,6 +26,7 @@ import numpy as np
 
 from fjdsc._extras import require
 from fjdsc.study.spec import StudySpec
+from fjdsc.study.table import flatten
 
 #: Headline figures: (label in study.md, per-joint metric column stem, or a scalar column).
 HEADLINES = (("max |e| [rad]", "max_abs_error"), ("steady max |e| [rad]", "steady_max_abs_error"),
@@ -72,6 +73,19 @@ def _median(values: list[float]) -> float:
     return float(np.median(finite)) if finite else math.nan
 
 
+def _cell(row: dict, key: str) -> Any:
+    """A row's value of the grid key ``key``: its column, or for a list or mapping (a table of via points, a
+    whole section) the (column, value) pairs it was flattened into (``key[0][1]``, ``key.type``)."""
+    if key in row:
+        return row[key]
+    return tuple((k, v) for k, v in row.items() if k.startswith((key + "[", key + ".")))
+
+
+def _grid_cell(key: str, value: Any) -> Any:
+    """A grid value as ``_cell`` finds it in a row."""
+    return tuple(flatten({key: value}).items()) if isinstance(value, (list, tuple, dict)) else value
+
+
 def grid_section(spec: StudySpec, rows: list[dict], figures: Path) -> list[str]:
     """Median figures per value of each grid key (columns: the other grid keys' combinations), and figures."""
     keys = list(spec.file.grid)
@@ -80,7 +94,7 @@ def grid_section(spec: StudySpec, rows: list[dict], figures: Path) -> list[str]:
         others = [k for k in keys if k != key]
         series: dict[tuple, dict[Any, list[dict]]] = defaultdict(lambda: defaultdict(list))
         for row in rows:
-            series[tuple(row.get(k) for k in others)][row.get(key)].append(row)
+            series[tuple(_cell(row, k) for k in others)][_cell(row, key)].append(row)
         out += [
             "",
             f"### Against `{key}`" + (f" (one column per {', '.join(f'`{k}`' for k in others)})" if others else ""),
@@ -92,7 +106,8 @@ def grid_section(spec: StudySpec, rows: list[dict], figures: Path) -> list[str]:
         for label, stem in HEADLINES:
             lines = []
             for value in spec.file.grid[key]:
-                lines.append([value] + [_median([headline(r, stem) for r in by[value] if r["status"] == "ok"])
+                cell = _grid_cell(key, value)
+                lines.append([value] + [_median([headline(r, stem) for r in by[cell] if r["status"] == "ok"])
                                         for by in series.values()])
             out += [f"{label}:", ""] + _table([f"`{key}`", *labels], lines) + [""]
             if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in spec.file.grid[key]):

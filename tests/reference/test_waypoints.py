@@ -159,3 +159,24 @@ def test_bad_waypoints_in_code():
         waypoints([0.0, 1.0], [[0.0], [1.0]], blend="jump")
     with pytest.raises(ConfigError, match=r"reference\.positions: expected 2 rows"):
         waypoints([0.0, 1.0], [[0.0], [1.0], [2.0]])
+
+
+def test_a_study_grid_varies_the_via_points(tmp_path):
+    """A study's grid over reference.positions (lists of rows) runs each table and sums it up per table."""
+    import yaml
+
+    from fjdsc.study.runner import run_study
+    from fjdsc.study.spec import load_study
+
+    tables = [SECTION["positions"], [[0.0, 0.0], [-0.3, 0.2], [0.1, 0.0], [0.0, 0.0]]]
+    study = {"name": "via_points", "base": "paper/baseline",
+             "set": {"simulation.duration": 0.1, **{f"reference.{k}": SECTION[k] for k in ("type", "times")}},
+             "grid": {"reference.positions": tables}}
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(study))
+    outcome = run_study(load_study(path), tmp_path / "out", workers=1, summary=True)
+    assert [row["status"] for row in outcome.rows] == ["ok", "ok"]
+    summary = (tmp_path / "out" / "study.md").read_text()
+    for table in tables:
+        line = next(line for line in summary.splitlines() if line.startswith(f"| {table} |"))
+        assert "—" not in line, line  # a median per table of via points

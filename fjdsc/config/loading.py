@@ -45,7 +45,7 @@ class Experiment:
         description: free text.
         source: the file it came from, or None.
         config: the typed sections.
-        raw: the merged YAML as a dict (no ``extends``), URDF paths made absolute.
+        raw: the merged YAML as a dict (no ``extends``), file paths (``FILE_KEYS``) made absolute.
         robot: which arm.
         options: simulation options.
         origins: where each dotted key's value came from (a file, or ``--set``), for messages.
@@ -94,7 +94,9 @@ def load_experiment(path: str | Path, overrides: dict | None = None, overrides_s
             raise
         raise ConfigError(f"a file it extends cannot be used: {e}", source=str(path), key="extends") from e
     replaced = replaced_sections(data, overrides)
-    merge_overrides(data, copy.deepcopy(overrides))
+    overrides_copy = copy.deepcopy(overrides)
+    absolute_files(overrides_copy, Path.cwd())  # a --set file: relative to the working folder
+    merge_overrides(data, overrides_copy)
     _record(origins, overrides, overrides_source, replaced)
     origins.update(getattr(overrides, "flags", {}))  # e.g. simulation.duration from --duration
     return parse_experiment(data, source=path, origins=origins)
@@ -115,10 +117,7 @@ def _load_layers(path: Path, chain: tuple[Path, ...], origins: dict[str, str]) -
     if not isinstance(data, dict):  # its type only: a file extended by mistake (/etc/passwd) is not echoed
         raise ConfigError(f"expected a mapping of sections at the top level, got {_kind(data)}", source=src)
     check_file_kind(data, "experiment", src)
-    robot = data.get("robot")
-    if isinstance(robot, dict) and isinstance(robot.get("urdf"), str) and robot["urdf"]:
-        urdf = Path(robot["urdf"]).expanduser()
-        robot["urdf"] = str(urdf if urdf.is_absolute() else (path.parent / urdf).resolve())
+    absolute_files(data, path.parent)
     parent = data.pop("extends", None)
     if parent is None:
         _record(origins, data, src)
@@ -170,6 +169,22 @@ def _parent_file(parent: Any, path: Path, src: str) -> Path:
     except ConfigError as e:
         raise ConfigError(f"{parent[:200]}: no such file next to this one, nor a bundled config", source=src,
                           key="extends") from e
+
+
+#: The (section, key) pairs whose value names a file, relative to the config file that gives it: made absolute as
+#: each file is read, so a run folder's config.yaml names the files wherever it is read from.
+FILE_KEYS = (("robot", "urdf"), ("reference", "path"), ("disturbance", "path"))
+
+
+def absolute_files(data: dict, folder: Path) -> None:
+    """Make each relative file of ``FILE_KEYS`` in ``data`` absolute, from ``folder`` (in place); a value that is
+    no printable string is left for the schema to refuse."""
+    for section, key in FILE_KEYS:
+        block = data.get(section)
+        value = block.get(key) if isinstance(block, dict) else None
+        if isinstance(value, str) and value and value.isprintable() and len(value) <= 4096:
+            file = Path(value).expanduser()
+            block[key] = str(file if file.is_absolute() else (folder / file).resolve())  # type: ignore[index]
 
 
 def merge_overrides(data: dict, overrides: dict, gather: bool = False) -> None:

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any, overload
 
 from fjdsc.config import load_experiment, merge_overrides, parse_assignment, parse_experiment
+from fjdsc.config.loading import FILE_KEYS, absolute_files
 from fjdsc.study.draws import draw_values, run_seed
 from fjdsc.study.spec import StudySpec
 
@@ -112,6 +113,16 @@ class Plan(Sequence[PlannedRun]):
             values[key] = options[which]
         return dict(reversed(values.items()))
 
+    def file_value(self, key: str, value: Any) -> Any:
+        """``value`` of ``key``, a file (``robot.urdf``, ``reference.path``, ...) made absolute from the study
+        file's folder (a study names its files relative to itself, and its rerun commands work from anywhere)."""
+        section, _, name = key.partition(".")
+        if (section, name) not in FILE_KEYS or not isinstance(value, str):
+            return value
+        holder = {section: {name: value}}
+        absolute_files(holder, self.spec.source.parent)
+        return holder[section][name]
+
     def run(self, index: int) -> PlannedRun:
         """Run ``index`` (0-based): its grid point is ``index // repeat``, its draws from ``run_seed(seed, index)``."""
         spec = self.spec
@@ -121,7 +132,7 @@ class Plan(Sequence[PlannedRun]):
         values.update(draw_values(spec.file.draws, seed))
         if spec.file.seed_key:
             values[spec.file.seed_key] = seed
-        assignments = [f"{k}={yaml_value(v)}" for k, v in [*spec.file.set.items(), *values.items()]]
+        assignments = [f"{k}={yaml_value(self.file_value(k, v))}" for k, v in [*spec.file.set.items(), *values.items()]]
         overrides: dict = {}
         for assignment in assignments:  # as `fjdsc run --set` reads them, then lays them over the base
             merge_overrides(overrides, parse_assignment(assignment), gather=True)

@@ -181,3 +181,30 @@ def test_disturbance_file_in_a_config(tmp_path):
     path.write_text("t,joint1\n0,1\n1,2\n")
     with pytest.raises(ConfigError, match=r"disturbance\.path: .*tau\.csv: no column 'joint2'"):
         build_file(SHIPPED / "data" / "paper_arm_recorded.csv", disturbance={"type": "file", "path": str(path)})
+
+
+def test_a_run_folder_and_a_study_name_the_file_wherever_they_are_read(tmp_path, monkeypatch):
+    """reference.path is made absolute from the file that gives it (a config, --set from the working folder, a
+    study file's grid from the study's folder), so a run folder's config.yaml and a study's rerun command work
+    from any folder."""
+    import yaml
+
+    from fjdsc.config import command_overrides
+    from fjdsc.study.runner import run_study
+    from fjdsc.study.spec import load_study
+
+    exp = load_experiment(SHIPPED / "paper_arm_file.yaml")
+    assert exp.raw["reference"]["path"] == str(SHIPPED / "data" / "paper_arm_recorded.csv")
+    (tmp_path / "data").mkdir()
+    write_csv(tmp_path / "data" / "a.csv", {"t": T, "joint1": Q[:, 0], "joint2": Q[:, 1]})
+    monkeypatch.chdir(tmp_path / "data")
+    layer = command_overrides(["reference.path=a.csv", "simulation.duration=0.3"])
+    assert load_experiment(SHIPPED / "paper_arm_file.yaml", layer).raw["reference"]["path"] == str(
+        tmp_path / "data" / "a.csv")
+    study = {"name": "files", "base": str(SHIPPED / "paper_arm_file.yaml"), "set": {"simulation.duration": 0.05},
+             "grid": {"reference.path": ["data/a.csv", str(SHIPPED / "data" / "paper_arm_recorded.csv")]}}
+    (tmp_path / "study.yaml").write_text(yaml.safe_dump(study))
+    monkeypatch.chdir(SHIPPED)  # neither the study's folder nor the file's
+    outcome = run_study(load_study(tmp_path / "study.yaml"), tmp_path / "out", workers=1)
+    assert [row["status"] for row in outcome.rows] == ["ok", "ok"], [row["message"] for row in outcome.rows]
+    assert str(tmp_path / "data" / "a.csv") in outcome.rows[0]["command"]

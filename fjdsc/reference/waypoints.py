@@ -151,6 +151,8 @@ def build(ctx: TrajectoryContext, section: WaypointsSection) -> PiecewisePolynom
             raise ctx.error(f"{len(rows)} rows for {len(section.times)} times: expected one row per time", field)
     if section.blend == "stop" and section.velocities is not None:
         ctx.warn("velocities are ignored with blend: stop (the arm is at rest at every via point)")
+    elif section.velocities is not None and (any(section.velocities[0]) or any(section.velocities[-1])):
+        ctx.warn("velocities at the first or last via point are not 0: q̇_d jumps there to the hold at rest")
     try:
         reference = waypoints(section.times, section.positions, section.blend, section.velocities)
     except ConfigError as e:

@@ -208,3 +208,12 @@ def test_a_run_folder_and_a_study_name_the_file_wherever_they_are_read(tmp_path,
     outcome = run_study(load_study(tmp_path / "study.yaml"), tmp_path / "out", workers=1)
     assert [row["status"] for row in outcome.rows] == ["ok", "ok"], [row["message"] for row in outcome.rows]
     assert str(tmp_path / "data" / "a.csv") in outcome.rows[0]["command"]
+
+
+def test_a_file_disturbance_replaces_the_papers_sinusoid(tmp_path):
+    """A layer naming disturbance type: file over paper/disturbance (a sinusoid) replaces the section whole."""
+    path = write_csv(tmp_path / "tau.csv", {"t": T, "joint1": Q[:, 0], "joint2": Q[:, 1]})
+    setup = build(load_experiment("paper/disturbance", {"disturbance": {"type": "file", "path": str(path)},
+                                                        "simulation": {"duration": 0.3}}))
+    assert isinstance(setup.disturbance, SampledDisturbance)
+    assert not setup.disturbance(T[-1] + 0.01).any()

@@ -180,3 +180,15 @@ def test_a_study_grid_varies_the_via_points(tmp_path):
     for table in tables:
         line = next(line for line in summary.splitlines() if line.startswith(f"| {table} |"))
         assert "—" not in line, line  # a median per table of via points
+
+
+@pytest.mark.parametrize("change, says", [
+    ({"blend": "stop", "velocities": [[0.0, 0.0]] * 4}, "velocities are ignored with blend: stop"),
+    ({"velocities": [[0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 0.5]]}, "q̇_d jumps there"),
+])
+def test_velocities_that_cannot_be_met_warn(change, says):
+    """Velocities with stop (ignored), or not 0 at an end (the hold at rest steps from them): a warning."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        build(load_experiment("paper/baseline", {"reference": {**SECTION, **change}}))
+    assert any(says in str(w.message) for w in caught)

@@ -81,6 +81,11 @@ def _cell(row: dict, key: str) -> Any:
     return tuple((k, v) for k, v in row.items() if k.startswith((key + "[", key + ".")))
 
 
+def _label(cell: Any) -> str:
+    """A cell of ``_cell`` as a column label: a flattened value by its entries."""
+    return str([v for _, v in cell]) if isinstance(cell, tuple) else str(cell)
+
+
 def _grid_cell(key: str, value: Any) -> Any:
     """A grid value as ``_cell`` finds it in a row."""
     return tuple(flatten({key: value}).items()) if isinstance(value, (list, tuple, dict)) else value
@@ -102,7 +107,7 @@ def grid_section(spec: StudySpec, rows: list[dict], figures: Path) -> list[str]:
             "Median over the runs of each grid point (runs that diverged or failed left out).",
             "",
         ]
-        labels = [", ".join(map(str, s)) or "all" for s in series]
+        labels = [", ".join(_label(cell) for cell in s) or "all" for s in series]
         for label, stem in HEADLINES:
             lines = []
             for value in spec.file.grid[key]:

@@ -10,8 +10,8 @@ from fjdsc.reference.base import Reference, ramped, smoothstep5
 from fjdsc.reference.disturbance import SinusoidDisturbance
 from fjdsc.reference.disturbance_file import SampledDisturbance, read_disturbance
 from fjdsc.reference.excitation import ExcitationReference, draw_excitation
-from fjdsc.reference.move import MoveReference, plan_move
 from fjdsc.reference.file import read_trajectory
+from fjdsc.reference.move import MoveReference, plan_move
 from fjdsc.reference.piecewise import PiecewisePolynomialReference, quintic_hermite
 from fjdsc.reference.sinusoid import SinusoidReference
 from fjdsc.reference.waypoints import waypoints

@@ -24,7 +24,18 @@ ROOT = Path(__file__).resolve().parent.parent
 # this checkout's fjdsc (the constants some blocks quote) and tools/blocks/, the renderers
 sys.path[:0] = [str(ROOT), str(ROOT / "tools")]
 
-from blocks import arms, claims, compare, install, real_loop, reproduce_time, speed, studies  # noqa: E402
+from blocks import (  # noqa: E402
+    arms,
+    claims,
+    compare,
+    install,
+    real_loop,
+    reference_cost,
+    reproduce_time,
+    speed,
+    studies,
+    trajectories,
+)
 
 #: Where a page's blocks are looked for (a marker in another page is not checked).
 PAGES = ("README.md", "examples/README.md", "docs/*.md")
@@ -69,6 +80,8 @@ BLOCKS = (
     Block("README.md", "claims-table", ("claims.json",), claims.render),
     Block("README.md", "study-tables", ("studies.json",), studies.render),
     Block("README.md", "speed-tables", ("bench_loop.json", "bench_study.json"), speed.render_both),
+    Block("README.md", "trajectory-tables", ("trajectories.json",), trajectories.render),
+    Block("README.md", "reference-cost", ("bench_reference.json",), reference_cost.render),
     Block("docs/install.md", "install-table", ("install_size.json",), install.render_docs),
     *(Block("docs/gain_selection.md", f"arm-tables-{name}", ("arms.json",), _gains(name))
       for name in ("tuned", "sampled", "arms-kj", "arms", "arms-from-zero", "arms-sampled")),

@@ -43,9 +43,13 @@ def test_first_command_installs_what_reproduce_needs(tmp_path):
     assert (tmp_path / "out" / "report.html").is_file()
 
 
-def test_python_example_runs(tmp_path):
-    """The README's Controller.step example runs and tracks to within 0.05 rad at its end."""
-    (example,) = _blocks("python")
+@pytest.mark.parametrize("index", [0, 1])
+def test_python_example_runs(tmp_path, index):
+    """Each of the README's Controller.step examples (a sinusoid, via points) runs and tracks to within 0.05 rad
+    at its end."""
+    examples = _blocks("python")
+    assert len(examples) == 2
+    example = examples[index]
     proc = subprocess.run([sys.executable, "-c", example], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr[-2000:]
     errors = [float(v) for v in re.findall(r"[-+]?\d+\.\d+(?:e[-+]?\d+)?", proc.stdout.split("=")[-1])]

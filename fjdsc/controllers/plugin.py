@@ -11,11 +11,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache
-from importlib import import_module
 from typing import TYPE_CHECKING, Any, Literal
 
 from fjdsc.errors import ConfigError, quoted
+from fjdsc.schema_types.registry import declared_types
 from fjdsc.schema_types.section import Section
 
 if TYPE_CHECKING:
@@ -100,18 +99,14 @@ def registered() -> tuple[tuple[str, ControllerType], ...]:
     return types_of(MODULES)
 
 
-@cache
 def types_of(modules: tuple[str, ...]) -> tuple[tuple[str, ControllerType], ...]:
-    """(name, record) of the ``TYPE`` of each of ``modules``, in order (a function of ``modules`` alone).
+    """(name, record) of the ``TYPE`` of each of ``modules`` (under ``fjdsc.controllers``), in order (a function of
+    ``modules`` alone).
 
     Raises:
         ValueError: two modules declare one type name.
     """
-    records = [import_module(module, __package__).TYPE for module in modules]
-    names = [r.name for r in records]
-    if len(set(names)) != len(names):
-        raise ValueError(f"controller types declared twice: {sorted({n for n in names if names.count(n) > 1})}")
-    return tuple((r.name, r) for r in records)
+    return declared_types(modules, __package__ or "fjdsc.controllers")
 
 
 def controller_type(name: str) -> ControllerType:

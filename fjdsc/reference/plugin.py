@@ -12,14 +12,13 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache
-from importlib import import_module
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from fjdsc.errors import ConfigError, FjdscWarning, quoted
+from fjdsc.schema_types.registry import declared_types
 from fjdsc.schema_types.section import Section
 from fjdsc.validation.sizes import vector_for_joints
 
@@ -126,15 +125,6 @@ def disturbance_types() -> dict[str, ReferenceType]:
     return dict(types_of(DISTURBANCE_MODULES))
 
 
-@cache
 def types_of(modules: tuple[str, ...]) -> tuple[tuple[str, ReferenceType], ...]:
-    """(name, record) of the ``TYPE`` of each module, in order.
-
-    Raises:
-        ValueError: two modules declare one type name.
-    """
-    records = [import_module(module, __package__).TYPE for module in modules]
-    names = [r.name for r in records]
-    if len(set(names)) != len(names):
-        raise ValueError(f"types declared twice: {sorted({n for n in names if names.count(n) > 1})}")
-    return tuple((r.name, r) for r in records)
+    """(name, record) of the ``TYPE`` of each module (under ``fjdsc.reference``), in order."""
+    return declared_types(modules, __package__ or "fjdsc.reference")

@@ -17,6 +17,7 @@ from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.experiment.build import build
 from fjdsc.reference import SampledDisturbance, read_trajectory
 from fjdsc.simulation.compiled.graph import symbolic_ops
+from tests.reference.checks import assert_symbols_equal_numbers
 from tests.reference.engines import CONFIGS, assert_engines_agree
 
 RNG = np.random.default_rng(5)
@@ -126,11 +127,7 @@ def test_csv_comments_blank_lines_and_extra_columns(tmp_path):
 def test_on_symbols_it_equals_the_numbers(tmp_path):
     """The compiled engines' q_d(t) is the numeric one, inside and outside the samples."""
     r = read_trajectory(write_csv(tmp_path / "q.csv", samples()), JOINTS)
-    t = ca.SX.sym("t")
-    f = ca.Function("f", [t], list(r.sample(t, symbolic_ops())))
-    for ti in [*RNG.uniform(-0.2, 0.7, 12), *T]:
-        for got, want in zip(f(ti), r.sample(ti)):
-            np.testing.assert_allclose(np.array(got).ravel(), want, atol=1e-12)
+    assert_symbols_equal_numbers(r, [*RNG.uniform(-0.2, 0.7, 12), *T])
 
 
 @pytest.mark.parametrize("config", CONFIGS)

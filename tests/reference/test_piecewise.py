@@ -13,18 +13,11 @@ from fjdsc.experiment.build import build
 from fjdsc.reference import PiecewisePolynomialReference, quintic_hermite
 from fjdsc.simulation import simulate
 from fjdsc.simulation.compiled.graph import symbolic_ops
+from tests.reference.checks import assert_derivatives
 
 RNG = np.random.default_rng(7)
 T = np.array([0.0, 0.4, 1.1, 1.5, 2.5])
 Q, DQ, DDQ = (RNG.normal(size=(5, 3)) for _ in range(3))
-
-
-def _finite_differences(reference, times, h=1e-6):
-    for t in times:
-        q, dq, ddq = reference.sample(t)
-        (qp, dqp, _), (qm, dqm, _) = reference.sample(t + h), reference.sample(t - h)
-        np.testing.assert_allclose((qp - qm) / (2 * h), dq, atol=1e-6 * (1 + np.abs(dq).max()))
-        np.testing.assert_allclose((dqp - dqm) / (2 * h), ddq, atol=1e-5 * (1 + np.abs(ddq).max()))
 
 
 def test_quintic_hermite_meets_every_given_sample_from_both_sides():
@@ -39,7 +32,7 @@ def test_quintic_hermite_meets_every_given_sample_from_both_sides():
 
 def test_derivatives_are_those_of_q_d():
     """q̇_d and q̈_d are the derivatives of q_d (central differences at random times)."""
-    _finite_differences(quintic_hermite(T, Q, DQ, DDQ), RNG.uniform(T[0] + 1e-3, T[-1] - 1e-3, 25))
+    assert_derivatives(quintic_hermite(T, Q, DQ, DDQ), RNG.uniform(T[0] + 1e-3, T[-1] - 1e-3, 25))
 
 
 def test_scipy_spline_converts_exactly():

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import warnings
 
-import casadi as ca
 import numpy as np
 import pytest
 
@@ -13,7 +12,7 @@ from fjdsc.config import load_experiment
 from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.experiment.build import build
 from fjdsc.reference import waypoints
-from fjdsc.simulation.compiled.graph import symbolic_ops
+from tests.reference.checks import assert_symbols_equal_numbers
 from tests.reference.engines import CONFIGS, assert_engines_agree
 
 RNG = np.random.default_rng(11)
@@ -98,11 +97,7 @@ def test_two_points_are_one_rest_to_rest_quintic():
 def test_on_symbols_it_equals_the_numbers():
     """The compiled engines' q_d(t) (one lookup on CasADi symbols) is the numeric one."""
     r = waypoints(TIMES, POSITIONS)
-    t = ca.SX.sym("t")
-    f = ca.Function("f", [t], list(r.sample(t, symbolic_ops())))
-    for ti in [*RNG.uniform(-0.5, 2.5, 12), *TIMES]:
-        for got, want in zip(f(ti), r.sample(ti)):
-            np.testing.assert_allclose(np.array(got).ravel(), want, atol=1e-12)
+    assert_symbols_equal_numbers(r, [*RNG.uniform(-0.5, 2.5, 12), *TIMES])
 
 
 @pytest.mark.parametrize("config", CONFIGS)

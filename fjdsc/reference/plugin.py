@@ -29,6 +29,7 @@ if TYPE_CHECKING:
 #: Modules that define a reference ``TYPE`` (a leading dot: under ``fjdsc.reference``); the first is the default.
 REFERENCE_MODULES: tuple[str, ...] = (
     ".sinusoid",
+    ".cartesian",
 )
 #: Modules that define a disturbance ``TYPE``; the first is the default.
 DISTURBANCE_MODULES: tuple[str, ...] = (

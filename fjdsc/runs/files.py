@@ -116,6 +116,8 @@ def write_run(out_dir: Path | OutputFolder, setup, result: Result, metrics: Metr
                                           encoding="utf-8")
         (tmp / "config.yaml").write_text(yaml.safe_dump(_plain(resolved_config(setup)), sort_keys=False),
                                          encoding="utf-8")
+        for name, text in setup.reference.run_files().items():  # a Cartesian path's joint trajectory, say
+            (tmp / name).write_text(text, encoding="utf-8")
         if plots:
             from fjdsc.runs.plots import plot_run  # matplotlib only when plots are wanted
 

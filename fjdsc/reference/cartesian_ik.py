@@ -101,7 +101,7 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
     Args:
         model: the arm's Pinocchio model (copied: pink attaches its limits to the model it is given).
         frame: the frame that follows the path (a frame of ``model``).
-        path: the target poses and their times (the sample period Δt is their spacing).
+        path: the target poses and their times (the sample period Δt is their mean spacing).
         seed: the posture the first sample starts from and the posture task pulls toward, inside the limits.
         settings: tolerances, iterations, posture cost, velocity limits.
 
@@ -121,7 +121,7 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
     limits = [ConfigurationLimit(model)]
     if settings.velocity_limits and np.any(np.asarray(model.velocityLimit) > 0.0):
         limits.append(VelocityLimit(model))
-    dt = float(np.min(np.diff(path.times))) if len(path.times) > 1 else 0.01
+    dt = float(path.times[-1] - path.times[0]) / max(len(path.times) - 1, 1) or 0.01  # the mean sample period
     lower, upper = np.asarray(model.lowerPositionLimit), np.asarray(model.upperPositionLimit)
     angle_tolerance = settings.orientation_tolerance if settings.orientation else np.inf
     rows = slice(0, 6 if settings.orientation else 3)
@@ -133,23 +133,30 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
     errors = np.empty((count, 2))
     sigma = np.empty(count)
     steps = 0
+
+    def ik_step(configuration, q: np.ndarray) -> np.ndarray:
+        nonlocal steps
+        configuration.update(q)
+        velocity = pink.solve_ik(configuration, [frame_task, posture], dt, solver="daqp", limits=limits,
+                                 safety_break=False)
+        steps += 1
+        return pin.integrate(model, q, velocity * dt)
+
     for i in range(count):
         target = path.pose(i)
         frame_task.set_target(target)
         budget = settings.max_iterations * (FIRST_SAMPLE_FACTOR if i == 0 else 1)
-        for _ in range(budget + 1):
-            errors[i] = pose_error(model, data, frame_id, q, target)
+        for step in range(budget + 1):
+            q = ik_step(configuration, q)  # at least one step, and one after the tolerances are met: the
+            errors[i] = pose_error(model, data, frame_id, q, target)  # samples keep no stopping noise
             if errors[i, 0] <= settings.position_tolerance and errors[i, 1] <= angle_tolerance:
+                q = ik_step(configuration, q)
+                errors[i] = pose_error(model, data, frame_id, q, target)
                 break
-            if _ == budget:
+            if step == budget:
                 bounded = upper > lower
                 at = np.flatnonzero(bounded & ((q - lower < AT_LIMIT) | (upper - q < AT_LIMIT)))
                 raise Unreachable(i, float(errors[i, 0]), float(errors[i, 1]), at.tolist())
-            configuration.update(q)
-            velocity = pink.solve_ik(configuration, [frame_task, posture], dt, solver="daqp", limits=limits,
-                                     safety_break=False)
-            q = pin.integrate(model, q, velocity * dt)
-            steps += 1
         out[i] = q
         jacobian = pin.computeFrameJacobian(model, data, q, frame_id, pin.LOCAL_WORLD_ALIGNED)
         sigma[i] = np.linalg.svd(jacobian[rows], compute_uv=False)[-1]

@@ -103,11 +103,19 @@ def waypoint_path(times: np.ndarray, positions: np.ndarray, rotations: np.ndarra
     rho = waypoint_rotation_vectors(rotations)
     rest = [(1, np.zeros(6)), (2, np.zeros(6))]
     spline = make_interp_spline(times, np.hstack([positions, rho]), k=5, bc_type=(rest, rest))
-    t = np.union1d(sample_times(float(times[0]), float(times[-1]), rate), times)  # every waypoint is a sample
+    t = with_waypoints(sample_times(float(times[0]), float(times[-1]), rate), times)
     values = spline(t)
     values[np.searchsorted(t, times)] = np.hstack([positions, rho])  # exactly at the waypoints
     R = np.array([rotations[0] @ pin.exp3(r) for r in values[:, 3:]])
     return PoseSamples(t, values[:, :3], R)
+
+
+def with_waypoints(grid: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """The grid with every waypoint time in it, the grid's times nearer than half a spacing to one left out
+    (so that samples stay between half and 1.5 times the spacing apart)."""
+    spacing = (grid[-1] - grid[0]) / max(len(grid) - 1, 1)
+    near = np.min(np.abs(grid[:, None] - times[None, :]), axis=1) < 0.5 * spacing
+    return np.union1d(grid[~near], times)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,234 @@
+"""reference.type: cartesian: the joint trajectory puts the frame on its path, is smooth, keeps the limits, and
+refuses what it cannot do (an unknown frame, an unreachable pose) naming the key and the waypoint."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import yaml
+
+from fjdsc.config import load_experiment
+from fjdsc.errors import ConfigError, FjdscWarning
+from fjdsc.experiment.build import build as build_experiment
+from fjdsc.model.rigid import load_robot
+from fjdsc.reference.cartesian import CartesianSection, build
+from fjdsc.reference.cartesian_path import Circle, waypoint_path
+from fjdsc.reference.plugin import TrajectoryContext
+from fjdsc.simulation import simulate
+from tests.conftest import ARM_SPECS
+
+READY = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])  # [rad] Panda's "ready" posture
+FLANGE = "panda_link8"
+
+
+def _reference(rigid, duration: float = 10.0, start=None, **section):
+    section = CartesianSection.model_validate({"type": "cartesian", "frame": FLANGE, "seed": READY.tolist(),
+                                               "sample_rate": 20.0, **section})
+    return build(TrajectoryContext("test", rigid, duration, lambda key: "test.yaml", start), section)
+
+
+def _pose(rigid, q):
+    data = rigid.model.createData()
+    pin.framesForwardKinematics(rigid.model, data, q)
+    return data.oMf[rigid.model.getFrameId(FLANGE)].copy()
+
+
+@pytest.fixture(scope="module")
+def panda(arms):
+    return arms["panda"]
+
+
+@pytest.fixture(scope="module")
+def start(panda):
+    """The flange's pose at the ready posture."""
+    return _pose(panda, READY)
+
+
+@pytest.fixture(scope="module")
+def waypoints(start):
+    """Three positions about the ready posture's flange, and a turn of the flange about z at the last."""
+    p0 = start.translation
+    positions = [p0, p0 + [0.05, 0.03, -0.04], p0 + [0.0, 0.08, 0.02]]
+    rpy = pin.rpy.matrixToRpy(start.rotation)
+    orientations = [rpy, rpy, rpy + [0.0, 0.0, 0.3]]
+    return {"times": [0.0, 0.6, 1.2], "positions": [list(p) for p in positions],
+            "orientations": [list(o) for o in orientations]}
+
+
+@pytest.fixture(scope="module")
+def solved(panda, waypoints):
+    return _reference(panda, **waypoints)
+
+
+def test_forward_kinematics_of_the_joint_trajectory_meets_every_waypoint(panda, waypoints, solved):
+    """At each waypoint's time the flange is within the IK's tolerances (1e-5 m, 1e-4 rad) of its pose."""
+    for t, p, rpy in zip(waypoints["times"], waypoints["positions"], waypoints["orientations"]):
+        pose = _pose(panda, solved.sample(t)[0])
+        assert np.linalg.norm(pose.translation - p) < 1e-5
+        assert np.linalg.norm(pin.log3(pose.rotation.T @ pin.rpy.rpyToMatrix(*rpy))) < 1e-4
+
+
+def test_between_samples_the_flange_stays_near_the_path(panda, waypoints, solved):
+    """Halfway between two IK samples (20 Hz) the interpolated joints keep the flange within 0.1 mm of the path
+    (the path sampled at 40 Hz: its odd samples are those midpoints)."""
+    rotations = np.array([pin.rpy.rpyToMatrix(*o) for o in waypoints["orientations"]])
+    fine = waypoint_path(np.array(waypoints["times"]), np.array(waypoints["positions"]), rotations, 40.0)
+    np.testing.assert_allclose(fine.times[::2], solved.samples.times, atol=1e-12)
+    worst = max(np.linalg.norm(_pose(panda, solved.sample(t)[0]).translation - p)
+                for t, p in zip(fine.times[1::2], fine.positions[1::2]))
+    assert 1e-9 < worst < 1e-4
+
+
+def test_derivatives_are_those_of_q_d(solved):
+    """q̇_d and q̈_d are the derivatives of q_d (central differences at times between the samples)."""
+    h = 1e-6
+    for t in np.random.default_rng(3).uniform(0.01, 1.19, 15):
+        q, dq, ddq = solved.sample(t)
+        (qp, dqp, _), (qm, dqm, _) = solved.sample(t + h), solved.sample(t - h)
+        np.testing.assert_allclose((qp - qm) / (2 * h), dq, atol=1e-6 * (1 + np.abs(dq).max()))
+        np.testing.assert_allclose((dqp - dqm) / (2 * h), ddq, atol=1e-5 * (1 + np.abs(ddq).max()))
+
+
+def test_continuous_at_every_sample_and_at_rest_at_both_ends(solved):
+    """q_d, q̇_d, q̈_d agree from both sides of every break, and q̇_d = q̈_d = 0 at the start and the end."""
+    for t in solved.breaks[1:-1]:
+        for left, right in zip(solved.sample(t - 1e-10), solved.sample(t + 1e-10)):
+            np.testing.assert_allclose(left, right, atol=1e-6)
+    for t in (solved.breaks[0], solved.breaks[-1]):
+        _, dq, ddq = solved.sample(t)
+        np.testing.assert_allclose(dq, 0.0, atol=1e-9)
+        np.testing.assert_allclose(ddq, 0.0, atol=1e-7)
+
+
+def test_a_narrowed_joint_range_is_kept_by_the_redundant_arm(waypoints):
+    """With panda_joint3 held to ±0.02 rad of the seed, the IK moves the others: every sample stays inside.
+
+    Without the limit the same path moves joint 3 by more than 0.02 rad (checked first)."""
+    free = load_robot(ARM_SPECS["panda"])
+    assert np.ptp(_reference(free, **waypoints).joints[:, 2]) > 0.04
+    narrowed = load_robot(ARM_SPECS["panda"])
+    narrowed.model.lowerPositionLimit[2], narrowed.model.upperPositionLimit[2] = -0.02, 0.02
+    joints = _reference(narrowed, **waypoints).joints
+    assert np.all(np.abs(joints[:, 2]) <= 0.02 + 1e-9)
+
+
+def test_an_unreachable_pose_is_refused_naming_the_waypoint(panda, start):
+    """A path that leaves the arm's reach: refused, naming the first waypoint it cannot reach and its time."""
+    p0 = start.translation
+    far = {"times": [0.0, 1.0, 2.0], "positions": [list(p0), list(p0 + [0.02, 0.0, 0.0]), [1.5, 0.0, 0.5]],
+           "max_iterations": 20}
+    with pytest.raises(ConfigError, match=r"reference\.positions: .*waypoints 2 and 3.* is not reachable: "
+                                          r"the IK stopped [0-9.]+ mm") as caught:
+        _reference(panda, **far)
+    assert caught.value.source == "test.yaml"
+    with pytest.raises(ConfigError, match=r"waypoint 1 of 2 \(t = 0 s\) is not reachable"):
+        _reference(panda, times=[0.0, 1.0], positions=[[1.5, 0.0, 0.5], [1.5, 0.0, 0.6]], max_iterations=10)
+
+
+def test_an_unknown_frame_is_refused_naming_frames_that_exist(panda):
+    with pytest.raises(ConfigError, match=r"reference\.frame: no frame 'panda_link9'.*did you mean.*panda_link8"):
+        _reference(panda, frame="panda_link9", times=[0, 1], positions=[[0.3, 0, 0.5]] * 2)
+
+
+@pytest.mark.parametrize("section, key", [
+    ({"times": [0, 1], "positions": [[0.3, 0, 0.5]] * 2, "circle": {"radius": 0.1, "period": 1}}, "circle"),
+    ({"times": [0, 1, 2], "positions": [[0.3, 0, 0.5]] * 2}, "times"),
+    ({"times": [0, 1], "positions": [[0.3, 0, 0.5]] * 2, "orientations": [[0, 0, 0]] * 3}, "orientations"),
+    ({"circle": {"radius": 0.1, "period": 1, "turns": 1, "ramp": 2}}, "circle.ramp"),
+])
+def test_inconsistent_sections_name_their_key(panda, section, key):
+    with pytest.raises(ConfigError, match=rf"reference\.{key}: "):
+        _reference(panda, **section)
+
+
+def test_without_seed_or_initial_posture_it_asks_for_one(panda):
+    section = CartesianSection.model_validate({"type": "cartesian", "frame": FLANGE, "times": [0, 1],
+                                               "positions": [[0.3, 0, 0.5]] * 2})
+    with pytest.raises(ConfigError, match=r"reference\.seed: give the posture the IK starts from"):
+        build(TrajectoryContext("test", panda, 2.0, lambda key: "test.yaml"), section)
+
+
+def test_the_circle_turns_at_a_constant_rate_between_rest_at_both_ends():
+    """φ covers 2π·turns over turns·period + ramp; its rate is 2π/period between the ramps, 0 at both ends."""
+    circle = Circle(np.zeros(3), 0.1, np.array([0, 0, 1.0]), np.array([1.0, 0, 0]), period=2.0, turns=2, ramp=1.0)
+    t = np.linspace(0.0, circle.duration, 5001)
+    phi = circle.angle(t)
+    rate = np.gradient(phi, t)
+    assert circle.duration == 5.0 and abs(phi[-1] - 4 * np.pi) < 1e-12 and phi[0] == 0.0
+    np.testing.assert_allclose(rate[(t > 1.0) & (t < 4.0)], np.pi, rtol=1e-6)
+    assert abs(rate[0]) < 1e-6 and abs(rate[-1]) < 1e-6 and np.all(np.diff(phi) >= 0.0)
+
+
+def test_the_flange_draws_the_circle_through_its_start(panda, start):
+    """circle without a center: it passes through the flange's start; every sample is r from the center in the
+    horizontal plane, at the start's height and orientation (hold)."""
+    r = _reference(panda, circle={"radius": 0.05, "period": 1.0, "ramp": 0.5})
+    for q in r.joints:
+        pose = _pose(panda, q)
+        offset = pose.translation - (start.translation - [0.05, 0.0, 0.0])
+        assert abs(np.hypot(offset[0], offset[1]) - 0.05) < 1e-5 and abs(offset[2]) < 1e-5
+        assert np.linalg.norm(pin.log3(pose.rotation.T @ start.rotation)) < 1e-4
+    np.testing.assert_allclose(r.joints[0], READY, atol=1e-6)
+
+
+def test_a_waypoint_file_is_read_and_a_bad_cell_named(panda, start, tmp_path):
+    p = start.translation
+    good = tmp_path / "path.csv"
+    good.write_text(f"# a comment\nt,x,y,z\n0,{p[0]},{p[1]},{p[2]}\n1,{p[0] + 0.03},{p[1]},{p[2]}\n")
+    section = CartesianSection.model_validate({"type": "cartesian", "frame": FLANGE, "seed": READY.tolist(),
+                                               "sample_rate": 10.0, "file": "path.csv"})
+    ctx = TrajectoryContext("test", panda, 2.0, lambda key: str(tmp_path / "exp.yaml"))
+    (tmp_path / "exp.yaml").write_text("")
+    reference = build(ctx, section)
+    assert abs(_pose(panda, reference.sample(1.0)[0]).translation[0] - p[0] - 0.03) < 1e-5
+    good.write_text("t,x,y,z\n0,0.3,0,0.5\n1,0.3,zero,0.5\n")
+    with pytest.raises(ConfigError, match=r"path\.csv: line 3, column y: expected a finite number, got 'zero'"):
+        build(ctx, section)
+
+
+@pytest.fixture(scope="module")
+def experiment_file(tmp_path_factory, start):
+    """A short Panda experiment whose flange moves 3 cm along x and back."""
+    p = start.translation.tolist()
+    with open("configs/trajectories/panda_circle.yaml", encoding="utf-8") as f:
+        raw = yaml.safe_load(f)
+    raw["reference"] = {"type": "cartesian", "frame": FLANGE, "seed": READY.tolist(), "sample_rate": 50.0,
+                        "times": [0.0, 0.15, 0.3], "positions": [p, [p[0] + 0.03, p[1], p[2]], p]}
+    raw["simulation"].update(duration=0.3, output_rate=200.0)
+    path = tmp_path_factory.mktemp("cart") / "short.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return path
+
+
+def test_cvodes_and_scipy_run_it_alike(experiment_file):
+    """The compiled CVODES engine and the scipy reference engine track the solved trajectory alike."""
+    runs = {}
+    for engine in ("cvodes", "scipy"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FjdscWarning)
+            setup = build_experiment(load_experiment(experiment_file, {"simulation": dict(
+                engine=engine, rtol=1e-9, atol=1e-11)}))
+        runs[engine] = simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options)
+    a, b = runs["cvodes"], runs["scipy"]
+    assert np.abs(a.q_d - a.q_d[0]).max() > 0.01  # the arm moves
+    np.testing.assert_allclose(a.q, b.q, atol=1e-7)
+    np.testing.assert_allclose(a.u, b.u, atol=1e-5 * np.abs(b.u).max())
+
+
+def test_the_run_folder_keeps_the_joint_trajectory(experiment_file, tmp_path):
+    """``fjdsc run`` writes reference_joints.csv (t and one column per joint: the IK's samples) and
+    reference_pose.csv into the run folder."""
+    from fjdsc.cli.main import main
+
+    out = tmp_path / "run"
+    assert main(["run", str(experiment_file), "--duration", "0.05", "--no-plots", "--out", str(out), "-q"]) == 0
+    table = np.loadtxt(out / "reference_joints.csv", delimiter=",", skiprows=1)
+    header = (out / "reference_joints.csv").read_text().splitlines()[0].split(",")
+    assert header == ["t", *(f"panda_joint{j}" for j in range(1, 8))]
+    assert table.shape == (16, 8) and table[-1, 0] == pytest.approx(0.3)
+    np.testing.assert_allclose(table[0, 1:], READY, atol=1e-6)
+    pose = (out / "reference_pose.csv").read_text().splitlines()
+    assert pose[0] == "t,x,y,z,qx,qy,qz,qw" and len(pose) == 17

@@ -112,10 +112,12 @@ def solve(ctx: TrajectoryContext, section: CartesianSection, path: Path, seed: n
     except Unreachable as e:
         at = [quoted(ctx.rigid.joint_names[j]) for j in e.at_limits]
         limits = f", with {', '.join(at)} at {'its' if len(at) == 1 else 'their'} limit" if at else ""
+        singular = (f"; the arm is near a singularity there (smallest singular value of the Jacobian "
+                    f"{e.smallest_singular_value:.3g})" if e.smallest_singular_value < section.singular_threshold else "")
         few = (f" (an arm of {ctx.n} joints cannot set all 6 pose coordinates: orientations: free follows "
                "the position alone)" if ctx.n < 6 and settings.orientation else "")
         raise ctx.error(f"{path.where(e.index)} is not reachable: the IK stopped {e.position_error * 1e3:.3g} mm "
-                        f"and {np.degrees(e.orientation_error):.3g}° from the pose{limits}{few}", path.field) from None
+                        f"and {np.degrees(e.orientation_error):.3g}° from the pose{limits}{singular}{few}", path.field) from None
 
 
 def warn_about(ctx: TrajectoryContext, section: CartesianSection, path: Path, solved: JointPath,
@@ -131,8 +133,9 @@ def warn_about(ctx: TrajectoryContext, section: CartesianSection, path: Path, so
     speed = np.abs(reference.on_grid(t)[1])
     for j in np.flatnonzero((limit > 0.0) & (speed.max(axis=0) > limit)):
         k = int(np.argmax(speed[:, j]))
-        ctx.warn(f"joint {ctx.rigid.joint_names[j]!r} moves at {speed[k, j]:.3g} at t = {t[k]:.4g} s, above its "
-                 f"URDF velocity limit {limit[j]:.3g}: slow the path down")
+        unit = ctx.rigid.joint_units()[j][0]
+        ctx.warn(f"joint {ctx.rigid.joint_names[j]!r} moves at {speed[k, j]:.3g} {unit}/s at t = {t[k]:.4g} s, above "
+                 f"its URDF velocity limit {limit[j]:.3g} {unit}/s: slow the path down")
     if reference.duration > ctx.duration + 1e-9:
         ctx.warn(f"the path lasts {reference.duration:g} s, longer than simulation.duration {ctx.duration:g} s")
 

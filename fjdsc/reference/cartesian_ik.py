@@ -59,12 +59,15 @@ class Unreachable(Exception):
         position_error: distance left [m].
         orientation_error: angle left [rad].
         at_limits: indices of the joints at (within ``AT_LIMIT`` of) a position limit.
+        smallest_singular_value: σ_min of the frame's Jacobian where the IK stopped (as ``JointPath``'s).
     """
 
-    def __init__(self, index: int, position_error: float, orientation_error: float, at_limits: list[int]):
+    def __init__(self, index: int, position_error: float, orientation_error: float, at_limits: list[int],
+                 smallest_singular_value: float):
         super().__init__(f"sample {index}: {position_error * 1e3:.3g} mm, {np.degrees(orientation_error):.3g}° left")
         self.index, self.position_error, self.orientation_error, self.at_limits = (
             index, position_error, orientation_error, at_limits)
+        self.smallest_singular_value = smallest_singular_value
 
 
 @dataclass(frozen=True)
@@ -142,6 +145,10 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
         steps += 1
         return pin.integrate(model, q, velocity * dt)
 
+    def smallest(q: np.ndarray) -> float:
+        jacobian = pin.computeFrameJacobian(model, data, q, frame_id, pin.LOCAL_WORLD_ALIGNED)
+        return float(np.linalg.svd(jacobian[rows], compute_uv=False)[-1])
+
     for i in range(count):
         target = path.pose(i)
         frame_task.set_target(target)
@@ -156,8 +163,7 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
             if step == budget:
                 bounded = upper > lower
                 at = np.flatnonzero(bounded & ((q - lower < AT_LIMIT) | (upper - q < AT_LIMIT)))
-                raise Unreachable(i, float(errors[i, 0]), float(errors[i, 1]), at.tolist())
+                raise Unreachable(i, float(errors[i, 0]), float(errors[i, 1]), at.tolist(), smallest(q))
         out[i] = q
-        jacobian = pin.computeFrameJacobian(model, data, q, frame_id, pin.LOCAL_WORLD_ALIGNED)
-        sigma[i] = np.linalg.svd(jacobian[rows], compute_uv=False)[-1]
+        sigma[i] = smallest(q)
     return JointPath(out, errors[:, 0], errors[:, 1], sigma, steps)

@@ -3,6 +3,7 @@ refuses what it cannot do (an unknown frame, an unreachable pose) naming the key
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import numpy as np
@@ -232,3 +233,20 @@ def test_the_run_folder_keeps_the_joint_trajectory(experiment_file, tmp_path):
     np.testing.assert_allclose(table[0, 1:], READY, atol=1e-6)
     pose = (out / "reference_pose.csv").read_text().splitlines()
     assert pose[0] == "t,x,y,z,qx,qy,qz,qw" and len(pose) == 17
+
+
+def test_near_singular_samples_and_joint_speeds_above_the_urdf_limits_are_warned(panda, start):
+    """A threshold above every sample's σ_min warns with the value; a 0.25 m move in 0.3 s is faster than
+    the URDF allows panda_joint2 (2.175 rad/s) and is warned naming the joint, its speed and the time."""
+    p0 = start.translation.tolist()
+    quick = {"times": [0.0, 0.3], "positions": [p0, [p0[0] + 0.25, p0[1], p0[2]]], "sample_rate": 50.0}
+    with pytest.warns(FjdscWarning) as caught:
+        _reference(panda, singular_threshold=10.0, **quick)
+    messages = [str(w.message) for w in caught]
+    assert any(re.search(r"(waypoint|the path at).*near a singularity: the smallest singular value of the Jacobian "
+                         r"of 'panda_link8' is [0-9.]+ \(< singular_threshold 10\)", m) for m in messages), messages
+    assert any(re.search(r"joint 'panda_joint2' moves at [3-9][0-9.]* rad/s at t = 0\.1[0-9]* s, above its URDF "
+                         r"velocity limit 2\.17 rad/s", m) for m in messages), messages
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", FjdscWarning)  # the default threshold: this path is not near a singularity
+        _reference(panda, **{**quick, "times": [0.0, 3.0]})

@@ -112,12 +112,14 @@ def solve(ctx: TrajectoryContext, section: CartesianSection, path: Path, seed: n
     except Unreachable as e:
         at = [quoted(ctx.rigid.joint_names[j]) for j in e.at_limits]
         limits = f", with {', '.join(at)} at {'its' if len(at) == 1 else 'their'} limit" if at else ""
-        singular = (f"; the arm is near a singularity there (smallest singular value of the Jacobian "
-                    f"{e.smallest_singular_value:.3g})" if e.smallest_singular_value < section.singular_threshold else "")
+        sigma = e.smallest_singular_value
+        singular = (f"; the arm is near a singularity there (smallest singular value of the Jacobian {sigma:.3g})"
+                    if sigma < section.singular_threshold else "")
         few = (f" (an arm of {ctx.n} joints cannot set all 6 pose coordinates: orientations: free follows "
                "the position alone)" if ctx.n < 6 and settings.orientation else "")
-        raise ctx.error(f"{path.where(e.index)} is not reachable: the IK stopped {e.position_error * 1e3:.3g} mm "
-                        f"and {np.degrees(e.orientation_error):.3g}° from the pose{limits}{singular}{few}", path.field) from None
+        left = f"{e.position_error * 1e3:.3g} mm and {np.degrees(e.orientation_error):.3g}°"
+        raise ctx.error(f"{path.where(e.index)} is not reachable: the IK stopped {left} from the pose"
+                        f"{limits}{singular}{few}", path.field) from None
 
 
 def warn_about(ctx: TrajectoryContext, section: CartesianSection, path: Path, solved: JointPath,

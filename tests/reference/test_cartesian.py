@@ -4,6 +4,7 @@ refuses what it cannot do (an unknown frame, an unreachable pose) naming the key
 from __future__ import annotations
 
 import re
+import sys
 import warnings
 
 import numpy as np
@@ -250,3 +251,27 @@ def test_near_singular_samples_and_joint_speeds_above_the_urdf_limits_are_warned
     with warnings.catch_warnings():
         warnings.simplefilter("error", FjdscWarning)  # the default threshold: this path is not near a singularity
         _reference(panda, **{**quick, "times": [0.0, 3.0]})
+
+
+def test_without_pink_the_error_says_which_extra_installs_it(panda, waypoints, monkeypatch):
+    from fjdsc._extras import MissingExtra
+
+    monkeypatch.setitem(sys.modules, "pink", None)  # import pink raises ImportError
+    with pytest.raises(MissingExtra, match=r"reference\.type: cartesian needs pink: pip install 'fjdsc\[traj"):
+        _reference(panda, **waypoints)
+
+
+def test_the_bundled_panda_circle_draws_two_turns_of_10_cm_in_8_s():
+    """configs/trajectories/panda_circle.yaml: the flange's targets lie on a horizontal circle of radius 0.1 m
+    through its ready pose, turning 4π in 8 s, and the run lasts the path."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", FjdscWarning)  # no singularity, speed or duration warning
+        setup = build_experiment(load_experiment("trajectories/panda_circle"))
+    reference = setup.reference
+    positions = reference.samples.positions
+    center = positions[0] - [0.1, 0.0, 0.0]
+    np.testing.assert_allclose(np.hypot(*(positions - center)[:, :2].T), 0.1, atol=1e-12)
+    np.testing.assert_allclose(positions[:, 2], positions[0, 2], atol=1e-12)
+    turned = np.unwrap(np.arctan2(*(positions - center)[:, 1::-1].T))
+    assert reference.duration == setup.experiment.options.duration == 8.0
+    assert turned[-1] - turned[0] == pytest.approx(4 * np.pi, abs=1e-9)

@@ -4,8 +4,9 @@ Both paths are C² in time and start and end at rest (zero linear and angular ve
 
 - waypoints (times t_k, positions p_k, rotations R_k): one quintic spline (``scipy make_interp_spline``,
   k = 5) through [p_k, ρ_k] with zero first and second derivatives at both ends, where
-  ρ_k = log(R_0ᵀ R_k) is the rotation vector of R_k relative to the first orientation, and
-  R(t) = R_0 exp(ρ(t)) (the log map, valid for orientations within 180° of the first);
+  ρ_k is a rotation vector of R_k relative to the first orientation (exp ρ_k = R_0ᵀ R_k), and
+  R(t) = R_0 exp(ρ(t)) (ρ_k unwrapped so that each waypoint's orientation is reached the short way from the
+  one before it; one within 0.06° of 180° from the one before, whose short way is ambiguous, is refused);
 - a circle (center c, radius r, unit normal n, period T, turns k, ramp T_r):
   p(t) = c + r (cos φ(t) u + sin φ(t) v), v = n × u, with the angle φ(t) at the constant rate
   ω = 2π/T between a smooth start and stop: φ̇ rises from 0 to ω over [0, T_r] by the quintic smoothstep
@@ -19,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-#: Largest rotation of a waypoint's orientation from the first [rad] the log map interpolates.
+#: Largest rotation of a waypoint's orientation from the one before it [rad] (the short way is ambiguous at π).
 MAX_ROTATION = np.pi - 1e-3
 
 
@@ -72,17 +73,25 @@ def sample_times(start: float, end: float, rate: float) -> np.ndarray:
 
 
 def waypoint_rotation_vectors(rotations: np.ndarray) -> np.ndarray:
-    """(m, 3) ρ_k = log(R_0ᵀ R_k) [rad].
+    """(m, 3) ρ_k with R_0 exp(ρ_k) = R_k [rad], unwrapped: of the vectors a(θ + 2πj) that give R_k (a, θ the
+    axis and angle of log(R_0ᵀ R_k)), the one nearest ρ_{k−1}, so that the path turns from each waypoint to the
+    next the short way and a turn about one axis may go past 180° over several waypoints.
 
     Raises:
-        ValueError: naming the index of a waypoint turned by more than ``MAX_ROTATION`` from the first.
+        ValueError: naming the waypoint (from 1) turned by more than ``MAX_ROTATION`` from the one before it
+            (the short way is ambiguous).
     """
-    rho = np.array([pin.log3(rotations[0].T @ R) for R in rotations])
-    angles = np.linalg.norm(rho, axis=1)
-    far = np.flatnonzero(angles > MAX_ROTATION)
-    if len(far):
-        raise ValueError(f"{int(far[0])}: its orientation is {np.degrees(angles[far[0]]):.1f}° from the first; "
-                         "the path interpolates orientations within 180° of the first waypoint's")
+    rho = np.zeros((len(rotations), 3))
+    for k in range(1, len(rotations)):
+        step = float(np.linalg.norm(pin.log3(rotations[k - 1].T @ rotations[k])))
+        if step > MAX_ROTATION:
+            raise ValueError(f"{k + 1} of {len(rotations)}: its orientation is {np.degrees(step):.1f}° from the one "
+                             "before it: the short way is ambiguous (add a waypoint between them)")
+        principal = pin.log3(rotations[0].T @ rotations[k])
+        angle = float(np.linalg.norm(principal))
+        axis = principal / angle if angle > 1e-12 else np.zeros(3)
+        candidates = [axis * (angle + 2.0 * np.pi * j) for j in range(-3, 4)] if angle > 1e-12 else [principal]
+        rho[k] = min(candidates, key=lambda c: float(np.linalg.norm(c - rho[k - 1])))
     return rho
 
 

@@ -22,6 +22,9 @@ from fjdsc.reference.plugin import TrajectoryContext
 from fjdsc.schema_types.section import Section
 from fjdsc.schema_types.values import NonNegativeNumber, NumberList, PositiveNumber, Text, Vector, vector
 
+#: Most samples of a path: each is an IK solve and a polynomial piece of the reference.
+MAX_SAMPLES = 20_000
+
 
 def _point(value: Any) -> tuple[float, float, float]:
     if not isinstance(value, (list, tuple)) or len(value) != 3:
@@ -90,7 +93,8 @@ class CartesianSection(Section):
     ``orientations``: ``hold`` (default: the frame keeps its orientation at the seed posture), ``free`` (only
     the position is followed: arms of fewer than 6 joints), one orientation for the whole path, or one per
     waypoint; an orientation is [roll, pitch, yaw] [rad] (R = Rz(yaw) Ry(pitch) Rx(roll)) or a quaternion
-    [x, y, z, w]; interpolated by the log map relative to the first (within 180° of it).
+    [x, y, z, w]; interpolated by the log map, each the short way from the waypoint before (yaw 0° then 200°
+    turns −160°; 0°, 120°, 240° turns +240°; 180° from the one before is refused as ambiguous).
     ``seed``: the joint posture [rad] the IK starts from and its posture task pulls toward (default
     ``initial_state.q``; one of them is required). Without ``initial_state.q`` the arm starts on the path.
     ``sample_rate`` [Hz]: the path's samples solved into joint positions (default 100).
@@ -159,12 +163,16 @@ def section_path(ctx: TrajectoryContext, section: CartesianSection, start: pin.S
     if section.circle is not None:
         if section.times is not None:
             raise ctx.error("a circle takes no times (its period, turns and ramp make them)", "times")
-        return Path(circle(ctx, section.circle, start).sample(_single_rotation(ctx, orientations, start),
-                                                              section.sample_rate), field, np.empty(0))
+        drawn = circle(ctx, section.circle, start)
+        _check_count(ctx, drawn.duration, section.sample_rate)
+        return Path(drawn.sample(_single_rotation(ctx, orientations, start), section.sample_rate), field, np.empty(0))
     if section.file is not None:
         if section.times is not None:
             raise ctx.error("a file gives the times of its waypoints: leave times out", "times")
         times, positions, from_file = read_waypoints(ctx.path(section.file, "file"))
+        if from_file is not None and "orientations" in section.model_fields_set:
+            raise ctx.error("the file gives the orientations (its roll,pitch,yaw or qx,qy,qz,qw columns): leave "
+                            "orientations out", "orientations")
         orientations = from_file if from_file is not None else orientations
     else:
         assert section.positions is not None  # one of the three is given
@@ -181,11 +189,19 @@ def section_path(ctx: TrajectoryContext, section: CartesianSection, start: pin.S
         rotations = np.array([rotation_matrix(o) for o in orientations])
     else:
         rotations = np.repeat(_single_rotation(ctx, orientations, start)[None], len(times), axis=0)
+    _check_count(ctx, float(times[-1] - times[0]), section.sample_rate)
     try:
         samples = waypoint_path(times, positions, rotations, section.sample_rate)
     except ValueError as e:
-        raise ctx.error(f"waypoint {e}", "orientations") from None
+        raise ctx.error(f"waypoint {e}", "file" if section.file is not None else "orientations") from None
     return Path(samples, field, times)
+
+
+def _check_count(ctx: TrajectoryContext, seconds: float, rate: float) -> None:
+    """Refuse a path of more than ``MAX_SAMPLES`` samples (each one IK solve and one polynomial piece)."""
+    if seconds * rate > MAX_SAMPLES:
+        raise ctx.error(f"a path of {seconds:g} s at {rate:g} Hz has {seconds * rate:.3g} samples, more than "
+                        f"{MAX_SAMPLES:,}: lower sample_rate", "sample_rate")
 
 
 def _single_rotation(ctx: TrajectoryContext, orientations: Any, start: pin.SE3) -> np.ndarray:

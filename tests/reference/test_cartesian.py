@@ -17,7 +17,7 @@ from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.experiment.build import build as build_experiment
 from fjdsc.model.rigid import load_robot
 from fjdsc.reference.cartesian import CartesianSection, build
-from fjdsc.reference.cartesian_path import Circle, waypoint_path
+from fjdsc.reference.cartesian_path import Circle, waypoint_path, waypoint_rotation_vectors
 from fjdsc.reference.plugin import TrajectoryContext
 from fjdsc.simulation import simulate
 from tests.conftest import ARM_SPECS
@@ -140,6 +140,9 @@ def test_an_unknown_frame_is_refused_naming_frames_that_exist(panda):
     ({"times": [0, 1, 2], "positions": [[0.3, 0, 0.5]] * 2}, "times"),
     ({"times": [0, 1], "positions": [[0.3, 0, 0.5]] * 2, "orientations": [[0, 0, 0]] * 3}, "orientations"),
     ({"circle": {"radius": 0.1, "period": 1, "turns": 1, "ramp": 2}}, "circle.ramp"),
+    ({"circle": {"radius": 0.1, "period": 1, "turns": 1e6}}, "sample_rate"),
+    ({"times": [0, 1], "positions": [[0.3, 0, 0.5]] * 2, "orientations": [[0, 0, 0], [0, 0, 3.1416]]},
+     r"orientations: waypoint 2 of 2: its orientation is 180\.0° from the one before it"),
 ])
 def test_inconsistent_sections_name_their_key(panda, section, key):
     with pytest.raises(ConfigError, match=rf"reference\.{key}: "):
@@ -275,3 +278,16 @@ def test_the_bundled_panda_circle_draws_two_turns_of_10_cm_in_8_s():
     turned = np.unwrap(np.arctan2(*(positions - center)[:, 1::-1].T))
     assert reference.duration == setup.experiment.options.duration == 8.0
     assert turned[-1] - turned[0] == pytest.approx(4 * np.pi, abs=1e-9)
+
+
+def test_orientations_turn_the_short_way_from_each_waypoint_and_may_pass_half_a_turn():
+    """Yaw 0°, 120°, 240° about z: ρ_z = 0, 2π/3, 4π/3 (not −2π/3 at the last), and the sampled orientations
+    turn monotonically about z; yaw 0° then 200°: the short way, −160°."""
+    about_z = [pin.rpy.rpyToMatrix(0.0, 0.0, np.radians(a)) for a in (0.0, 120.0, 240.0)]
+    np.testing.assert_allclose(waypoint_rotation_vectors(np.array(about_z))[:, 2], [0, 2 * np.pi / 3, 4 * np.pi / 3],
+                               atol=1e-12)
+    path = waypoint_path(np.array([0.0, 1.0, 2.0]), np.zeros((3, 3)), np.array(about_z), 50.0)
+    yaw = np.unwrap([np.arctan2(R[1, 0], R[0, 0]) for R in path.rotations])
+    assert np.all(np.diff(yaw) >= -1e-12) and yaw[-1] == pytest.approx(4 * np.pi / 3)
+    back = [pin.rpy.rpyToMatrix(0.0, 0.0, 0.0), pin.rpy.rpyToMatrix(0.0, 0.0, np.radians(200.0))]
+    assert waypoint_rotation_vectors(np.array(back))[1, 2] == pytest.approx(np.radians(-160.0))

@@ -19,7 +19,7 @@ import pinocchio as pin
 from fjdsc.errors import ConfigError, quoted
 from fjdsc.reference.cartesian_ik import IKSettings, JointPath, Unreachable, solve_path
 from fjdsc.reference.cartesian_path import PoseSamples
-from fjdsc.reference.cartesian_section import CartesianSection, CircleSection, Path, section_path
+from fjdsc.reference.cartesian_section import CartesianSection, CircleSection, SampledPath, section_path
 from fjdsc.reference.piecewise import PiecewisePolynomialReference, quintic_hermite
 from fjdsc.reference.plugin import ReferenceType, TrajectoryContext
 
@@ -103,7 +103,7 @@ def seed_posture(ctx: TrajectoryContext, section: CartesianSection) -> np.ndarra
     return seed
 
 
-def solve(ctx: TrajectoryContext, section: CartesianSection, path: Path, seed: np.ndarray) -> JointPath:
+def solve(ctx: TrajectoryContext, section: CartesianSection, path: SampledPath, seed: np.ndarray) -> JointPath:
     """The IK of every sample, a failure refused naming its waypoint and the joints at their limits."""
     settings = IKSettings(section.position_tolerance, section.orientation_tolerance, section.max_iterations,
                           section.posture_cost, section.velocity_limits, section.orientations != "free")
@@ -122,7 +122,7 @@ def solve(ctx: TrajectoryContext, section: CartesianSection, path: Path, seed: n
                         f"{limits}{singular}{few}", path.field) from None
 
 
-def warn_about(ctx: TrajectoryContext, section: CartesianSection, path: Path, solved: JointPath,
+def warn_about(ctx: TrajectoryContext, section: CartesianSection, path: SampledPath, solved: JointPath,
                reference: PiecewisePolynomialReference) -> None:
     """Warn of a near-singular sample, joint velocities above the URDF's limits, and a path longer than the run."""
     i = int(np.argmin(solved.smallest_singular_value))

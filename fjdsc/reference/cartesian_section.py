@@ -2,7 +2,8 @@
 
 ``CartesianSection`` (its docstring is the user's documentation of the keys) and ``CircleSection``; ``section_path``
 checks that the section gives exactly one path (waypoints, a file, a circle) with orientations that fit it,
-and samples it (``fjdsc.reference.cartesian_path``), keeping what names a sample in messages (``Path.where``).
+and samples it (``fjdsc.reference.cartesian_path``), keeping what names a sample in messages
+(``SampledPath.where``).
 """
 
 from __future__ import annotations
@@ -123,7 +124,7 @@ class CartesianSection(Section):
 
 
 @dataclass(frozen=True)
-class Path:
+class SampledPath:
     """The sampled path with what names its samples in messages.
 
     Attributes:
@@ -148,7 +149,7 @@ class Path:
         return f"the path at t = {t:.4g} s, between waypoints {k + 1} and {k + 2}"
 
 
-def section_path(ctx: TrajectoryContext, section: CartesianSection, start: pin.SE3) -> Path:
+def section_path(ctx: TrajectoryContext, section: CartesianSection, start: pin.SE3) -> SampledPath:
     """The path the section gives, sampled; ``start`` is the frame's pose at the seed posture.
 
     Raises:
@@ -165,7 +166,8 @@ def section_path(ctx: TrajectoryContext, section: CartesianSection, start: pin.S
             raise ctx.error("a circle takes no times (its period, turns and ramp make them)", "times")
         drawn = circle(ctx, section.circle, start)
         _check_count(ctx, drawn.duration, section.sample_rate)
-        return Path(drawn.sample(_single_rotation(ctx, orientations, start), section.sample_rate), field, np.empty(0))
+        rotation = _single_rotation(ctx, orientations, start)
+        return SampledPath(drawn.sample(rotation, section.sample_rate), field, np.empty(0))
     if section.file is not None:
         if section.times is not None:
             raise ctx.error("a file gives the times of its waypoints: leave times out", "times")
@@ -194,7 +196,7 @@ def section_path(ctx: TrajectoryContext, section: CartesianSection, start: pin.S
         samples = waypoint_path(times, positions, rotations, section.sample_rate)
     except ValueError as e:
         raise ctx.error(f"waypoint {e}", "file" if section.file is not None else "orientations") from None
-    return Path(samples, field, times)
+    return SampledPath(samples, field, times)
 
 
 def _check_count(ctx: TrajectoryContext, seconds: float, rate: float) -> None:

@@ -141,11 +141,13 @@ def test_an_unknown_frame_is_refused_naming_frames_that_exist(panda):
     ({"times": [0, 1], "positions": [[0.3, 0, 0.5]] * 2, "orientations": [[0, 0, 0]] * 3}, "orientations"),
     ({"circle": {"radius": 0.1, "period": 1, "turns": 1, "ramp": 2}}, "circle.ramp"),
     ({"circle": {"radius": 0.1, "period": 1, "turns": 1e6}}, "sample_rate"),
+    ({"circle": {"radius": 0.1, "period": 1}, "seed": [0.0] * 7},
+     r"seed: joint 'panda_joint4' at 0 is outside its limits \[-3\.072, -0\.0698\]"),
     ({"times": [0, 1], "positions": [[0.3, 0, 0.5]] * 2, "orientations": [[0, 0, 0], [0, 0, 3.1416]]},
      r"orientations: waypoint 2 of 2: its orientation is 180\.0° from the one before it"),
 ])
 def test_inconsistent_sections_name_their_key(panda, section, key):
-    with pytest.raises(ConfigError, match=rf"reference\.{key}: "):
+    with pytest.raises(ConfigError, match=rf"reference\.{key}(: |$)"):
         _reference(panda, **section)
 
 
@@ -291,3 +293,22 @@ def test_orientations_turn_the_short_way_from_each_waypoint_and_may_pass_half_a_
     assert np.all(np.diff(yaw) >= -1e-12) and yaw[-1] == pytest.approx(4 * np.pi / 3)
     back = [pin.rpy.rpyToMatrix(0.0, 0.0, 0.0), pin.rpy.rpyToMatrix(0.0, 0.0, np.radians(200.0))]
     assert waypoint_rotation_vectors(np.array(back))[1, 2] == pytest.approx(np.radians(-160.0))
+
+
+def test_an_arm_of_two_joints_follows_the_position_alone(paper_arm):
+    """The paper's planar arm (2 joints) draws a circle with its tip under ``orientations: free``; with the
+    orientation held the same circle is refused, saying that free follows the position alone."""
+    seed = [0.3, 0.5]
+    circle = {"radius": 0.05, "period": 1.0}
+    section = {"type": "cartesian", "frame": "tip", "seed": seed, "circle": circle, "sample_rate": 20.0}
+    ctx = TrajectoryContext("test", paper_arm, 5.0, lambda key: "test.yaml")
+    reference = build(ctx, CartesianSection.model_validate({**section, "orientations": "free"}))
+    data = paper_arm.model.createData()
+    tips = []
+    for q in reference.joints:
+        pin.framesForwardKinematics(paper_arm.model, data, q)
+        tips.append(data.oMf[paper_arm.model.getFrameId("tip")].translation.copy())
+    offsets = np.array(tips) - (tips[0] - [0.05, 0.0, 0.0])
+    np.testing.assert_allclose(np.hypot(offsets[:, 0], offsets[:, 1]), 0.05, atol=1e-5)
+    with pytest.raises(ConfigError, match=r"an arm of 2 joints cannot set all 6 pose coordinates: orientations: free"):
+        build(ctx, CartesianSection.model_validate({**section, "max_iterations": 5}))

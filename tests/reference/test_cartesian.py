@@ -268,7 +268,8 @@ def test_without_pink_the_error_says_which_extra_installs_it(panda, waypoints, m
 
 def test_the_bundled_panda_circle_draws_two_turns_of_10_cm_in_8_s():
     """configs/trajectories/panda_circle.yaml: the flange's targets lie on a horizontal circle of radius 0.1 m
-    through its ready pose, turning 4π in 8 s, and the run lasts the path."""
+    through its ready pose, turning 4π in 8 s, the run lasts the path, and the second turn repeats the first's
+    joint positions."""
     with warnings.catch_warnings():
         warnings.simplefilter("error", FjdscWarning)  # no singularity, speed or duration warning
         setup = build_experiment(load_experiment("trajectories/panda_circle"))
@@ -280,6 +281,9 @@ def test_the_bundled_panda_circle_draws_two_turns_of_10_cm_in_8_s():
     turned = np.unwrap(np.arctan2(*(positions - center)[:, 1::-1].T))
     assert reference.duration == setup.experiment.options.duration == 8.0
     assert turned[-1] - turned[0] == pytest.approx(4 * np.pi, abs=1e-9)
+    # the IK is a function of the pose (the posture task settles the redundancy): both turns, the same joints
+    t = np.linspace(1.0, 3.5, 101)  # the first turn at the constant rate; the second is 3.5 s later
+    np.testing.assert_allclose(reference.on_grid(t)[0], reference.on_grid(t + 3.5)[0], atol=1e-8)
 
 
 def test_orientations_turn_the_short_way_from_each_waypoint_and_may_pass_half_a_turn():

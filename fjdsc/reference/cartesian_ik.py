@@ -10,7 +10,10 @@ toward the seed with the small cost w, which picks one posture of a redundant ar
 for the URDF's position limits; ``VelocityLimit`` when the URDF gives velocity limits), q ← q + Δq, and
 repeated until the frame is within the tolerances of the target (position [m], orientation [rad]) or
 the iterations run out (then ``Unreachable``). The first sample may need many steps from the seed; it gets
-``FIRST_SAMPLE_FACTOR`` times the iterations.
+``FIRST_SAMPLE_FACTOR`` times the iterations. Where the posture task's pull and the frame task balance short
+of the tolerances (near the edge of the workspace: the weighted least squares settle a few µm off), the
+error stops falling; the sample's remaining steps then drop the posture task (``STALL``), so that a pose is
+refused only when the frame task alone cannot reach it either.
 """
 
 from __future__ import annotations
@@ -25,6 +28,10 @@ from fjdsc.reference.cartesian_path import PoseSamples
 
 #: The first sample starts from the seed, possibly far from the path: it may take this many times the iterations.
 FIRST_SAMPLE_FACTOR = 20
+#: A step that leaves more than this fraction of the pose error [m + rad] drops the posture task for the sample.
+STALL = 0.9
+#: Tikhonov damping of the steps without the posture task (their QP is otherwise singular along the redundancy).
+POSE_ONLY_DAMPING = 1e-8
 #: A joint within this much of a position limit [rad or m] is named as "at its limit" when the IK fails.
 AT_LIMIT = 1e-3
 
@@ -137,10 +144,11 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
     sigma = np.empty(count)
     steps = 0
 
-    def ik_step(configuration, q: np.ndarray) -> np.ndarray:
+    def ik_step(configuration, q: np.ndarray, tasks: list) -> np.ndarray:
         nonlocal steps
         configuration.update(q)
-        velocity = pink.solve_ik(configuration, [frame_task, posture], dt, solver="daqp", limits=limits,
+        damping = POSE_ONLY_DAMPING if len(tasks) == 1 else 1e-12
+        velocity = pink.solve_ik(configuration, tasks, dt, solver="daqp", limits=limits, damping=damping,
                                  safety_break=False)
         steps += 1
         return pin.integrate(model, q, velocity * dt)
@@ -153,13 +161,18 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
         target = path.pose(i)
         frame_task.set_target(target)
         budget = settings.max_iterations * (FIRST_SAMPLE_FACTOR if i == 0 else 1)
+        tasks, previous = [frame_task, posture], np.inf
         for step in range(budget + 1):
-            q = ik_step(configuration, q)  # at least one step, and one after the tolerances are met: the
-            errors[i] = pose_error(model, data, frame_id, q, target)  # samples keep no stopping noise
+            q = ik_step(configuration, q, tasks)  # at least one step, and one after the tolerances are met:
+            errors[i] = pose_error(model, data, frame_id, q, target)  # the samples keep no stopping noise
             if errors[i, 0] <= settings.position_tolerance and errors[i, 1] <= angle_tolerance:
-                q = ik_step(configuration, q)
+                q = ik_step(configuration, q, tasks)
                 errors[i] = pose_error(model, data, frame_id, q, target)
                 break
+            size = float(errors[i].sum())
+            if size > STALL * previous:  # the posture task holds the frame off its target: the pose alone
+                tasks = [frame_task]
+            previous = size
             if step == budget:
                 bounded = upper > lower
                 at = np.flatnonzero(bounded & ((q - lower < AT_LIMIT) | (upper - q < AT_LIMIT)))

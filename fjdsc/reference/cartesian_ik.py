@@ -12,8 +12,8 @@ repeated until the frame is within the tolerances of the target (position [m], o
 the iterations run out (then ``Unreachable``). The first sample may need many steps from the seed; it gets
 ``FIRST_SAMPLE_FACTOR`` times the iterations. Where the posture task's pull and the frame task balance short
 of the tolerances (near the edge of the workspace: the weighted least squares settle a few µm off), the
-error stops falling; the sample's remaining steps then drop the posture task (``STALL``), so that a pose is
-refused only when the frame task alone cannot reach it either.
+error stops falling; the sample's remaining steps then pull toward the seed with ``WEAKER`` (1/100) times the cost
+(``STALL``), so that a pose is refused only when it cannot be reached without that pull either.
 """
 
 from __future__ import annotations
@@ -30,8 +30,8 @@ from fjdsc.reference.cartesian_path import PoseSamples
 FIRST_SAMPLE_FACTOR = 20
 #: A step that leaves more than this fraction of the pose error [m + rad] drops the posture task for the sample.
 STALL = 0.9
-#: Tikhonov damping of the steps without the posture task (their QP is otherwise singular along the redundancy).
-POSE_ONLY_DAMPING = 1e-8
+#: The posture cost of a sample's steps after a stall, relative to ``posture_cost``.
+WEAKER = 1e-2
 #: A joint within this much of a position limit [rad or m] is named as "at its limit" when the IK fails.
 AT_LIMIT = 1e-3
 
@@ -128,6 +128,8 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
     frame_task = FrameTask(frame, position_cost=1.0, orientation_cost=1.0 if settings.orientation else 0.0)
     posture = PostureTask(cost=settings.posture_cost)
     posture.set_target(np.asarray(seed, dtype=float))
+    weak_posture = PostureTask(cost=settings.posture_cost * WEAKER)
+    weak_posture.set_target(np.asarray(seed, dtype=float))
     limits = [ConfigurationLimit(model)]
     if settings.velocity_limits and np.any(np.asarray(model.velocityLimit) > 0.0):
         limits.append(VelocityLimit(model))
@@ -147,9 +149,7 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
     def ik_step(configuration, q: np.ndarray, tasks: list) -> np.ndarray:
         nonlocal steps
         configuration.update(q)
-        damping = POSE_ONLY_DAMPING if len(tasks) == 1 else 1e-12
-        velocity = pink.solve_ik(configuration, tasks, dt, solver="daqp", limits=limits, damping=damping,
-                                 safety_break=False)
+        velocity = pink.solve_ik(configuration, tasks, dt, solver="daqp", limits=limits, safety_break=False)
         steps += 1
         return pin.integrate(model, q, velocity * dt)
 
@@ -170,8 +170,8 @@ def solve_path(model: pin.Model, frame: str, path: PoseSamples, seed: np.ndarray
                 errors[i] = pose_error(model, data, frame_id, q, target)
                 break
             size = float(errors[i].sum())
-            if size > STALL * previous:  # the posture task holds the frame off its target: the pose alone
-                tasks = [frame_task]
+            if size > STALL * previous:  # the posture task holds the frame off its target: a weaker pull
+                tasks = [frame_task, weak_posture]
             previous = size
             if step == budget:
                 bounded = upper > lower

@@ -316,3 +316,17 @@ def test_an_arm_of_two_joints_follows_the_position_alone(paper_arm):
     np.testing.assert_allclose(np.hypot(offsets[:, 0], offsets[:, 1]), 0.05, atol=1e-5)
     with pytest.raises(ConfigError, match=r"an arm of 2 joints cannot set all 6 pose coordinates: orientations: free"):
         build(ctx, CartesianSection.model_validate({**section, "max_iterations": 5}))
+
+
+def test_a_sample_the_posture_task_holds_off_its_pose_finishes_with_a_weaker_pull(panda, start, monkeypatch):
+    """With a posture cost of 0.1 the frame and posture tasks balance 18 µm short of a 10 cm move's samples;
+    the IK then weakens the pull and meets the tolerances. Without that (STALL = inf) the same path is refused."""
+    import fjdsc.reference.cartesian_ik as ik
+
+    p = start.translation.tolist()
+    move = {"times": [0, 1], "positions": [p, [p[0] + 0.1, p[1] + 0.1, p[2] - 0.1]], "posture_cost": 0.1}
+    reference = _reference(panda, **move)
+    assert np.linalg.norm(_pose(panda, reference.sample(1.0)[0]).translation - move["positions"][1]) < 1e-5
+    monkeypatch.setattr(ik, "STALL", np.inf)
+    with pytest.raises(ConfigError, match=r"is not reachable: the IK stopped 0\.0[0-9]+ mm"):
+        _reference(panda, **move)

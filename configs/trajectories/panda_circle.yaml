@@ -31,7 +31,9 @@ reference:
     turns: 2
     ramp: 1.0               # [s] smooth start and stop: 2 x 3.5 + 1 = 8 s
   orientations: hold        # the flange keeps the seed's orientation (pointing down)
-  sample_rate: 100.0        # [Hz]
+  sample_rate: 25.0         # [Hz] IK samples (201, 200 pieces); the joints keep the flange within 3 µm of the circle
+                            # between them (100 Hz: the same, and a run 4x as long, its post-processing
+                            # evaluating the reference table at every output sample)
 
 controller:
   type: adaptive_dsc

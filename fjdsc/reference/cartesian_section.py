@@ -98,7 +98,9 @@ class CartesianSection(Section):
     turns −160°; 0°, 120°, 240° turns +240°; 180° from the one before is refused as ambiguous).
     ``seed``: the joint posture [rad] the IK starts from and its posture task pulls toward (default
     ``initial_state.q``; one of them is required). Without ``initial_state.q`` the arm starts on the path.
-    ``sample_rate`` [Hz]: the path's samples solved into joint positions (default 100).
+    ``sample_rate`` [Hz]: the path's samples solved into joint positions (default 100), one polynomial piece
+    each; a run's post-processing evaluates the whole table at every output sample, so a smooth path is
+    cheaper at a lower rate (a 10 cm circle in 3.5 s per turn: 25 Hz keeps the frame within 3 µm of it).
     ``position_tolerance`` [m], ``orientation_tolerance`` [rad]: the IK iterates a sample until the frame is
     this close, at most ``max_iterations`` steps (the first sample 20 times as many), else the waypoint is
     refused as unreachable. ``posture_cost``: weight of the posture task (redundancy) [1/rad].

@@ -283,7 +283,8 @@ def test_the_bundled_panda_circle_draws_two_turns_of_10_cm_in_8_s():
     assert turned[-1] - turned[0] == pytest.approx(4 * np.pi, abs=1e-9)
     # the IK is a function of the pose (the posture task settles the redundancy): both turns, the same joints
     t = np.linspace(1.0, 3.5, 101)  # the first turn at the constant rate; the second is 3.5 s later
-    np.testing.assert_allclose(reference.on_grid(t)[0], reference.on_grid(t + 3.5)[0], atol=1e-8)
+    # (to 1e-6 rad: at 25 Hz the second turn's samples fall at other phases, 5e-8 rad of interpolation apart)
+    np.testing.assert_allclose(reference.on_grid(t)[0], reference.on_grid(t + 3.5)[0], atol=1e-6)
 
 
 def test_orientations_turn_the_short_way_from_each_waypoint_and_may_pass_half_a_turn():

@@ -24,6 +24,7 @@ from fjdsc.errors import ConfigError, FjdscError, FjdscWarning, GainError, quote
 from fjdsc.files.paths import check_run_name
 from fjdsc.files.yaml_file import parse_yaml, read_yaml
 from fjdsc.model.rigid import RobotSpec
+from fjdsc.reference.plugin import DISTURBANCE_MODULES, REFERENCE_MODULES, types_of
 from fjdsc.simulation import SimulationOptions
 
 if TYPE_CHECKING:
@@ -44,7 +45,7 @@ class Experiment:
         description: free text.
         source: the file it came from, or None.
         config: the typed sections.
-        raw: the merged YAML as a dict (no ``extends``), URDF paths made absolute.
+        raw: the merged YAML as a dict (no ``extends``), file paths (``FILE_KEYS``) made absolute.
         robot: which arm.
         options: simulation options.
         origins: where each dotted key's value came from (a file, or ``--set``), for messages.
@@ -92,8 +93,10 @@ def load_experiment(path: str | Path, overrides: dict | None = None, overrides_s
         if e.source in (None, str(path)):
             raise
         raise ConfigError(f"a file it extends cannot be used: {e}", source=str(path), key="extends") from e
-    replaced = changes_controller_type(data, overrides)
-    merge_overrides(data, copy.deepcopy(overrides))
+    replaced = replaced_sections(data, overrides)
+    overrides_copy = copy.deepcopy(overrides)
+    absolute_files(overrides_copy, Path.cwd())  # a --set file: relative to the working folder
+    merge_overrides(data, overrides_copy)
     _record(origins, overrides, overrides_source, replaced)
     origins.update(getattr(overrides, "flags", {}))  # e.g. simulation.duration from --duration
     return parse_experiment(data, source=path, origins=origins)
@@ -114,10 +117,7 @@ def _load_layers(path: Path, chain: tuple[Path, ...], origins: dict[str, str]) -
     if not isinstance(data, dict):  # its type only: a file extended by mistake (/etc/passwd) is not echoed
         raise ConfigError(f"expected a mapping of sections at the top level, got {_kind(data)}", source=src)
     check_file_kind(data, "experiment", src)
-    robot = data.get("robot")
-    if isinstance(robot, dict) and isinstance(robot.get("urdf"), str) and robot["urdf"]:
-        urdf = Path(robot["urdf"]).expanduser()
-        robot["urdf"] = str(urdf if urdf.is_absolute() else (path.parent / urdf).resolve())
+    absolute_files(data, path.parent)
     parent = data.pop("extends", None)
     if parent is None:
         _record(origins, data, src)
@@ -126,7 +126,7 @@ def _load_layers(path: Path, chain: tuple[Path, ...], origins: dict[str, str]) -
     base = _load_layers(parent_path, chain + (resolved,), origins)
     base.pop("name", None)  # a name belongs to its own file
     origins.pop("name", None)
-    replaced = changes_controller_type(base, data)
+    replaced = replaced_sections(base, data)
     merge_overrides(base, data)
     _record(origins, data, src, replaced)
     return base
@@ -171,17 +171,34 @@ def _parent_file(parent: Any, path: Path, src: str) -> Path:
                           key="extends") from e
 
 
-def merge_overrides(data: dict, overrides: dict) -> None:
+#: The (section, key) pairs whose value names a file, relative to the config file that gives it: made absolute as
+#: each file is read, so a run folder's config.yaml names the files wherever it is read from.
+FILE_KEYS = (("robot", "urdf"), ("reference", "path"), ("disturbance", "path"))
+
+
+def absolute_files(data: dict, folder: Path) -> None:
+    """Make each relative file of ``FILE_KEYS`` in ``data`` absolute, from ``folder`` (in place); a value that is
+    no printable string is left for the schema to refuse."""
+    for section, key in FILE_KEYS:
+        block = data.get(section)
+        value = block.get(key) if isinstance(block, dict) else None
+        if isinstance(value, str) and value and value.isprintable() and len(value) <= 4096:
+            file = Path(value).expanduser()
+            block[key] = str(file if file.is_absolute() else (folder / file).resolve())  # type: ignore[index]
+
+
+def merge_overrides(data: dict, overrides: dict, gather: bool = False) -> None:
     """Lay ``overrides`` over ``data`` in place, mapping into mapping, any other value replacing.
 
-    A ``controller`` section that names another ``type`` than the one below replaces that section
-    whole: one controller's keys mean nothing to another.
+    A ``controller``, ``reference`` or ``disturbance`` section that names another ``type`` than the one
+    below replaces that section whole: one type's keys mean nothing to another. ``gather``: ``data`` is a
+    layer being gathered (``--set`` after ``--set``), whose sections are partial: nothing is replaced.
     """
-    if changes_controller_type(data, overrides):
-        data["controller"] = {}
+    for section in () if gather else replaced_sections(data, overrides):
+        data[section] = {}
     for key, value in overrides.items():
         if isinstance(value, dict) and isinstance(data.get(key), dict):
-            merge_overrides(data[key], value)
+            merge_overrides(data[key], value, gather)
         else:
             data[key] = value
 
@@ -200,26 +217,32 @@ def command_overrides(assignments: list[str] | None, duration: float | None = No
     (``--duration`` over a ``--set simulation.duration``, and named as the source of that key)."""
     overrides = CommandLayer()
     for assignment in assignments or ():
-        merge_overrides(overrides, parse_assignment(assignment))
+        merge_overrides(overrides, parse_assignment(assignment), gather=True)
     if duration is not None:
         merge_overrides(overrides, {"simulation": {"duration": duration}})
         overrides.flags["simulation.duration"] = "--duration"
     return overrides
 
 
-def changes_controller_type(data: dict, layer: dict) -> bool:
-    """Whether ``layer`` names a controller type other than the one ``data`` has (default ``adaptive_dsc``)."""
-    below, above = data.get("controller"), layer.get("controller")
-    if not (isinstance(below, dict) and isinstance(above, dict) and "type" in above):
-        return False
-    return above["type"] != below.get("type", default_type())
+def replaced_sections(data: dict, layer: dict) -> tuple[str, ...]:
+    """The sections of ``controller``, ``reference`` and ``disturbance`` for which ``layer`` names a ``type``
+    other than the one ``data`` has (defaults ``adaptive_dsc``, and the first reference and disturbance type)."""
+    defaults = {"controller": default_type(), "reference": types_of(REFERENCE_MODULES)[0][0],
+                "disturbance": types_of(DISTURBANCE_MODULES)[0][0]}
+    replaced = []
+    for section, default in defaults.items():
+        below, above = data.get(section), layer.get(section)
+        if isinstance(below, dict) and isinstance(above, dict) and "type" in above:
+            if above["type"] != below.get("type", default):
+                replaced.append(section)
+    return tuple(replaced)
 
 
-def _record(origins: dict[str, str], layer: dict, source: str, replaced: bool = False) -> None:
+def _record(origins: dict[str, str], layer: dict, source: str, replaced: tuple[str, ...] = ()) -> None:
     """Note that ``source`` wrote every value of ``layer`` (what it replaces below a key is forgotten;
-    ``replaced``: the layer replaced the controller section whole)."""
-    if replaced:
-        for below in [k for k in origins if k == "controller" or k.startswith("controller.")]:
+    ``replaced``: the sections the layer replaced whole)."""
+    for section in replaced:
+        for below in [k for k in origins if k == section or k.startswith(section + ".")]:
             del origins[below]
     for key in _dotted_keys(layer):
         for below in [k for k in origins if k.startswith(key + ".")]:

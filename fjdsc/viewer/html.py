@@ -132,7 +132,9 @@ body {{ margin: 0; }}
 <span class="fjdsc-swatch" style="background:#888"></span>arm at q(t) &nbsp;
 <span class="fjdsc-swatch" style="background:{desired}"></span>ghost at q<sub>d</sub>(t): tracking error &nbsp;
 <span class="fjdsc-swatch" style="background:{motor}"></span>motor q<sub>m</sub> vs
-<span class="fjdsc-swatch" style="background:{link}"></span>link q needles: joint deflection{scale}
+<span class="fjdsc-swatch" style="background:{link}"></span>link q needles: joint deflection{scale} &nbsp;
+<span class="fjdsc-swatch" style="background:{path}; height:3px; vertical-align:3px"></span>path of {frame} along
+q<sub>d</sub>
 </div>
 <script>
 {script}
@@ -169,6 +171,7 @@ def _css(rgb) -> str:
 def html_document(scene: ArmScene, commands: list[bytes], speed: float) -> str:
     """The page: meshcat's script inlined, then the commands, decoded and handled in order."""
     from fjdsc.viewer.scene import DESIRED_RGBA, LINK_NEEDLE_RGB, MOTOR_NEEDLE_RGB
+    from fjdsc.viewer.trace import PATH_RGB
 
     lines = ",\n".join(f'    "{base64.b64encode(c).decode("ascii")}"' for c in commands)
     note = ""
@@ -179,6 +182,7 @@ def html_document(scene: ArmScene, commands: list[bytes], speed: float) -> str:
     return _PAGE.format(
         title=html_text.escape(f"fjdsc: {scene.name}"), name=html_text.escape(scene.name), note=html_text.escape(note),
         desired=_css(DESIRED_RGBA), motor=_css(MOTOR_NEEDLE_RGB), link=_css(LINK_NEEDLE_RGB), scale=scale,
+        path=_css(PATH_RGB), frame=html_text.escape(scene.model.frames[scene.frame_id].name),
         script=viewer_script(), info=json.dumps(info).replace("</", "<\\/"), commands=lines,
     )
 
@@ -215,6 +219,7 @@ def export_html(
     speed: float = 1.0,
     fps: float = 30.0,
     deflection_scale: float = 1.0,
+    frame: str | None = None,
 ) -> Path:
     """Write a run as one self-contained HTML animation (opens offline, loops forever).
 
@@ -224,6 +229,7 @@ def export_html(
         speed: run seconds per wall-clock second (1 = real time).
         fps: key frames per wall-clock second [1/s].
         deflection_scale: the motor needle shows q + scale (q_m - q); 1 draws the true deflection.
+        frame: the frame whose reference path is drawn (None: the last frame of the chain).
 
     Returns:
         The path of the file written.
@@ -238,7 +244,7 @@ def export_html(
     if out.is_dir():
         raise ViewerError(f"{out} is a folder; give a file name such as {out / 'animation.html'}")
     check_replaceable_page(out)
-    scene = load_scene(run_dir, deflection_scale=deflection_scale)
+    scene = load_scene(run_dir, deflection_scale=deflection_scale, frame=frame)
     commands = [pack(c) for c in scene.static_commands()]
     commands.append(pack(build_animation(scene, speed=speed, fps=fps)))
     page = html_document(scene, commands, speed) + PAGE_SIGNATURE

@@ -6,8 +6,9 @@ State ``y = (q, q̇, q_m, q̇_m, x_c)`` at time t:
   ``disturbance(t, ops)`` evaluated on SX (any reference that implements it);
 - the law: the package's one ``dsc_law``, evaluated on SX
   (``AdaptiveDSC.symbolic_signals``) with the regressor of the symbolic model;
-- the plant, eqs. (1)-(2): ``FlexibleJointPlant.derivative`` evaluated on SX with the rigid
-  dynamics of the symbolic model (generated from the Pinocchio model, true inertial parameters).
+- the plant, eqs. (1)-(2): ``FlexibleJointPlant.derivative`` evaluated on SX at time t with the rigid
+  dynamics of the symbolic model (generated from the Pinocchio model, true inertial parameters; a
+  ``PayloadPlant`` blends its payload's parameters in by w(t)).
 
 CasADi differentiates the graph exactly (the integrator's Jacobian) and
 evaluates it in its SX virtual machine: no C compiler is needed.
@@ -173,7 +174,7 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
         CONSTANT_HOOK.reset(token)
     tau_ext = symbolic_disturbance(disturbance, t, n, ops)
     u = sig.u if effects is None else effects.applied_symbolic(sig.u)  # loop effect: saturation
-    xdot = plant.derivative(x, u, tau_ext, ops, sym)
+    xdot = plant.derivative(x, u, tau_ext, ops, sym, t)
     p = recorder.parameter()
     u_held = ca.SX.sym("u", n)
     x_plant = ca.SX.sym("x", k)
@@ -182,7 +183,7 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
         torque=ca.Function("torque", [t, y, p], [u]),
         law=ca.Function("law", [t, y, p], [sig.u, sig.dx]),
         plant=ca.Function("plant", [t, x_plant, u_held, p],
-                          [plant.derivative(x_plant, u_held, tau_ext, ops, sym)]),
+                          [plant.derivative(x_plant, u_held, tau_ext, ops, sym, t)]),
         t=t, y=y, p=p, signals=sig, sym=sym, values=values(walked, recorder.leaf_places),
         clip=None if clip is None else ca.Function("clip", [xc_in, p], [clip]),
     )

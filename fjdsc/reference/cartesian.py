@@ -124,20 +124,13 @@ def solve(ctx: TrajectoryContext, section: CartesianSection, path: SampledPath, 
 
 def warn_about(ctx: TrajectoryContext, section: CartesianSection, path: SampledPath, solved: JointPath,
                reference: PiecewisePolynomialReference) -> None:
-    """Warn of a near-singular sample, joint velocities above the URDF's limits, and a path longer than the run."""
+    """Warn of a near-singular sample and of a path longer than the run (positions, velocities and torques
+    beyond the URDF's limits are ``fjdsc.experiment.feasibility``'s warnings, as for every reference)."""
     i = int(np.argmin(solved.smallest_singular_value))
     if solved.smallest_singular_value[i] < section.singular_threshold:
         ctx.warn(f"{path.where(i)}: the arm is near a singularity: the smallest singular value of the Jacobian "
                  f"of {section.frame!r} is {solved.smallest_singular_value[i]:.3g} (< singular_threshold "
                  f"{section.singular_threshold:g}); joint velocities grow large there")
-    limit = np.asarray(ctx.rigid.model.velocityLimit, dtype=float)
-    t = np.linspace(reference.breaks[0], reference.breaks[-1], 8 * len(reference.breaks))
-    speed = np.abs(reference.on_grid(t)[1])
-    for j in np.flatnonzero((limit > 0.0) & (speed.max(axis=0) > limit)):
-        k = int(np.argmax(speed[:, j]))
-        unit = ctx.rigid.joint_units()[j][0]
-        ctx.warn(f"joint {ctx.rigid.joint_names[j]!r} moves at {speed[k, j]:.3g} {unit}/s at t = {t[k]:.4g} s, above "
-                 f"its URDF velocity limit {limit[j]:.3g} {unit}/s: slow the path down")
     if reference.duration > ctx.duration + 1e-9:
         ctx.warn(f"the path lasts {reference.duration:g} s, longer than simulation.duration {ctx.duration:g} s")
 

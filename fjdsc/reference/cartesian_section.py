@@ -16,10 +16,11 @@ import pinocchio as pin
 from pydantic import BeforeValidator, PositiveInt
 from pydantic_core import PydanticCustomError
 
-from fjdsc.errors import quoted
+from fjdsc.errors import ConfigError, quoted
 from fjdsc.reference.cartesian_file import read_waypoints
 from fjdsc.reference.cartesian_path import Circle, PoseSamples, plane_direction, rotation_matrix, waypoint_path
 from fjdsc.reference.plugin import TrajectoryContext
+from fjdsc.reference.table_file import named_by
 from fjdsc.schema_types.section import Section
 from fjdsc.schema_types.values import NonNegativeNumber, NumberList, PositiveNumber, Text, Vector, vector
 
@@ -173,7 +174,10 @@ def section_path(ctx: TrajectoryContext, section: CartesianSection, start: pin.S
     if section.file is not None:
         if section.times is not None:
             raise ctx.error("a file gives the times of its waypoints: leave times out", "times")
-        times, positions, from_file = read_waypoints(ctx.path(section.file, "file"))
+        try:
+            times, positions, from_file = read_waypoints(ctx.path(section.file, "file"))
+        except ConfigError as e:
+            raise named_by(e, ctx, "file") from None
         if from_file is not None and "orientations" in section.model_fields_set:
             raise ctx.error("the file gives the orientations (its roll,pitch,yaw or qx,qy,qz,qw columns): leave "
                             "orientations out", "orientations")

@@ -192,7 +192,11 @@ def test_a_waypoint_file_is_read_and_a_bad_cell_named(panda, start, tmp_path):
     reference = build(ctx, section)
     assert abs(_pose(panda, reference.sample(1.0)[0]).translation[0] - p[0] - 0.03) < 1e-5
     good.write_text("t,x,y,z\n0,0.3,0,0.5\n1,0.3,zero,0.5\n")
-    with pytest.raises(ConfigError, match=r"path\.csv: line 3, column y: expected a finite number, got 'zero'"):
+    with pytest.raises(ConfigError, match=r"reference\.file: .*path\.csv: column 'y', row 2 \(line 3\): expected a "
+                                          r"number, got 'zero'"):
+        build(ctx, section)
+    good.write_text("t,x,y,z,roll,pitch\n0,0.3,0,0.5,0,0\n1,0.3,0,0.5,0,0\n")
+    with pytest.raises(ConfigError, match=r"all of roll, pitch, yaw or all of qx, qy, qz, qw"):
         build(ctx, section)
 
 
@@ -241,21 +245,22 @@ def test_the_run_folder_keeps_the_joint_trajectory(experiment_file, tmp_path):
     assert pose[0] == "t,x,y,z,qx,qy,qz,qw" and len(pose) == 17
 
 
-def test_near_singular_samples_and_joint_speeds_above_the_urdf_limits_are_warned(panda, start):
-    """A threshold above every sample's σ_min warns with the value; a 0.25 m move in 0.3 s is faster than
-    the URDF allows panda_joint2 (2.175 rad/s) and is warned naming the joint, its speed and the time."""
+def test_near_singular_samples_are_warned_and_fast_paths_by_the_feasibility_check(panda, start, experiment_file):
+    """A threshold above every sample's σ_min warns with the value, naming the sample; a 0.25 m move in 0.3 s,
+    faster than the URDF allows panda_joint2 (2.175 rad/s), is warned by the experiment's feasibility check."""
     p0 = start.translation.tolist()
     quick = {"times": [0.0, 0.3], "positions": [p0, [p0[0] + 0.25, p0[1], p0[2]]], "sample_rate": 50.0}
-    with pytest.warns(FjdscWarning) as caught:
+    with pytest.warns(FjdscWarning, match=r"(waypoint|the path at).*near a singularity: the smallest singular value "
+                                          r"of the Jacobian of 'panda_link8' is [0-9.]+ \(< singular_threshold 10\)"):
         _reference(panda, singular_threshold=10.0, **quick)
-    messages = [str(w.message) for w in caught]
-    assert any(re.search(r"(waypoint|the path at).*near a singularity: the smallest singular value of the Jacobian "
-                         r"of 'panda_link8' is [0-9.]+ \(< singular_threshold 10\)", m) for m in messages), messages
-    assert any(re.search(r"joint 'panda_joint2' moves at [3-9][0-9.]* rad/s at t = 0\.1[0-9]* s, above its URDF "
-                         r"velocity limit 2\.17 rad/s", m) for m in messages), messages
     with warnings.catch_warnings():
         warnings.simplefilter("error", FjdscWarning)  # the default threshold: this path is not near a singularity
         _reference(panda, **{**quick, "times": [0.0, 3.0]})
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", FjdscWarning)
+        build_experiment(load_experiment(experiment_file, {"reference": quick}))
+    assert any(re.search(r"joint 'panda_joint2' moves at [3-9][0-9.]* rad/s .*above its URDF velocity limit 2\.175",
+                         str(w.message)) for w in caught), [str(w.message) for w in caught]
 
 
 def test_without_pink_the_error_says_which_extra_installs_it(panda, waypoints, monkeypatch):

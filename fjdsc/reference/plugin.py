@@ -32,6 +32,7 @@ REFERENCE_MODULES: tuple[str, ...] = (
     ".move",
     ".file",
     ".excitation",
+    ".cartesian",
 )
 #: Modules that define a disturbance ``TYPE``; the first is the default.
 DISTURBANCE_MODULES: tuple[str, ...] = (

@@ -3,7 +3,7 @@
     python benchmarks/bench_reference.py          # measure and save benchmarks/results/bench_reference.json
 
 For each reference type on the paper's arm (the bundled config of that type, or the paper baseline with the
-reference replaced), printed with the machine's load:
+reference replaced), and the Cartesian circle on Panda beside Panda's sinusoid, printed with the machine's load:
 
 - the reference alone: one evaluation of (q_d, q̇_d, q̈_d) on CasADi's virtual machine, as the compiled loop
   evaluates it (µs; mapped over 20,000 times, best of 5);
@@ -37,7 +37,7 @@ from fjdsc.experiment.build import build, run  # noqa: E402
 from fjdsc.simulation.compiled.graph import loop_functions, symbolic_ops  # noqa: E402
 
 CONFIGS = ROOT / "configs"
-#: label -> (config, overrides): each reference type on the paper's arm
+#: label -> (config, overrides): each reference type on the paper's arm; the Cartesian path on Panda beside its sinusoid
 CASES: dict[str, tuple[str, dict]] = {
     "sinusoid (paper)": ("paper/baseline", {}),
     "waypoints, 5 via points": ("paper/baseline", {"reference": {
@@ -48,6 +48,8 @@ CASES: dict[str, tuple[str, dict]] = {
         "max_velocity": 2.0, "max_acceleration": 6.0, "max_jerk": 40.0}}),
     "file, 100 Hz recording": ("trajectories/paper_arm_file.yaml", {}),
     "excitation, 5 harmonics": ("trajectories/paper_arm_excitation.yaml", {}),
+    "Panda: sinusoid": ("panda_fj.yaml", {}),
+    "Panda: cartesian circle (pink IK)": ("trajectories/panda_circle.yaml", {}),
 }
 
 

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 def render(data: dict) -> str:
     head = [f"Measured by `python benchmarks/bench_reference.py` on {data['cores']} cores at load "
-            f"{data['load']:.2f}: the paper's arm, 5 s simulated on CVODES; S is the number of polynomial pieces.",
+            f"{data['load']:.2f}: 5 s simulated on CVODES, the paper's arm unless the row names Panda; "
+            "S is the number of polynomial pieces.",
             "", "| reference | S | q_d, q̇_d, q̈_d once | closed-loop right-hand side | whole run (no diagnostics) "
             "| CVODES steps |", "| --- | --- | --- | --- | --- | --- |"]
     rows = [f"| {r['type']} | {r['pieces'] or '—'} | {r['reference_us']:.2g} µs | {r['rhs_us']:.2g} µs "

@@ -200,21 +200,32 @@ def _clip_function(controller, xc: ca.SX):
     return controller.symbolic_clipped(xc)
 
 
+#: Columns per mapped call of a function of (t, y, p) on an output grid: p goes in once per call (CasADi's
+#: ``reduce_in``), not once per column (a trajectory's table copied 4,001 times was most of a Cartesian run); the
+#: construction of such a map grows faster than its columns (4,001: 4 s; 128: 0.05 s), hence chunks.
+GRID_CHUNK = 128
+
+
 def on_grid(function: ca.Function, t: np.ndarray, y: np.ndarray, p: np.ndarray | None = None,
             cache: dict | None = None) -> list[np.ndarray]:
-    """A function of (t, y[, p]) evaluated at every row of (t, y), p the same for all, in one mapped call;
-    each output shape (N, m). ``cache`` keeps the mapped function per length."""
+    """A function of (t, y[, p]) evaluated at every row of (t, y), p the same for all, in mapped calls of
+    ``GRID_CHUNK`` rows (one call without p); each output shape (N, m). ``cache`` keeps the mapped functions."""
     if len(t) == 0:
         return [np.zeros((0, function.size1_out(i))) for i in range(function.n_out())]
-    key = ("map", function.name(), len(t))
+    count = len(t) if p is None else min(GRID_CHUNK, len(t))
+    key = ("map", function.name(), count, p is not None)
     mapped = cache.get(key) if cache is not None else None
     if mapped is None:
-        mapped = function.map(len(t))
+        mapped = function.map(count) if p is None else _mapped(function, count)
         if cache is not None:
             cache[key] = mapped
-    out = mapped(t[None, :], y.T, *(() if p is None else (p,)))
-    out = out if isinstance(out, (list, tuple)) else [out]
-    return [columns_as_rows(o) for o in out]
+    parts = []
+    for start in range(0, len(t), count):
+        rows = np.minimum(np.arange(start, start + count), len(t) - 1)  # the last chunk padded with its last row
+        out = mapped(t[None, rows], y[rows].T, *(() if p is None else (p,)))
+        out = out if isinstance(out, (list, tuple)) else [out]
+        parts.append([columns_as_rows(o)[: len(t) - start] for o in out])
+    return [np.vstack(columns) for columns in zip(*parts)]
 
 
 def columns_as_rows(matrix: ca.DM) -> np.ndarray:
@@ -230,25 +241,36 @@ def columns_as_rows(matrix: ca.DM) -> np.ndarray:
 def torque_on_grid(functions: LoopFunctions, t: np.ndarray, y: np.ndarray, native_after: int) -> np.ndarray:
     """u [N.m] at every row of (t, y), shape (N, n): native code once a structure has run ``native_after`` times
     on this grid length (a study), CasADi's mapped virtual machine before (or without a C compiler)."""
-    uses_key, native_key = ("torque uses", len(t)), ("torque native", len(t), compiler())
+    chunk = min(GRID_CHUNK, len(t))
+    uses_key, native_key = ("torque uses", len(t)), ("torque native", chunk, compiler())
     functions.cache[uses_key] = uses = functions.cache.get(uses_key, 0) + 1
     fn = functions.cache.get(native_key)
     if fn is None and uses >= native_after and len(t) and native_key[2] is not None:
         try:
-            fn = native(_mapped_with_p(functions.torque, len(t)), ("-O1",))
+            fn = native(_mapped_with_p(functions.torque, chunk), ("-O1",))
         except NativeError:
             fn = False
         functions.cache[native_key] = fn
     if not fn:
         return on_grid(functions.torque, t, y, functions.values, functions.cache)[0]
     t_in, y_in, p_in = fn.inputs
-    t_in[:], y_in[:], p_in[:] = t, np.ascontiguousarray(y).ravel(), functions.values
-    fn()
-    return fn.outputs[0].reshape(len(t), -1).copy()
+    p_in[:] = functions.values
+    u = np.empty((len(t), functions.torque.size1_out(0)))
+    for start in range(0, len(t), chunk):
+        rows = np.minimum(np.arange(start, start + chunk), len(t) - 1)
+        t_in[:], y_in[:] = t[rows], np.ascontiguousarray(y[rows]).ravel()
+        fn()
+        u[start : start + chunk] = fn.outputs[0].reshape(chunk, -1)[: len(t) - start]
+    return u
+
+
+def _mapped(function: ca.Function, count: int) -> ca.Function:
+    """``function`` of (t, y, p) mapped over ``count`` columns of (t, y), p one column for all (``reduce_in``)."""
+    return function.map(f"{function.name()}_map{count}", "serial", count, [2], [])
 
 
 def _mapped_with_p(function: ca.Function, count: int) -> ca.Function:
     """(1 x N times, states as columns, p) -> outputs as columns: ``function`` mapped, p the same for every column."""
     t, y = ca.MX.sym("t", 1, count), ca.MX.sym("y", function.size1_in(1), count)
     p = ca.MX.sym("p", function.size1_in(2))
-    return ca.Function(f"fjdsc_{function.name()}_grid", [t, y, p], [function.map(count)(t, y, ca.repmat(p, 1, count))])
+    return ca.Function(f"fjdsc_{function.name()}_grid", [t, y, p], [_mapped(function, count)(t, y, p)])

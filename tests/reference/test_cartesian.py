@@ -214,17 +214,25 @@ def experiment_file(tmp_path_factory, start):
     return path
 
 
-def test_cvodes_and_scipy_run_it_alike(experiment_file):
-    """The compiled CVODES engine and the scipy reference engine track the solved trajectory alike."""
+#: The sampled mode at 5 kHz with the sampled loops' ladder ratio (benchmarks/arm_runs.py, SAMPLED_5K).
+SAMPLED = {"simulation": {"mode": "sampled", "sample_rate": 5000.0}, "controller": {"gains": {"suggest": {"ratio": 2}}}}
+
+
+@pytest.mark.parametrize("mode", ["continuous", "sampled"])
+def test_every_engine_runs_it_alike(experiment_file, mode):
+    """The compiled engines (CVODES; the compiled sampled loop) and the scipy engines track the solved trajectory
+    alike."""
     runs = {}
     for engine in ("cvodes", "scipy"):
+        overrides = {"simulation": dict(engine=engine, rtol=1e-9, atol=1e-11)}
+        if mode == "sampled":
+            overrides = {**SAMPLED, "simulation": {**SAMPLED["simulation"], **overrides["simulation"]}}
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FjdscWarning)
-            setup = build_experiment(load_experiment(experiment_file, {"simulation": dict(
-                engine=engine, rtol=1e-9, atol=1e-11)}))
+            setup = build_experiment(load_experiment(experiment_file, overrides))
         runs[engine] = simulate(setup.plant, setup.controller, setup.reference, setup.x0, setup.experiment.options)
     a, b = runs["cvodes"], runs["scipy"]
-    assert np.abs(a.q_d - a.q_d[0]).max() > 0.01  # the arm moves
+    assert not a.diverged and np.abs(a.q_d - a.q_d[0]).max() > 0.01  # the arm moves, and tracks
     np.testing.assert_allclose(a.q, b.q, atol=1e-7)
     np.testing.assert_allclose(a.u, b.u, atol=1e-5 * np.abs(b.u).max())
 

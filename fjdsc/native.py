@@ -95,8 +95,8 @@ def build_timeout() -> float:
     return value if value > 0 else CC_TIMEOUT
 
 
-#: Runs the compiler as its child and watches this process: if it is gone (killed, even by SIGKILL), the
-#: compiler's whole group is ended and the build's folder removed. Arguments: fjdsc's pid, the folder, the command.
+#: Runs the compiler as its child and watches this process: if it is gone (killed, even by SIGKILL) while the
+#: compiler runs or when it ends, the compiler's whole group is ended and the build's folder removed. Arguments: fjdsc's pid, the folder, the command.
 _WATCHDOG = """
 import os, shutil, signal, subprocess, sys, time
 parent, folder = int(sys.argv[1]), sys.argv[2]
@@ -109,6 +109,9 @@ while child.poll() is None:
         shutil.rmtree(folder, ignore_errors=True)
         sys.exit(1)
     time.sleep(0.2)
+if os.getppid() != parent:  # fjdsc died as the compiler finished (between two looks): nobody else removes it
+    shutil.rmtree(folder, ignore_errors=True)
+    sys.exit(1)
 sys.exit(child.returncode if child.returncode >= 0 else 1)
 """
 

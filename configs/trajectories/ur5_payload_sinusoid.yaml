@@ -1,6 +1,7 @@
 # ur5 with flexible joints under the adaptive DSC (configs/arms/ur5_fj.yaml) picking up a 2 kg payload at tool0
 # at 1 s and releasing it at 2.5 s: the plant's links change during the run, the controller is not told
-# (fjdsc.loop_effects.payload). The reference is the arm config's sinusoid; it will become a pick-and-place path.
+# (fjdsc.loop_effects.payload). The reference is the arm config's sinusoid (ur5_pick_place.yaml carries the part
+# along a pick-and-place path).
 extends: ../arms/ur5_fj.yaml
 name: ur5_payload_sinusoid
 description: >-

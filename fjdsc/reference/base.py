@@ -18,6 +18,12 @@ class Reference(ABC):
 
     n: int
 
+    #: Whether ``sample(t, ops)`` on CasADi symbols is a table lookup (one call of a CasADi function on the
+    #: reference's arrays, ``PiecewisePolynomialReference``) rather than a closed form: the compiled loop then
+    #: composes its law and plant with that call in MX (``fjdsc.simulation.compiled.graph``), so that the
+    #: integrator's Jacobian does not copy the table once per state.
+    tabled: bool = False
+
     @abstractmethod
     def sample(self, t: Any, ops: Any = None) -> tuple[Any, Any, Any]:
         """q_d(t), q̇_d(t), q̈_d(t), each of length n; numbers when ``ops`` is None, else in ``ops``' namespace."""

@@ -46,6 +46,8 @@ class SampledDisturbance:
 
     #: The numbers that are inputs of a compiled loop (the number of samples is its structure).
     __parameters__ = ("breaks", "coefficients")
+    #: On symbols one call of ``lookup``: the compiled loop composes it in MX (as ``Reference.tabled``).
+    tabled = True
 
     @classmethod
     def from_samples(cls, t: np.ndarray, torque: np.ndarray) -> SampledDisturbance:

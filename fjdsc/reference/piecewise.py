@@ -39,6 +39,8 @@ class PiecewisePolynomialReference(Reference):
 
     #: The numbers that are inputs of a compiled loop (the number of pieces and their degree are its structure).
     __parameters__ = ("breaks", "coefficients")
+    #: On symbols one call of ``lookup``: the compiled loop composes it in MX (``Reference.tabled``).
+    tabled = True
 
     def __post_init__(self) -> None:
         b = np.ascontiguousarray(self.breaks, dtype=float)

@@ -86,7 +86,8 @@ def _parameter(functions, start: float) -> np.ndarray:
 
 
 def _new_integrator(functions, rtol: float, atol: float, max_step: float, times: np.ndarray) -> ca.Function:
-    tau, start = ca.SX.sym("tau"), ca.SX.sym("t_start")
+    symbols = ca.MX if functions.composed else ca.SX  # a composed loop is differentiated in MX (graph._composed)
+    tau, start = symbols.sym("tau"), symbols.sym("t_start")
     dae = {"x": functions.y, "p": ca.vertcat(start, functions.p), "t": tau,
            "ode": functions.rhs(start + tau, functions.y, functions.p)}
     opts: dict[str, Any] = {"reltol": rtol, "abstol": atol, "linear_solver": LINEAR_SOLVER, "max_num_steps": MAX_STEPS,

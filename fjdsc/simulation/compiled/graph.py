@@ -13,6 +13,11 @@ State ``y = (q, q̇, q_m, q̇_m, x_c)`` at time t:
 CasADi differentiates the graph exactly (the integrator's Jacobian) and
 evaluates it in its SX virtual machine: no C compiler is needed.
 
+A reference or disturbance that is a table lookup on symbols (``Reference.tabled``: polynomial pieces, a
+sampled disturbance) is traced as symbols instead, and each function is an MX composition of that SX core
+and the lookup (``_composed``): SX differentiation would put a derivative call of the lookup, copying the
+whole table, into the Jacobian once per direction (269 µs against 8 µs per Jacobian on 600 pieces).
+
 The loop's numbers (K, J, the reference's and disturbance's, the law's gains) are an
 input ``p`` of every function, not constants of the graph (``fjdsc.simulation.compiled.parameters``):
 the functions of one structure are built once per thread and shared by every run of that
@@ -83,12 +88,15 @@ class LoopFunctions:
         torque: (t, y, p) -> u [N.m], the law's motor torque.
         law: (t, y, p) -> (u, ẋ_c) with the plant state of y as measurement (a sampled loop's sample).
         plant: (t, x, u, p) -> ẋ, the plant alone (u held).
-        t, y, p: the SX symbols of time, state and the loop's numbers.
-        signals: the law's intermediates as SX expressions of (t, y, p).
+        t, y, p: the SX symbols of time, state and the loop's numbers (MX when ``composed``).
+        signals: the law's intermediates as SX expressions of (t, y, p) (of the SX core's when ``composed``).
         sym: the symbolic rigid model.
         values: this run's p (the numbers of its plant, reference, disturbance and law).
         clip: (x_c, p) -> x_c with the estimates clipped into the projection's intervals (the sampled
             advance), or None without a projection.
+        composed: True when the functions are MX compositions of an SX core and table lookups (a tabled
+            reference or disturbance, ``Reference.tabled``): t, y, p are then MX symbols, and ``signals`` SX
+            expressions of the core's symbols (the reference and disturbance as symbols r, w).
         cache: what the engines build from these functions (shared by the runs of this structure).
     """
 
@@ -103,6 +111,7 @@ class LoopFunctions:
     sym: SymbolicRigidModel
     values: np.ndarray
     clip: ca.Function | None = None
+    composed: bool = False
     cache: dict = field(default_factory=dict, repr=False)
 
 
@@ -150,7 +159,11 @@ def loop_functions(plant, controller, reference, disturbance, effects=None,
 
 
 def _build(plant, controller, reference, disturbance, effects, walked, bake: bool) -> tuple[LoopFunctions, Recorder]:
-    """Trace the loop with its numbers as symbols (``parameters.Recorder``) and build its functions."""
+    """Trace the loop with its numbers as symbols (``parameters.Recorder``) and build its functions.
+
+    A tabled reference or disturbance (``Reference.tabled``) is traced as SX symbols r = (q_d, q̇_d, q̈_d) and
+    w = τ_ext; the functions are then ``_composed`` in MX of that SX core and the table lookups.
+    """
     if not controller.has_symbolic_law:
         raise SimulationError(f"{type(controller).__name__} has no symbolic law; use simulation.engine: scipy")
     n, k = plant.n, plant.state_size
@@ -165,29 +178,87 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
     meas = Measurement(x[:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 4 * n])
     nominal = controller.rigid  # the model the law was sized from (not the plant's, under mismatch)
     law_sym = sym if nominal is None or nominal.model is plant.rigid.model else SymbolicRigidModel(nominal.model)
+    tabled = _Tabled(reference, disturbance, n)
     token = CONSTANT_HOOK.set(const)
     try:
-        sig = controller.symbolic_signals(t, xc, meas, symbolic_reference(reference, t, ops), law_sym)
+        ref = symbolic_reference(reference, t, ops)  # as an input r when tabled (its table still read into p)
+        sig = controller.symbolic_signals(t, xc, meas, tabled.reference_or(ref), law_sym)
         xc_in = ca.SX.sym("xc", controller.state_size)
         clip = _clip_function(controller, xc_in)
     finally:
         CONSTANT_HOOK.reset(token)
-    tau_ext = symbolic_disturbance(disturbance, t, n, ops)
+    tau_ext = tabled.disturbance_or(symbolic_disturbance(disturbance, t, n, ops))
     u = sig.u if effects is None else effects.applied_symbolic(sig.u)  # loop effect: saturation
     xdot = plant.derivative(x, u, tau_ext, ops, sym, t)
     p = recorder.parameter()
     u_held = ca.SX.sym("u", n)
     x_plant = ca.SX.sym("x", k)
+    traced = {"closed_loop": ([t, y], [ca.vertcat(xdot, sig.dx)]), "torque": ([t, y], [u]),
+              "law": ([t, y], [sig.u, sig.dx]),
+              "plant": ([t, x_plant, u_held], [plant.derivative(x_plant, u_held, tau_ext, ops, sym, t)])}
+    p_traced = p
+    if tabled.any:
+        built, (t, y, p) = _composed(traced, p, tabled, reference, disturbance, recorder)
+    else:
+        built = {name: ca.Function(name, [*inputs, p], outputs) for name, (inputs, outputs) in traced.items()}
     functions = LoopFunctions(
-        rhs=ca.Function("closed_loop", [t, y, p], [ca.vertcat(xdot, sig.dx)]),
-        torque=ca.Function("torque", [t, y, p], [u]),
-        law=ca.Function("law", [t, y, p], [sig.u, sig.dx]),
-        plant=ca.Function("plant", [t, x_plant, u_held, p],
-                          [plant.derivative(x_plant, u_held, tau_ext, ops, sym, t)]),
+        rhs=built["closed_loop"], torque=built["torque"], law=built["law"], plant=built["plant"],
         t=t, y=y, p=p, signals=sig, sym=sym, values=values(walked, recorder.leaf_places),
-        clip=None if clip is None else ca.Function("clip", [xc_in, p], [clip]),
+        clip=None if clip is None else ca.Function("clip", [xc_in, p_traced], [clip]),
+        composed=tabled.any,
     )
     return functions, recorder
+
+
+class _Tabled:
+    """Which of the loop's time functions are table lookups, and their SX stand-ins r (3n) and w (n)."""
+
+    def __init__(self, reference, disturbance, n: int) -> None:
+        self.reference = bool(getattr(reference, "tabled", False))
+        self.disturbance = disturbance is not None and bool(getattr(disturbance, "tabled", False))
+        self.any = self.reference or self.disturbance
+        self.r = ca.SX.sym("r", 3 * n) if self.reference else ca.SX(0, 1)
+        self.w = ca.SX.sym("w", n) if self.disturbance else ca.SX(0, 1)
+        self.n = n
+
+    def reference_or(self, sample: ReferenceSample) -> ReferenceSample:
+        """r as (q_d, q̇_d, q̈_d) when the reference is tabled, else the traced ``sample``."""
+        n, r = self.n, self.r
+        return ReferenceSample(r[:n], r[n : 2 * n], r[2 * n :]) if self.reference else sample
+
+    def disturbance_or(self, tau_ext):
+        """w when the disturbance is tabled, else the traced τ_ext."""
+        return self.w if self.disturbance else tau_ext
+
+
+def _composed(traced: dict, p: ca.SX, tabled: _Tabled, reference, disturbance,
+              recorder: Recorder) -> tuple[dict[str, ca.Function], tuple[ca.MX, ca.MX, ca.MX]]:
+    """Each traced function as an MX composition ``f(inputs, p) = core(inputs, p, r(t, p), w(t, p))``.
+
+    ``core`` is the traced SX function with r and w as inputs; r and w are the reference's and disturbance's
+    own ``sample(t, ops)`` / ``disturbance(t, ops)`` traced again on MX (``Recorder.retraced``: their tables
+    the same entries of p). CasADi's MX differentiation then drops the lookup's derivative, whose seeds are
+    all zero (SX would call it once per direction, copying the table each time). The core reads only the
+    entries of p it uses, and gives its forward derivatives through its own sparse SX Jacobian (``jac_penalty``
+    0): on the paper arm's 600 pieces 3,107 instructions against 13,438 for 17 directions through the graph.
+    Returns the functions and the MX symbols (t, y, p) of their inputs.
+    """
+    t_mx, p_mx = ca.MX.sym("t"), ca.MX.sym("p", p.numel())
+    mx_ops = symbolic_ops(recorder.retraced(p_mx))
+    r = ca.vertcat(*reference.sample(t_mx, mx_ops)) if tabled.reference else ca.MX(0, 1)
+    w = disturbance(t_mx, mx_ops) if tabled.disturbance else ca.MX(0, 1)
+    # the core takes only the entries of p it reads, not the tables: MX seeds every input of a call in its
+    # derivative, and a zero seed of a table is a dense copy per evaluation
+    read = ca.vertcat(*(ca.vec(out) for _, outputs in traced.values() for out in outputs))
+    used = [int(i) for i in np.flatnonzero(ca.which_depends(read, p, 1, False))]
+    shared: dict[int, ca.MX] = {}  # one MX symbol per SX input (y of rhs, torque and law)
+    built = {}
+    for name, (inputs, outputs) in traced.items():
+        core = ca.Function(f"{name}_core", [*inputs, p[used], tabled.r, tabled.w], outputs, {"jac_penalty": 0})
+        outer = [t_mx] + [shared.setdefault(id(s), ca.MX.sym(f"i{len(shared)}", s.sparsity())) for s in inputs[1:]]
+        built[name] = ca.Function(name, [*outer, p_mx], core.call([*outer, p_mx[used], r, w]))
+    y_sx = traced["closed_loop"][0][1]
+    return built, (t_mx, shared[id(y_sx)], p_mx)
 
 
 def _clip_function(controller, xc: ca.SX):

@@ -28,6 +28,7 @@ initial state), so that they do not split the key.
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -193,6 +194,23 @@ class Recorder:
             self.symbols.append(symbol)
             self.leaf_places.append(place)
         return self._by_leaf[place]
+
+    def retraced(self, p: ca.MX) -> Callable[[Any], Any]:
+        """``ops.const`` for a second trace of the loop's parts on MX symbols with the loop's ``p`` as ``p``: a
+        number that the first trace made an input is its entries of ``p`` (reshaped), any other a constant
+        (``ca.DM``), as in the first trace."""
+        offsets = np.cumsum([0] + [s.numel() for s in self.symbols])
+        index = {place: i for i, place in enumerate(self.leaf_places)}
+
+        def const(value: Any):
+            place = None if self._bake or id(value) in self._fixed else self._walk.index.get(id(value))
+            i = index.get(place) if place is not None else None
+            if i is None:
+                return ca.DM(np.asarray(value, dtype=float))
+            shape = self.symbols[i]
+            return ca.reshape(p[int(offsets[i]) : int(offsets[i + 1])], shape.size1(), shape.size2())
+
+        return const
 
     def parameter(self) -> ca.SX:
         """Every input stacked into one column (column-major within each), the loop's ``p``."""

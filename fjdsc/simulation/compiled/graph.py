@@ -115,6 +115,15 @@ class LoopFunctions:
     cache: dict = field(default_factory=dict, repr=False)
 
 
+    def rhs_expression(self, t, y, p):
+        """ẏ as an expression of t, y and p (symbols or numbers) to differentiate: ``rhs`` called, or inlined when
+        ``composed`` (the derivative of a call of the whole rhs would seed its tables too: a 14 MB work vector and
+        2.7 ms a Jacobian on Panda's circle, against 0.9 ms through the composition)."""
+        if self.composed:
+            return self.rhs.call([t, y, p], True, False)[0]
+        return self.rhs(t, y, p)
+
+
 @dataclass
 class _Shared:
     """One structure's functions and which leaves of its walk are its inputs."""

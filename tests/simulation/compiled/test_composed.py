@@ -12,6 +12,7 @@ from fjdsc.experiment.build import build
 from fjdsc.reference import quintic_hermite
 from fjdsc.reference.disturbance_file import SampledDisturbance
 from fjdsc.simulation import LoopCache, simulate
+from fjdsc.simulation.compiled.cvodes import _new_integrator
 from fjdsc.simulation.compiled.graph import loop_functions
 
 RNG = np.random.default_rng(3)
@@ -55,17 +56,18 @@ def _state(setup, functions) -> np.ndarray:
 
 @pytest.mark.parametrize("tabled", ["reference", "disturbance", "both"])
 def test_the_jacobian_calls_each_lookup_once_and_never_its_derivative(setup, tabled):
-    """∂ẏ/∂y of a composed loop: one call of each table lookup, none of a derivative of it, and the numbers of
-    the SX graph's Jacobian (which calls the lookup's derivative once per direction, copying the table)."""
+    """CVODES's ∂ẏ/∂y of a composed loop: one call of each table lookup and no derivative call (of a lookup, or of
+    the whole rhs seeding its tables), with the numbers of the SX graph's Jacobian (which calls the lookup's
+    derivative once per direction, copying the table each time)."""
     n = setup.plant.n
     reference = _reference(setup.x0[:n]) if tabled != "disturbance" else setup.reference
     disturbance = _disturbance(n) if tabled != "reference" else None
     f = loop_functions(setup.plant, setup.controller, reference, disturbance, cache=LoopCache())
     assert f.composed and isinstance(f.y, ca.MX)
-    jacobian = ca.Function("J", [f.t, f.y, f.p], [ca.jacobian(f.rhs(f.t, f.y, f.p), f.y)])
-    lookups = [name for name in _called(jacobian) if "fjdsc_pieces" in name]
-    assert lookups == [name for name in lookups if name.startswith("fjdsc_pieces")]  # no fwd/adj of a lookup
-    assert len(lookups) == (2 if tabled == "both" else 1)
+    called = _called(_new_integrator(f, 1e-6, 1e-8, np.inf, np.array([0.1])).get_function("jacF"))
+    assert sorted(called) == sorted(["fjdsc_pieces_3x6x2"] * (tabled != "disturbance")
+                                    + ["fjdsc_pieces_3x2x2"] * (tabled != "reference") + ["jac_closed_loop_core"])
+    jacobian = ca.Function("J", [f.t, f.y, f.p], [ca.jacobian(f.rhs_expression(f.t, f.y, f.p), f.y)])
     sx = _sx_twin(f.rhs)
     sx_jacobian = ca.Function("J_sx", sx.sx_in(), [ca.jacobian(sx.call(sx.sx_in())[0], sx.sx_in()[1])])
     assert "fwd1_fjdsc_pieces" in str(sx_jacobian.call(sx.sx_in())[0])  # the copies the composition avoids

@@ -265,7 +265,10 @@ def _composed(traced: dict, p: ca.SX, tabled: _Tabled, reference, disturbance,
     for name, (inputs, outputs) in traced.items():
         core = ca.Function(f"{name}_core", [*inputs, p[used], tabled.r, tabled.w], outputs, {"jac_penalty": 0})
         outer = [t_mx] + [shared.setdefault(id(s), ca.MX.sym(f"i{len(shared)}", s.sparsity())) for s in inputs[1:]]
-        built[name] = ca.Function(name, [*outer, p_mx], core.call([*outer, p_mx[used], r, w]))
+        out = ca.vertcat(*(ca.vec(o) for o in outputs))  # a lookup the function does not read is not called in it
+        tables = [value if ca.depends_on(out, symbol) else ca.MX.zeros(value.sparsity())
+                  for value, symbol in ((r, tabled.r), (w, tabled.w))]
+        built[name] = ca.Function(name, [*outer, p_mx], core.call([*outer, p_mx[used], *tables]))
     y_sx = traced["closed_loop"][0][1]
     return built, (t_mx, shared[id(y_sx)], p_mx)
 

@@ -43,7 +43,7 @@ def state_names(plant, controller) -> list[str]:
 def jacobian_function(plant, controller, reference, disturbance) -> ca.Function:
     """(t, y) -> ∂ẏ/∂y of the closed loop, exact (CasADi AD of the loop graph), this loop's numbers substituted."""
     f = loop_functions(plant, controller, reference, disturbance)
-    rhs = f.rhs_expression(f.t, f.y, f.values)
+    rhs = f.rhs_in_y(f.t, f.y, f.values)
     return ca.Function("closed_loop_jacobian", [f.t, f.y], [ca.jacobian(rhs, f.y)])
 
 

@@ -97,6 +97,7 @@ class LoopFunctions:
         composed: True when the functions are MX compositions of an SX core and table lookups (a tabled
             reference or disturbance, ``Reference.tabled``): t, y, p are then MX symbols, and ``signals`` SX
             expressions of the core's symbols (the reference and disturbance as symbols r, w).
+        rhs_y: ``rhs`` of a composed loop whose core is differentiable in y alone (``rhs_in_y``), else None.
         cache: what the engines build from these functions (shared by the runs of this structure).
     """
 
@@ -112,15 +113,21 @@ class LoopFunctions:
     values: np.ndarray
     clip: ca.Function | None = None
     composed: bool = False
+    rhs_y: ca.Function | None = None
     cache: dict = field(default_factory=dict, repr=False)
 
 
-    def rhs_expression(self, t, y, p):
-        """ẏ as an expression of t, y and p (symbols or numbers) to differentiate: ``rhs`` called, or inlined when
-        ``composed`` (the derivative of a call of the whole rhs would seed its tables too: a 14 MB work vector and
-        2.7 ms a Jacobian on Panda's circle, against 0.9 ms through the composition)."""
-        if self.composed:
-            return self.rhs.call([t, y, p], True, False)[0]
+    def rhs_in_y(self, t, y, p):
+        """ẏ as an expression of t, y and p (symbols or numbers) to differentiate with respect to y (CVODES's
+        Jacobian, the linearisation): ``rhs`` called, or for a composed loop ``rhs_y`` inlined.
+
+        Inlined, CasADi differentiates through the composition (the derivative of a call of the whole rhs would
+        seed its tables too: 2.7 ms a Jacobian on Panda's circle, a 14 MB work vector); ``rhs_y``'s core is
+        differentiable in y alone, so its Jacobian has no columns for t, p and the tables (0.48 against 0.9 ms).
+        Its derivatives with respect to t and p are therefore not those of ẏ.
+        """
+        if self.rhs_y is not None:
+            return self.rhs_y.call([t, y, p], True, False)[0]
         return self.rhs(t, y, p)
 
 
@@ -214,7 +221,7 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
         rhs=built["closed_loop"], torque=built["torque"], law=built["law"], plant=built["plant"],
         t=t, y=y, p=p, signals=sig, sym=sym, values=values(walked, recorder.leaf_places),
         clip=None if clip is None else ca.Function("clip", [xc_in, p_traced], [clip]),
-        composed=tabled.any,
+        composed=tabled.any, rhs_y=built.get("closed_loop_y"),
     )
     return functions, recorder
 
@@ -262,8 +269,12 @@ def _composed(traced: dict, p: ca.SX, tabled: _Tabled, reference, disturbance,
     used = [int(i) for i in np.flatnonzero(ca.which_depends(read, p, 1, False))]
     shared: dict[int, ca.MX] = {}  # one MX symbol per SX input (y of rhs, torque and law)
     built = {}
-    for name, (inputs, outputs) in traced.items():
-        core = ca.Function(f"{name}_core", [*inputs, p[used], tabled.r, tabled.w], outputs, {"jac_penalty": 0})
+    in_y = {"closed_loop_y": "closed_loop"}  # the rhs once more, its core differentiable in y alone
+    for name, (inputs, outputs) in [*traced.items(), *((y_name, traced[of]) for y_name, of in in_y.items())]:
+        options = {"jac_penalty": 0}
+        if name in in_y:
+            options["is_diff_in"] = [False, True, False, False, False]
+        core = ca.Function(f"{name}_core", [*inputs, p[used], tabled.r, tabled.w], outputs, options)
         outer = [t_mx] + [shared.setdefault(id(s), ca.MX.sym(f"i{len(shared)}", s.sparsity())) for s in inputs[1:]]
         out = ca.vertcat(*(ca.vec(o) for o in outputs))  # a lookup the function does not read is not called in it
         tables = [value if ca.depends_on(out, symbol) else ca.MX.zeros(value.sparsity())

@@ -66,8 +66,8 @@ def test_the_jacobian_calls_each_lookup_once_and_never_its_derivative(setup, tab
     assert f.composed and isinstance(f.y, ca.MX)
     called = _called(_new_integrator(f, 1e-6, 1e-8, np.inf, np.array([0.1])).get_function("jacF"))
     assert sorted(called) == sorted(["fjdsc_pieces_3x6x2"] * (tabled != "disturbance")
-                                    + ["fjdsc_pieces_3x2x2"] * (tabled != "reference") + ["jac_closed_loop_core"])
-    jacobian = ca.Function("J", [f.t, f.y, f.p], [ca.jacobian(f.rhs_expression(f.t, f.y, f.p), f.y)])
+                                    + ["fjdsc_pieces_3x2x2"] * (tabled != "reference") + ["jac_closed_loop_y_core"])
+    jacobian = ca.Function("J", [f.t, f.y, f.p], [ca.jacobian(f.rhs_in_y(f.t, f.y, f.p), f.y)])
     sx = _sx_twin(f.rhs)
     sx_jacobian = ca.Function("J_sx", sx.sx_in(), [ca.jacobian(sx.call(sx.sx_in())[0], sx.sx_in()[1])])
     assert "fwd1_fjdsc_pieces" in str(sx_jacobian.call(sx.sx_in())[0])  # the copies the composition avoids

@@ -86,7 +86,7 @@ def _parameter(functions, start: float) -> np.ndarray:
 
 
 def _new_integrator(functions, rtol: float, atol: float, max_step: float, times: np.ndarray) -> ca.Function:
-    symbols = ca.MX if functions.composed else ca.SX  # a composed loop is differentiated in MX (graph._composed)
+    symbols: Any = ca.MX if functions.composed else ca.SX  # a composed loop is differentiated in MX (graph._composed)
     tau, start = symbols.sym("tau"), symbols.sym("t_start")
     ode = functions.rhs_in_y(start + tau, functions.y, functions.p)
     dae = {"x": functions.y, "p": ca.vertcat(start, functions.p), "t": tau, "ode": ode}

@@ -105,9 +105,9 @@ class LoopFunctions:
     torque: ca.Function
     law: ca.Function
     plant: ca.Function
-    t: ca.SX
-    y: ca.SX
-    p: ca.SX
+    t: Any  # ca.SX, or ca.MX when composed
+    y: Any
+    p: Any
     signals: object
     sym: SymbolicRigidModel
     values: np.ndarray
@@ -212,15 +212,15 @@ def _build(plant, controller, reference, disturbance, effects, walked, bake: boo
     traced = {"closed_loop": ([t, y], [ca.vertcat(xdot, sig.dx)]), "torque": ([t, y], [u]),
               "law": ([t, y], [sig.u, sig.dx]),
               "plant": ([t, x_plant, u_held], [plant.derivative(x_plant, u_held, tau_ext, ops, sym, t)])}
-    p_traced = p
+    symbols: tuple[Any, Any, Any] = (t, y, p)
     if tabled.any:
-        built, (t, y, p) = _composed(traced, p, tabled, reference, disturbance, recorder)
+        built, symbols = _composed(traced, p, tabled, reference, disturbance, recorder)
     else:
         built = {name: ca.Function(name, [*inputs, p], outputs) for name, (inputs, outputs) in traced.items()}
     functions = LoopFunctions(
         rhs=built["closed_loop"], torque=built["torque"], law=built["law"], plant=built["plant"],
-        t=t, y=y, p=p, signals=sig, sym=sym, values=values(walked, recorder.leaf_places),
-        clip=None if clip is None else ca.Function("clip", [xc_in, p_traced], [clip]),
+        t=symbols[0], y=symbols[1], p=symbols[2], signals=sig, sym=sym, values=values(walked, recorder.leaf_places),
+        clip=None if clip is None else ca.Function("clip", [xc_in, p], [clip]),
         composed=tabled.any, rhs_y=built.get("closed_loop_y"),
     )
     return functions, recorder
@@ -271,7 +271,7 @@ def _composed(traced: dict, p: ca.SX, tabled: _Tabled, reference, disturbance,
     built = {}
     in_y = {"closed_loop_y": "closed_loop"}  # the rhs once more, its core differentiable in y alone
     for name, (inputs, outputs) in [*traced.items(), *((y_name, traced[of]) for y_name, of in in_y.items())]:
-        options = {"jac_penalty": 0}
+        options: dict[str, Any] = {"jac_penalty": 0}
         if name in in_y:
             options["is_diff_in"] = [False, True, False, False, False]
         core = ca.Function(f"{name}_core", [*inputs, p[used], tabled.r, tabled.w], outputs, options)

@@ -34,7 +34,7 @@ from saved_data import save  # noqa: E402
 from fjdsc.config import load_experiment  # noqa: E402
 from fjdsc.errors import FjdscWarning  # noqa: E402
 from fjdsc.experiment.build import build, run  # noqa: E402
-from fjdsc.simulation.compiled.graph import loop_functions, symbolic_ops  # noqa: E402
+from fjdsc.simulation.compiled.graph import loop_functions, on_grid, symbolic_ops  # noqa: E402
 
 CONFIGS = ROOT / "configs"
 #: label -> (config, overrides): each reference type on the paper's arm; the Cartesian path on Panda beside its sinusoid
@@ -77,15 +77,16 @@ def reference_cost(reference, count: int = 20_000) -> float:
 
 
 def rhs_cost(setup, count: int = 2_000) -> float:
-    """µs per evaluation of the closed loop's right-hand side (mapped over ``count`` states on the reference)."""
+    """µs per evaluation of the closed loop's right-hand side on ``count`` states along the reference, in the calls
+    of ``graph.on_grid`` (p once per call: a map repeating a table-sized p per state measures the copies)."""
     functions = loop_functions(setup.plant, setup.controller, setup.reference, setup.disturbance, setup.effects)
-    mapped = functions.rhs.map(count)
     t = np.linspace(0.0, 5.0, count)
     plant_state = setup.plant.split(setup.x0)
     xc = setup.controller.initial_state(0.0, _measurement(plant_state),
                                         setup.reference.sample(0.0))
-    y = np.repeat(np.concatenate([setup.x0, xc])[:, None], count, axis=1)
-    return best_of(lambda: mapped(t[None, :], y, functions.values)) / count * 1e6
+    y = np.repeat(np.concatenate([setup.x0, xc])[None, :], count, axis=0)
+    cache: dict = {}
+    return best_of(lambda: on_grid(functions.rhs, t, y, functions.values, cache)) / count * 1e6
 
 
 def _measurement(parts):

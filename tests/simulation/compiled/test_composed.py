@@ -14,6 +14,7 @@ from fjdsc.reference.disturbance_file import SampledDisturbance
 from fjdsc.simulation import LoopCache, simulate
 from fjdsc.simulation.compiled.cvodes import _new_integrator
 from fjdsc.simulation.compiled.graph import loop_functions
+from fjdsc.simulation.compiled.sampled import sample_period_function
 
 RNG = np.random.default_rng(3)
 TIMES = np.array([0.0, 0.1, 0.2, 0.4])
@@ -119,3 +120,15 @@ def test_a_composed_loop_runs_as_scipy_runs_it(config):
     assert not a.diverged and not b.diverged and np.ptp(b.q, axis=0).max() > 1e-3
     np.testing.assert_allclose(a.q, b.q, atol=1e-7)
     np.testing.assert_allclose(a.u, b.u, atol=1e-5 * np.abs(b.u).max())
+
+
+def test_the_sampled_period_in_sx_equals_the_one_in_mx(setup):
+    """The compiled sampled loop without a C compiler traces the composed law and plant on SX (the lookups as call
+    nodes): one sample period gives the numbers of the MX period that native code is generated from."""
+    n, k = setup.plant.n, setup.plant.state_size
+    f = loop_functions(setup.plant, setup.controller, _reference(setup.x0[:n]), _disturbance(n), cache=LoopCache())
+    sx, mx = (sample_period_function(f, setup.controller, n, k, 1e-3, 4, symbols) for symbols in (ca.SX, ca.MX))
+    assert sx.is_a("SXFunction") and mx.is_a("MXFunction")
+    z = np.random.default_rng(5).normal(scale=0.1, size=sx.size1_in(0))
+    for t in (0.0, 0.15, 0.35):
+        np.testing.assert_array_equal(np.array(sx(z, t, f.values)), np.array(mx(z, t, f.values)))

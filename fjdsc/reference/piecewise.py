@@ -10,7 +10,9 @@ The waypoints, move, file and Cartesian references are built into this form; ``b
 share one loop. On CasADi symbols the piece is found by a call of one small CasADi function
 (``lookup``: a binary search of the breaks and indexing by a symbolic index) with the breaks and
 coefficients as arguments, so that the cost of an evaluation is a copy of the table, not a branch per
-piece (~1.8 µs against ~17 µs for a branch per piece at 128 pieces; 15 µs against 300 µs at 2,048).
+piece (~1.8 µs against ~17 µs for a branch per piece at 128 pieces; 15 µs against 300 µs at 2,048). The
+compiled loop composes that call with the law and plant in MX (``tabled``, ``fjdsc.simulation.compiled.graph``),
+so that the integrator's Jacobian calls it once, not once per state with a copy of the table each time.
 """
 
 from __future__ import annotations

@@ -86,6 +86,8 @@ def test_composed_functions_equal_the_sx_graph_and_the_baked_loop(setup):
     f = loop_functions(setup.plant, setup.controller, reference, disturbance, cache=LoopCache())
     alone = loop_functions(setup.plant, setup.controller, reference, disturbance, cache=LoopCache(share=False))
     assert alone.composed and alone.p.numel() == 0
+    assert _called(f.plant) == ["fjdsc_pieces_3x2x2", "plant_core"]  # the disturbance's table, not the reference's
+    assert sorted(_called(f.torque)) == ["fjdsc_pieces_3x6x2", "torque_core"]
     y, u = _state(setup, f), RNG.normal(size=n)
     for t in (0.0, 0.21, 0.4, 0.6):
         plant_args = (t, y[: setup.plant.state_size], u)

@@ -96,7 +96,8 @@ def build_timeout() -> float:
 
 
 #: Runs the compiler as its child and watches this process: if it is gone (killed, even by SIGKILL) while the
-#: compiler runs or when it ends, the compiler's whole group is ended and the build's folder removed. Arguments: fjdsc's pid, the folder, the command.
+#: compiler runs or when it ends, the compiler's whole group is ended and the build's folder removed.
+#: Arguments: fjdsc's pid, the folder, the command.
 _WATCHDOG = """
 import os, shutil, signal, subprocess, sys, time
 parent, folder = int(sys.argv[1]), sys.argv[2]

@@ -20,8 +20,8 @@ from saved_data import save
 
 ROOT = Path(__file__).resolve().parent.parent
 #: label -> config, the sinusoid runs each trajectory is set beside (same arm, same gain procedure)
-SINUSOIDS = {"paper arm, sinusoid (paper)": "configs/paper/baseline.yaml",
-             "UR5, sinusoid": "configs/ur5_fj.yaml", "Panda, sinusoid": "configs/panda_fj.yaml"}
+SINUSOIDS = {"paper/baseline": "configs/paper/baseline.yaml", "ur5_fj": "configs/ur5_fj.yaml",
+             "panda_fj": "configs/panda_fj.yaml"}
 
 
 def run_case(config: str) -> dict:
@@ -47,6 +47,7 @@ def run_case(config: str) -> dict:
             "robot": experiment.raw["robot"].get("name") or experiment.raw["robot"].get("urdf"),
             "duration_s": m.sim_time_s, "diverged": m.diverged, "message": m.message if m.diverged else "",
             "max_error_ratio": ratio(m.max_abs_error), "rms_error_ratio": ratio(m.rms_error),
+            "max_abs_error": float(np.max(m.max_abs_error)), "steady_max_abs_error": float(np.max(m.steady_max_abs_error)),
             "amplitude": m.reference_amplitude, "joints": m.joint_names,
             "torque_to_limit": max(limits) if limits else None, "wall_time_s": wall,
             "rtol": setup.experiment.options.rtol}

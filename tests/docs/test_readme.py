@@ -224,3 +224,20 @@ def test_saved_claims_are_the_claims_reproduce_judges():
 
     saved = json.loads((ROOT / "benchmarks" / "results" / "claims.json").read_text())["claims"]
     assert [c["key"] for c in saved] == [c.key for c in CLAIMS]
+
+
+@pytest.mark.parametrize("label", ["trajectories/paper_arm_excitation", "trajectories/paper_arm_file"])
+def test_saved_trajectory_runs_rerun_with_their_config(label):
+    """Rows of the trajectory table, rerun now from their config, give their errors to the integrator's accuracy,
+    and the table lists every bundled trajectory config."""
+    import json
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from trajectory_runs import cases, run_case
+
+    saved = json.loads((ROOT / "benchmarks" / "results" / "trajectories.json").read_text())["runs"]
+    assert set(saved) == set(cases())
+    again = run_case(saved[label]["config"])
+    assert again["diverged"] == saved[label]["diverged"] and again["type"] == saved[label]["type"]
+    for key in ("max_error_ratio", "rms_error_ratio", "max_abs_error", "steady_max_abs_error"):
+        np.testing.assert_allclose(again[key], saved[label][key], rtol=10 * saved[label]["rtol"], err_msg=key)

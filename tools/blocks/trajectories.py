@@ -11,9 +11,10 @@ def _pct(x: float | None) -> str:
 
 def _row(label: str, r: dict) -> str:
     if r["diverged"]:
-        return f"| `{label}` | {r['type']} | diverged at t = {r['duration_s']:.3g} s | — | — | — |"
+        return f"| `{label}` | {r['type']} | diverged at t = {r['duration_s']:.3g} s | — | — | — | — |"
     torque = "—" if r["torque_to_limit"] is None else f"{r['torque_to_limit']:.2g}"
-    return (f"| `{label}` | {r['type']} | {_pct(r['max_error_ratio'])} | {_pct(r['rms_error_ratio'])} | {torque} "
+    return (f"| `{label}` | {r['type']} | {_pct(r['max_error_ratio'])} | {_pct(r['rms_error_ratio'])} "
+            f"| {1e3 * r['max_abs_error']:.3g} / {1e3 * r['steady_max_abs_error']:.3g} | {torque} "
             f"| {r['wall_time_s']:.2g} s |")
 
 
@@ -23,7 +24,8 @@ def render(data: dict) -> str:
             f"{m['load_before']:.2f} before, {m['load_after']:.2f} after); each row is "
             "`fjdsc run configs/<config>.yaml`. "
             "Errors are the worst joint's, over that joint's own amplitude (half the range of its q_d); the "
-            "wall time is the whole run with its diagnostics.", "",
-            "| config | reference | max error / amplitude | RMS error / amplitude | peak \\|u\\| / effort limit "
-            "| wall time |", "| --- | --- | --- | --- | --- | --- |"]
+            "wall time is the whole run with its diagnostics. A joint that moves little (the elbow of the pick and place, "
+            "0.025 rad) has a large relative error for a small absolute one; the absolute errors are over all joints.", "",
+            "| config | reference | max error / amplitude | RMS error / amplitude | max \\|e\\| / last second [mrad] "
+            "| peak \\|u\\| / effort limit | wall time |", "| --- | --- | --- | --- | --- | --- | --- |"]
     return "\n".join(head + [_row(k, r) for k, r in data["runs"].items()])

@@ -47,7 +47,8 @@ def run_case(config: str) -> dict:
             "robot": experiment.raw["robot"].get("name") or experiment.raw["robot"].get("urdf"),
             "duration_s": m.sim_time_s, "diverged": m.diverged, "message": m.message if m.diverged else "",
             "max_error_ratio": ratio(m.max_abs_error), "rms_error_ratio": ratio(m.rms_error),
-            "max_abs_error": float(np.max(m.max_abs_error)), "steady_max_abs_error": float(np.max(m.steady_max_abs_error)),
+            "max_abs_error": float(np.max(m.max_abs_error)),
+            "steady_max_abs_error": float(np.max(m.steady_max_abs_error)),
             "amplitude": m.reference_amplitude, "joints": m.joint_names,
             "torque_to_limit": max(limits) if limits else None, "wall_time_s": wall,
             "rtol": setup.experiment.options.rtol}

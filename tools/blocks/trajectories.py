@@ -24,8 +24,9 @@ def render(data: dict) -> str:
             f"{m['load_before']:.2f} before, {m['load_after']:.2f} after); each row is "
             "`fjdsc run configs/<config>.yaml`. "
             "Errors are the worst joint's, over that joint's own amplitude (half the range of its q_d); the "
-            "wall time is the whole run with its diagnostics. A joint that moves little (the elbow of the pick and place, "
-            "0.025 rad) has a large relative error for a small absolute one; the absolute errors are over all joints.", "",
+            "wall time is the whole run with its diagnostics. A joint that moves little (the elbow of the pick "
+            "and place, 0.025 rad) has a large relative error for a small absolute one; the absolute errors are "
+            "over all joints.", "",
             "| config | reference | max error / amplitude | RMS error / amplitude | max \\|e\\| / last second [mrad] "
             "| peak \\|u\\| / effort limit | wall time |", "| --- | --- | --- | --- | --- | --- | --- |"]
     return "\n".join(head + [_row(k, r) for k, r in data["runs"].items()])

@@ -125,9 +125,8 @@ def _load_arm(exp: Experiment) -> RigidModel:
 
 def _warn_initial_outside_limits(rigid: RigidModel, q0: np.ndarray, exp: Experiment) -> None:
     """Warn when the initial link position is outside a joint's URDF range."""
-    lower, upper = rigid.position_limits()
-    bounded = (upper > lower) & (upper - lower < 1e3)
-    for j in np.flatnonzero(bounded & ((q0 < lower - 1e-9) | (q0 > upper + 1e-9))):
+    lower, upper = rigid.stated_position_limits()
+    for j in np.flatnonzero((q0 < lower - 1e-9) | (q0 > upper + 1e-9)):
         warnings.warn(f"{exp.name}: initial_state: joint '{rigid.joint_names[j]}' starts at {q0[j]:.4g}, outside its "
                       f"URDF limits [{lower[j]:.4g}, {upper[j]:.4g}]", FjdscWarning, stacklevel=3)
 

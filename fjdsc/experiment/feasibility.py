@@ -35,8 +35,6 @@ from fjdsc.reference import Reference
 
 #: Evenly spaced sample times over [0, duration] (a type's breaks are added).
 SAMPLES = 2001
-#: A joint whose position limits span this much or more [rad or m] is taken to have none.
-UNBOUNDED_SPAN = 1e3
 #: A peak above its limit by less than this relative amount is not a violation (rounding).
 RTOL = 1e-9
 
@@ -142,9 +140,7 @@ def check_reference(rigid: RigidModel, reference: Reference, duration: float,
     J = np.zeros(rigid.n) if motor_inertia is None else np.asarray(motor_inertia, dtype=float)
     u = tau + J * ddq
 
-    lower, upper = rigid.position_limits()
-    bounded = (upper > lower) & (upper - lower < UNBOUNDED_SPAN)
-    lower, upper = np.where(bounded, lower, np.nan), np.where(bounded, upper, np.nan)
+    lower, upper = rigid.stated_position_limits()
     outside = (q < lower - 1e-9) | (q > upper + 1e-9)  # NaN limits compare False: never outside
     exit_time = np.where(outside.any(axis=0), t[np.argmax(outside, axis=0)], np.nan)
 

@@ -36,6 +36,10 @@ JOINT_UNITS = {"revolute": ("rad", "N.m"), "prismatic": ("m", "N")}
 _SINGULAR_RTOL = 1e-12
 
 
+#: A position range this wide [rad or m] is no range (Pinocchio's stand-in for a joint stated without limits).
+NO_RANGE = 1e3
+
+
 @dataclass
 class RigidModel:
     """A fixed-base arm with one coordinate per joint, built from a checked URDF.
@@ -94,6 +98,13 @@ class RigidModel:
     def position_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper position limits per joint [rad or m]."""
         return np.array(self.model.lowerPositionLimit), np.array(self.model.upperPositionLimit)
+
+    def stated_position_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """``position_limits`` where the URDF states a range, NaN elsewhere: a joint without limits has Pinocchio's
+        [0, 0] or a range of ``NO_RANGE`` or more (a NaN limit compares False: nothing is ever outside it)."""
+        lower, upper = self.position_limits()
+        bounded = (upper > lower) & (upper - lower < NO_RANGE)
+        return np.where(bounded, lower, np.nan), np.where(bounded, upper, np.nan)
 
     def joint_kinds(self) -> tuple[str, ...]:
         """``'revolute'`` or ``'prismatic'`` per joint, in coordinate order."""

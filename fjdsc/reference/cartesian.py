@@ -20,7 +20,6 @@ from fjdsc.errors import ConfigError, quoted
 from fjdsc.reference.cartesian_ik import IKSettings, JointPath, Unreachable, solve_path
 from fjdsc.reference.cartesian_path import PoseSamples
 from fjdsc.reference.cartesian_section import CartesianSection, CircleSection, SampledPath, section_path
-from fjdsc.reference.limits import position_limits
 from fjdsc.reference.piecewise import PiecewisePolynomialReference, quintic_hermite
 from fjdsc.reference.plugin import ReferenceType, TrajectoryContext
 
@@ -97,7 +96,7 @@ def seed_posture(ctx: TrajectoryContext, section: CartesianSection) -> np.ndarra
         seed, key = np.asarray(ctx.start, dtype=float), "initial_state.q"
     else:
         raise ctx.error("give the posture the IK starts from: reference.seed or initial_state.q [rad]", "seed")
-    lower, upper = position_limits(ctx.rigid)  # NaN where the URDF states none: never outside
+    lower, upper = ctx.rigid.stated_position_limits()  # NaN where the URDF states none: never outside
     for j in np.flatnonzero((seed < lower) | (seed > upper)):
         raise ConfigError(f"joint {quoted(ctx.rigid.joint_names[j])} at {seed[j]:.4g} is outside its limits "
                           f"[{lower[j]:.4g}, {upper[j]:.4g}]", source=ctx.source_of(key), key=key)

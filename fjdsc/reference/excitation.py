@@ -41,7 +41,6 @@ from pydantic import Field
 
 from fjdsc.errors import ConfigError
 from fjdsc.reference.base import Reference, functions
-from fjdsc.reference.limits import position_limits, velocity_limits
 from fjdsc.reference.plugin import ReferenceType, TrajectoryContext
 from fjdsc.schema_types.rows import Rows
 from fjdsc.schema_types.section import Section
@@ -191,7 +190,7 @@ class ExcitationSection(Section):
 
 def build(ctx: TrajectoryContext, section: ExcitationSection) -> ExcitationReference:
     """The excitation of ``section``: its coefficients, or drawn within the arm's limits."""
-    lower, upper = position_limits(ctx.rigid)
+    lower, upper = ctx.rigid.stated_position_limits()
     offset = (np.where(np.isnan(lower), 0.0, 0.5 * (lower + upper)) if section.offset is None
               else ctx.vector(section.offset, "offset"))
     given = section.a is not None or section.b is not None
@@ -203,7 +202,7 @@ def build(ctx: TrajectoryContext, section: ExcitationSection) -> ExcitationRefer
         amplitude = ctx.vector(draw.amplitude, "draw.amplitude")
         try:
             return draw_excitation(offset, section.harmonics, section.base_frequency, amplitude, draw.seed, lower,
-                                   upper, velocity_limits(ctx.rigid), draw.margin)
+                                   upper, ctx.rigid.velocity_limits(), draw.margin)
         except ConfigError as e:
             raise ctx.error(e.message, "offset") from e
     coefficients = []

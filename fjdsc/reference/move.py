@@ -38,7 +38,6 @@ import numpy as np
 
 from fjdsc._extras import require
 from fjdsc.errors import ConfigError
-from fjdsc.reference.limits import position_limits, velocity_limits
 from fjdsc.reference.piecewise import PiecewisePolynomialReference
 from fjdsc.reference.plugin import ReferenceType, TrajectoryContext
 from fjdsc.schema_types.rows import Rows
@@ -223,7 +222,7 @@ def limits_of(ctx: TrajectoryContext, section: MoveSection) -> tuple[np.ndarray,
             raise ctx.error("give max_velocity or velocity_scale (of the URDF's limits), not both", "velocity_scale")
         velocity = ctx.vector(section.max_velocity, "max_velocity")
     else:
-        velocity = velocity_limits(ctx.rigid) * (1.0 if section.velocity_scale is None else section.velocity_scale)
+        velocity = ctx.rigid.velocity_limits() * (1.0 if section.velocity_scale is None else section.velocity_scale)
         missing = [name for name, v in zip(ctx.rigid.joint_names, velocity) if np.isnan(v)]
         if missing:
             raise ctx.error(f"joint(s) {', '.join(repr(m) for m in missing)} have no URDF velocity limit: give "
@@ -244,7 +243,7 @@ def build(ctx: TrajectoryContext, section: MoveSection) -> MoveReference:
     if ctx.start is None and len(rows) < 2:
         raise ctx.error("expected at least 2 rows (the start and a target) without initial_state.q", "positions")
     start, targets, first = (rows[0], rows[1:], 2) if ctx.start is None else (np.asarray(ctx.start), rows, 1)
-    lower, upper = position_limits(ctx.rigid)
+    lower, upper = ctx.rigid.stated_position_limits()
     for r, target in enumerate(targets, start=first):
         outside = (target < lower) | (target > upper)  # NaN limits compare False
         for j in np.flatnonzero(outside):

@@ -16,6 +16,7 @@ from fjdsc._resources import configs_dir, urdf_dir
 from fjdsc.config import load_experiment
 from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.experiment.build import build
+from fjdsc.model.rigid import RigidModel
 from fjdsc.reference import MoveReference, plan_move
 from fjdsc.reference.move import MoveSection, limits_of
 from fjdsc.reference.plugin import TrajectoryContext
@@ -204,6 +205,7 @@ def test_a_joint_without_a_urdf_velocity_limit_needs_max_velocity():
     """velocityLimit 0 (none in the URDF) and no max_velocity: an error naming the joint and the key."""
     model = SimpleNamespace(velocityLimit=np.array([0.0, 2.0]))
     rigid = SimpleNamespace(model=model, joint_names=("j1", "j2"), n=2)
+    rigid.velocity_limits = lambda: RigidModel.velocity_limits(rigid)  # the arm's own rule on this model
     ctx = TrajectoryContext("x", rigid, 1.0, lambda key: "file.yaml")  # type: ignore[arg-type]
     with pytest.raises(ConfigError, match=r"file.yaml: reference.max_velocity: joint\(s\) 'j1' have no URDF velocity"):
         limits_of(ctx, MoveSection(type="move", positions=((0.0, 0.0),)))

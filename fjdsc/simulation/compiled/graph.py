@@ -116,7 +116,6 @@ class LoopFunctions:
     rhs_y: ca.Function | None = None
     cache: dict = field(default_factory=dict, repr=False)
 
-
     def rhs_in_y(self, t, y, p):
         """ẏ as an expression of t, y and p (symbols or numbers) to differentiate with respect to y (CVODES's
         Jacobian, the linearisation): ``rhs`` called, or for a composed loop ``rhs_y`` inlined.

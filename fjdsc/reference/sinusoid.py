@@ -10,6 +10,7 @@ import numpy as np
 from fjdsc.errors import ConfigError, quoted
 from fjdsc.reference.base import Reference, functions, ramped
 from fjdsc.reference.plugin import ReferenceType, TrajectoryContext
+from fjdsc.reference.smooth import clipped_unit
 from fjdsc.schema_types.section import Section
 from fjdsc.schema_types.values import NonNegativeNumber, PositiveVector, Vector
 
@@ -69,8 +70,7 @@ class SinusoidReference(Reference):
             if t >= T:
                 return base
             return ramped(np.asarray(self.start, dtype=float), T, max(t, 0.0) / T, *base)
-        x = t / T  # symbols: both, chosen elementwise (w(t/T) with t/T clipped to [0, 1])
-        tau = ops.where(x > 1.0, 0.0 * x + 1.0, ops.where(x < 0.0, 0.0 * x, x))
+        tau = clipped_unit(t / T, ops)  # symbols: both, chosen elementwise (w(t/T) with t/T clipped to [0, 1])
         blend = ramped(ops.const(self.start), T, tau, *base)
         return tuple(ops.where(t >= T, b, r) for b, r in zip(base, blend))
 
@@ -89,10 +89,6 @@ class SinusoidReference(Reference):
         f = np.asarray(self.frequency, dtype=float)
         return (1.0 / float(np.min(f[f > 0])) if np.any(f > 0) else 1.0)
 
-    def position_range(self, duration: float = 10.0) -> tuple[np.ndarray, np.ndarray]:
-        """offset ± |amplitude| [rad] (the sinusoid's whole range; a smooth start stays between it and its start)."""
-        span = np.abs(self.amplitude)
-        return self.offset - span, self.offset + span
 
 
 class SinusoidSection(Section):

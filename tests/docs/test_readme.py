@@ -239,5 +239,11 @@ def test_saved_trajectory_runs_rerun_with_their_config(label):
     assert set(saved) == set(cases())
     again = run_case(saved[label]["config"])
     assert again["diverged"] == saved[label]["diverged"] and again["type"] == saved[label]["type"]
-    for key in ("max_error_ratio", "rms_error_ratio", "max_abs_error", "steady_max_abs_error"):
-        np.testing.assert_allclose(again[key], saved[label][key], rtol=10 * saved[label]["rtol"], err_msg=key)
+    # an error is a difference of q and q_d: the integrator's accuracy is on q (rtol x |q|), so the bound is
+    # 10 x rtol of the largest amplitude [rad], and of it over the smallest moving amplitude for the ratios
+    amplitude = np.asarray(saved[label]["amplitude"])
+    error_tol = 10 * saved[label]["rtol"] * float(amplitude.max())
+    ratio_tol = error_tol / float(amplitude[amplitude > 1e-6].min())
+    for key, tol in (("max_error_ratio", ratio_tol), ("rms_error_ratio", ratio_tol), ("max_abs_error", error_tol),
+                     ("steady_max_abs_error", error_tol)):
+        np.testing.assert_allclose(again[key], saved[label][key], rtol=0, atol=tol, err_msg=key)

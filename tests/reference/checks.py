@@ -29,20 +29,28 @@ def assert_symbols_equal_numbers(reference, times):
             np.testing.assert_allclose(np.array(got).ravel(), want, rtol=1e-12, atol=1e-12)
 
 
-def runs_on_engines(config, make_reference, duration=0.3):
-    """The run of ``config`` with the reference ``make_reference(x0)`` on the cvodes and the scipy engine."""
+#: The paper's arm in continuous mode (CVODES) and sampled at 1 kHz (the compiled sampled C loop).
+CONFIGS = ["paper/baseline", "configs/sampled/paper_arm_1khz.yaml"]
+
+
+def runs_on_engines(config, make_reference=None, duration=0.3, overrides=None):
+    """The run of ``config`` (with the config layer ``overrides``) on the cvodes and the scipy engine, its
+    reference the config's or ``make_reference(x0)``."""
     runs = {}
     for engine in ("cvodes", "scipy"):
-        setup = build(load_experiment(config, {"simulation": dict(duration=duration, engine=engine, rtol=1e-9,
-                                                                  atol=1e-11)}))
-        reference = make_reference(setup.x0)
-        runs[engine] = simulate(setup.plant, setup.controller, reference, setup.x0, setup.experiment.options)
+        layer = {**(overrides or {}), "simulation": dict(duration=duration, engine=engine, rtol=1e-9, atol=1e-11)}
+        setup = build(load_experiment(config, layer))
+        reference = setup.reference if make_reference is None else make_reference(setup.x0)
+        runs[engine] = simulate(setup.plant, setup.controller, reference, setup.x0, setup.experiment.options,
+                                setup.disturbance)
     return runs["cvodes"], runs["scipy"]
 
 
-def assert_engines_agree(config, make_reference, duration=0.3):
-    """The compiled engine (CVODES continuous, or compiled sampled C) runs the reference as scipy's does."""
-    a, b = runs_on_engines(config, make_reference, duration)
+def assert_engines_agree(config, make_reference=None, duration=0.3, overrides=None):
+    """The compiled engine (CVODES continuous, or compiled sampled C) runs the loop as scipy's does: the reference
+    ``make_reference(x0)``, or the config's with ``overrides`` (a config layer: a reference or disturbance section)."""
+    a, b = runs_on_engines(config, make_reference, duration, overrides)
+    assert not a.diverged and not b.diverged
     assert np.ptp(b.q, axis=0).max() > 1e-3  # the arm moved
     np.testing.assert_allclose(a.q, b.q, atol=1e-7)
     np.testing.assert_allclose(a.u, b.u, atol=1e-5 * np.abs(b.u).max())

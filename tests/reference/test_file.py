@@ -17,8 +17,7 @@ from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.experiment.build import build
 from fjdsc.reference import SampledDisturbance, read_trajectory
 from fjdsc.simulation.compiled.graph import symbolic_ops
-from tests.reference.checks import assert_symbols_equal_numbers
-from tests.reference.engines import CONFIGS, assert_engines_agree
+from tests.reference.checks import CONFIGS, assert_engines_agree, assert_symbols_equal_numbers
 
 RNG = np.random.default_rng(5)
 JOINTS = ("joint1", "joint2")  # the paper's arm
@@ -134,7 +133,8 @@ def test_on_symbols_it_equals_the_numbers(tmp_path):
 def test_every_engine_tracks_the_shipped_recording(config):
     """The shipped recording on CVODES (continuous) and the compiled sampled loop, as on the scipy engines."""
     path = SHIPPED / "data" / "paper_arm_recorded.csv"
-    assert_engines_agree(config, {"reference": {"type": "file", "path": str(path)}, "initial_state": {"q": [0, 0]}})
+    assert_engines_agree(config, overrides={"reference": {"type": "file", "path": str(path)},
+                                            "initial_state": {"q": [0, 0]}})
 
 
 def test_shipped_config_passes_through_its_samples():
@@ -167,7 +167,7 @@ def test_every_engine_runs_the_sampled_disturbance(config, tmp_path):
     """disturbance.type: file on the compiled engines as on the scipy engines (a torque that steps at its ends)."""
     t = np.linspace(0.05, 0.25, 9)
     path = write_csv(tmp_path / "tau.csv", {"t": t, "joint1": 20 * np.sin(20 * t), "joint2": -10 * t})
-    assert_engines_agree(config, {"disturbance": {"type": "file", "path": str(path)}})
+    assert_engines_agree(config, overrides={"disturbance": {"type": "file", "path": str(path)}})
 
 
 def test_disturbance_file_in_a_config(tmp_path):

@@ -11,9 +11,8 @@ from fjdsc.config import load_experiment
 from fjdsc.errors import ConfigError
 from fjdsc.experiment.build import build
 from fjdsc.reference import PiecewisePolynomialReference, quintic_hermite
-from fjdsc.simulation import simulate
 from fjdsc.simulation.compiled.graph import symbolic_ops
-from tests.reference.checks import assert_derivatives
+from tests.reference.checks import CONFIGS, assert_derivatives, assert_engines_agree
 
 RNG = np.random.default_rng(7)
 T = np.array([0.0, 0.4, 1.1, 1.5, 2.5])
@@ -72,20 +71,16 @@ def test_bad_pieces_are_refused(breaks, coefficients):
         PiecewisePolynomialReference(np.array(breaks), coefficients)
 
 
-@pytest.mark.parametrize("config", ["paper/baseline", "configs/sampled/paper_arm_1khz.yaml"])
+@pytest.mark.parametrize("config", CONFIGS)
 def test_every_engine_tracks_the_same_pieces(config):
     """The compiled engines (CVODES, compiled sampled) and the scipy engines run one piecewise reference alike."""
-    runs = {}
-    for engine in ("cvodes", "scipy"):
-        setup = build(load_experiment(config, {"simulation": dict(duration=0.3, engine=engine, rtol=1e-9,
-                                                                  atol=1e-11)}))
-        q = np.vstack([setup.x0[:2], RNG.uniform(-0.4, 0.4, (3, 2))]) if not runs else runs["q"]
-        reference = quintic_hermite(np.array([0.0, 0.1, 0.2, 0.4]), q, np.zeros_like(q), np.zeros_like(q))
-        runs["q"] = q
-        runs[engine] = simulate(setup.plant, setup.controller, reference, setup.x0, setup.experiment.options)
-    a, b = runs["cvodes"], runs["scipy"]
-    np.testing.assert_allclose(a.q, b.q, atol=1e-7)
-    np.testing.assert_allclose(a.u, b.u, atol=1e-5 * np.abs(b.u).max())
+    via = np.random.default_rng(3).uniform(-0.1, 0.1, (3, 2))  # its own draw: the same whatever ran before
+
+    def pieces(x0):
+        q = np.vstack([x0[:2], via])
+        return quintic_hermite(np.array([0.0, 0.1, 0.2, 0.4]), q, np.zeros_like(q), np.zeros_like(q))
+
+    assert_engines_agree(config, pieces)
 
 
 def test_trajectories_of_one_shape_share_one_compiled_loop():

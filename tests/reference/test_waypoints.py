@@ -12,8 +12,7 @@ from fjdsc.config import load_experiment
 from fjdsc.errors import ConfigError, FjdscWarning
 from fjdsc.experiment.build import build
 from fjdsc.reference import waypoints
-from tests.reference.checks import assert_symbols_equal_numbers
-from tests.reference.engines import CONFIGS, assert_engines_agree
+from tests.reference.checks import CONFIGS, assert_engines_agree, assert_symbols_equal_numbers
 
 RNG = np.random.default_rng(11)
 TIMES = np.array([0.0, 0.15, 0.5, 1.1, 1.4, 2.0])
@@ -103,7 +102,7 @@ def test_on_symbols_it_equals_the_numbers():
 @pytest.mark.parametrize("config", CONFIGS)
 def test_every_engine_tracks_the_same_waypoints(config):
     """CVODES (continuous) and the compiled sampled loop run the waypoints as the scipy engines do."""
-    assert_engines_agree(config, {"reference": SECTION, "initial_state": {"q": [0.0, 0.0]}})
+    assert_engines_agree(config, overrides={"reference": SECTION, "initial_state": {"q": [0.0, 0.0]}})
 
 
 def test_config_replaces_the_sinusoid_and_warns_off_the_path():

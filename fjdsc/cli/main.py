@@ -244,5 +244,31 @@ def main(argv: list[str] | None = None) -> int:
             signal.signal(signal.SIGTERM, previous)
 
 
+def run() -> None:
+    """The ``fjdsc`` command (its console entry point): ``main``'s exit code as the process's.
+
+    An interrupted command whose process pool still has its manager thread ends at once, its worker processes
+    ended first: that thread may wait forever for the rest of a result a worker was writing when it was ended,
+    and the interpreter's exit joins it (an interrupted ``fjdsc reproduce --jobs 2`` hung there under load).
+    """
+    code = main()
+    if code == EXIT_INTERRUPTED and _pool_threads_alive():
+        import multiprocessing
+
+        for child in multiprocessing.active_children():
+            child.terminate()
+            child.join(timeout=10)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
+
+
+def _pool_threads_alive() -> bool:
+    """Whether a process pool's manager thread is alive (the interpreter's exit would join it)."""
+    pools = sys.modules.get("concurrent.futures.process")
+    return pools is not None and any(t.is_alive() for t in list(getattr(pools, "_threads_wakeups", {})))
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()

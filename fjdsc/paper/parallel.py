@@ -17,7 +17,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import os
 from collections.abc import Iterator
-from contextlib import contextmanager, suppress
+from contextlib import contextmanager
 
 from fjdsc.errors import ReproduceError
 
@@ -71,20 +71,5 @@ def executor(jobs: int | None = None) -> Iterator[tuple[cf.Executor, str]]:
             pool.shutdown(wait=False, cancel_futures=True)
             for process in processes:
                 process.terminate()  # a piece under way writes only into the folder being discarded
-            _release_result_reader(pool, processes)
             raise
 
-
-def _release_result_reader(pool: cf.Executor, processes: list) -> None:
-    """With every worker ended, close this process's end of the pool's result pipe.
-
-    A worker ended while it wrote its result leaves half a message, which the pool's manager thread would
-    wait for forever, and the interpreter's exit joins that thread: ``fjdsc reproduce --jobs 2`` interrupted
-    under load hung there. With no writer left, the thread reads the end of the file and stops.
-    """
-    for process in processes:
-        process.join(timeout=30)
-    writer = getattr(getattr(pool, "_result_queue", None), "_writer", None)
-    if writer is not None and not any(process.is_alive() for process in processes):
-        with suppress(OSError):
-            writer.close()
